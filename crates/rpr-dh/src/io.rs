@@ -1,0 +1,505 @@
+//! Robot files: TOML in, TOML out.
+//!
+//! The format (v1) is documented in the workspace README. Raw structs mirror the
+//! file with `deny_unknown_fields` and every value wrapped in `toml::Spanned`, so that
+//! a value that parses but breaks a rule is reported with its line and column.
+//!
+//! Defaults of optional fields:
+//!
+//! | field | default |
+//! |---|---|
+//! | `name` (robot) | `"robot"` |
+//! | `convention` | `"modified"` |
+//! | `gravity` | `[0, 0, -9.81]` (m/s^2, the URDF convention; the report's arm sets `[0, -9.81, 0]`) |
+//! | `joint.name` | `"q1"`, `"q2"`, ... |
+//! | `joint.alpha`, `a`, `d`, `theta` | 0 |
+//! | `joint.limits` and each of `lower`, `upper`, `velocity`, `effort` | unbounded |
+//! | `joint.link` | massless |
+//! | `joint.link.com` | `[0, 0, 0]` |
+//! | `joint.link.inertia` and each of its six entries | 0 |
+//! | `tool` and each of its entries | 0 (identity) |
+
+use std::collections::HashMap;
+use std::ops::Range;
+use std::path::Path;
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+use toml::Spanned;
+
+use crate::angle::{parse_angle, parse_number};
+use crate::dh::{Convention, DhRow, JointKind};
+use crate::error::{DhError, Location, Rule};
+use crate::robot::{Joint, Limits, Link, Robot, Spans};
+
+/// A number in a robot file: a TOML number or a string expression.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+enum RawNum {
+    Num(f64),
+    Text(String),
+}
+
+type SNum = Spanned<RawNum>;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRobot {
+    name: Option<Spanned<String>>,
+    convention: Option<Spanned<String>>,
+    gravity: Option<Spanned<Vec<SNum>>>,
+    #[serde(default, rename = "joint")]
+    joints: Vec<Spanned<RawJoint>>,
+    tool: Option<Spanned<RawRow>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawJoint {
+    name: Option<Spanned<String>>,
+    kind: Spanned<String>,
+    alpha: Option<SNum>,
+    a: Option<SNum>,
+    d: Option<SNum>,
+    theta: Option<SNum>,
+    limits: Option<Spanned<RawLimits>>,
+    link: Option<Spanned<RawLink>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRow {
+    alpha: Option<SNum>,
+    a: Option<SNum>,
+    d: Option<SNum>,
+    theta: Option<SNum>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLimits {
+    lower: Option<SNum>,
+    upper: Option<SNum>,
+    velocity: Option<SNum>,
+    effort: Option<SNum>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLink {
+    mass: SNum,
+    com: Option<Spanned<Vec<SNum>>>,
+    inertia: Option<Spanned<RawInertia>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInertia {
+    ixx: Option<SNum>,
+    iyy: Option<SNum>,
+    izz: Option<SNum>,
+    ixy: Option<SNum>,
+    ixz: Option<SNum>,
+    iyz: Option<SNum>,
+}
+
+/// 1-based (line, column) of a byte offset in `text`.
+pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text.as_bytes()[..offset];
+    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+    let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
+    let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+    (line, column)
+}
+
+/// Converts raw values to numbers, remembering where each came from.
+struct Reader<'t> {
+    text: &'t str,
+    file: String,
+    spans: HashMap<(Option<usize>, String), Range<usize>>,
+    joint_names: Vec<String>,
+}
+
+#[derive(Clone, Copy)]
+enum NumKind {
+    Angle,
+    Plain,
+}
+
+impl Reader<'_> {
+    fn loc(&self, joint: Option<usize>, field: &str, span: &Range<usize>) -> Location {
+        Location {
+            file: Some(self.file.clone()),
+            joint: joint.map(|i| (i + 1, self.joint_names.get(i).cloned().unwrap_or_default())),
+            field: field.to_string(),
+            line_col: Some(line_col(self.text, span.start)),
+        }
+    }
+
+    fn num(&mut self, joint: Option<usize>, field: &str, raw: &SNum, kind: NumKind) -> Result<f64, DhError> {
+        let span = raw.span();
+        self.spans.insert((joint, field.to_string()), span.clone());
+        let value = match raw.get_ref() {
+            RawNum::Num(v) => *v,
+            RawNum::Text(t) => {
+                let parsed = match kind {
+                    NumKind::Angle => parse_angle(t),
+                    NumKind::Plain => parse_number(t),
+                };
+                parsed.map_err(|e| DhError::Invalid {
+                    at: Box::new(self.loc(joint, field, &span)),
+                    value: format!("{t:?}"),
+                    rule: Rule::BadExpression(e.reason),
+                })?
+            }
+        };
+        if !value.is_finite() {
+            // nan and inf are legal TOML floats; no field of a robot file accepts them
+            // (an unbounded limit is written by leaving the limit out).
+            return Err(DhError::Invalid {
+                at: Box::new(self.loc(joint, field, &span)),
+                value: value.to_string(),
+                rule: Rule::NotFinite,
+            });
+        }
+        Ok(value)
+    }
+
+    fn opt(
+        &mut self,
+        joint: Option<usize>,
+        field: &str,
+        raw: &Option<SNum>,
+        kind: NumKind,
+        default: f64,
+    ) -> Result<f64, DhError> {
+        match raw {
+            Some(r) => self.num(joint, field, r, kind),
+            None => Ok(default),
+        }
+    }
+
+    fn vec3(
+        &mut self,
+        joint: Option<usize>,
+        field: &str,
+        raw: &Spanned<Vec<SNum>>,
+    ) -> Result<Vector3<f64>, DhError> {
+        let span = raw.span();
+        self.spans.insert((joint, field.to_string()), span.clone());
+        let items = raw.get_ref();
+        if items.len() != 3 {
+            return Err(DhError::Syntax {
+                file: self.file.clone(),
+                line: line_col(self.text, span.start).0,
+                column: line_col(self.text, span.start).1,
+                message: format!(
+                    "{}`{field}` has {} entries; it needs 3 ([x, y, z])",
+                    joint
+                        .map(|i| format!("joint {} ({:?}): ", i + 1, self.joint_names[i]))
+                        .unwrap_or_default(),
+                    items.len()
+                ),
+            });
+        }
+        let mut v = Vector3::zeros();
+        for (k, item) in items.iter().enumerate() {
+            v[k] = self.num(joint, &format!("{field}[{k}]"), item, NumKind::Plain)?;
+        }
+        Ok(v)
+    }
+
+    fn row(
+        &mut self,
+        joint: Option<usize>,
+        prefix: &str,
+        alpha: &Option<SNum>,
+        a: &Option<SNum>,
+        d: &Option<SNum>,
+        theta: &Option<SNum>,
+    ) -> Result<DhRow, DhError> {
+        Ok(DhRow {
+            alpha: self.opt(joint, &format!("{prefix}alpha"), alpha, NumKind::Angle, 0.0)?,
+            a: self.opt(joint, &format!("{prefix}a"), a, NumKind::Plain, 0.0)?,
+            d: self.opt(joint, &format!("{prefix}d"), d, NumKind::Plain, 0.0)?,
+            theta: self.opt(joint, &format!("{prefix}theta"), theta, NumKind::Angle, 0.0)?,
+        })
+    }
+}
+
+impl Robot {
+    /// Reads a robot from TOML text; errors name the file as `<string>`.
+    ///
+    /// ```
+    /// let robot = rpr_dh::Robot::from_toml_str(r#"
+    ///     name = "slider"
+    ///     [[joint]]
+    ///     kind = "prismatic"
+    ///     alpha = "pi/2"
+    ///     limits = { lower = 0.0, upper = 1.0 }
+    /// "#).unwrap();
+    /// assert_eq!(robot.dof(), 1);
+    /// assert!(rpr_dh::Robot::from_toml_str("[[joint]]\nkind = \"revolute\"\nmas = 1").is_err());
+    /// ```
+    pub fn from_toml_str(text: &str) -> Result<Robot, DhError> {
+        Robot::from_toml_str_named(text, "<string>")
+    }
+
+    /// Reads a robot from TOML text, naming it `file` in errors.
+    pub fn from_toml_str_named(text: &str, file: &str) -> Result<Robot, DhError> {
+        let raw: RawRobot = toml::from_str(text).map_err(|e| {
+            let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
+            DhError::Syntax { file: file.to_string(), line, column, message: e.message().trim().to_string() }
+        })?;
+        let joint_names: Vec<String> = raw
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| {
+                j.get_ref().name.as_ref().map_or_else(|| format!("q{}", i + 1), |n| n.get_ref().clone())
+            })
+            .collect();
+        let mut rd = Reader { text, file: file.to_string(), spans: HashMap::new(), joint_names };
+
+        let name = raw.name.as_ref().map_or_else(|| "robot".to_string(), |n| n.get_ref().clone());
+        if let Some(n) = &raw.name {
+            rd.spans.insert((None, "name".into()), n.span());
+        }
+        let convention = match &raw.convention {
+            None => Convention::Modified,
+            Some(c) => match c.get_ref().as_str() {
+                "modified" | "craig" | "mdh" => Convention::Modified,
+                "standard" | "classic" | "sdh" => Convention::Standard,
+                other => {
+                    return Err(DhError::Invalid {
+                        at: Box::new(rd.loc(None, "convention", &c.span())),
+                        value: format!("{other:?}"),
+                        rule: Rule::UnknownConvention,
+                    });
+                }
+            },
+        };
+        let gravity = match &raw.gravity {
+            None => Vector3::new(0.0, 0.0, -9.81),
+            Some(g) => rd.vec3(None, "gravity", g)?,
+        };
+        if raw.joints.is_empty() {
+            return Err(DhError::Invalid {
+                at: Box::new(Location {
+                    file: Some(file.to_string()),
+                    joint: None,
+                    field: "joint".into(),
+                    line_col: None,
+                }),
+                value: "no [[joint]] tables".into(),
+                rule: Rule::EmptyChain,
+            });
+        }
+        let mut joints = Vec::with_capacity(raw.joints.len().min(crate::MAX_JOINTS + 1));
+        for (i, sj) in raw.joints.iter().enumerate() {
+            let j = sj.get_ref();
+            let ji = Some(i);
+            if let Some(n) = &j.name {
+                rd.spans.insert((ji, "name".into()), n.span());
+            }
+            let kind = match j.kind.get_ref().as_str() {
+                "revolute" | "r" | "R" => JointKind::Revolute,
+                "prismatic" | "p" | "P" => JointKind::Prismatic,
+                other => {
+                    return Err(DhError::Invalid {
+                        at: Box::new(rd.loc(ji, "kind", &j.kind.span())),
+                        value: format!("{other:?}"),
+                        rule: Rule::UnknownJointKind,
+                    });
+                }
+            };
+            let dh = rd.row(ji, "", &j.alpha, &j.a, &j.d, &j.theta)?;
+            let limits = match &j.limits {
+                None => Limits::UNBOUNDED,
+                Some(l) => {
+                    let l = l.get_ref();
+                    Limits {
+                        lower: rd.opt(ji, "limits.lower", &l.lower, NumKind::Angle, f64::NEG_INFINITY)?,
+                        upper: rd.opt(ji, "limits.upper", &l.upper, NumKind::Angle, f64::INFINITY)?,
+                        velocity: rd.opt(
+                            ji,
+                            "limits.velocity",
+                            &l.velocity,
+                            NumKind::Plain,
+                            f64::INFINITY,
+                        )?,
+                        effort: rd.opt(ji, "limits.effort", &l.effort, NumKind::Plain, f64::INFINITY)?,
+                    }
+                }
+            };
+            let link = match &j.link {
+                None => Link::MASSLESS,
+                Some(l) => {
+                    let l = l.get_ref();
+                    let mass = rd.num(ji, "link.mass", &l.mass, NumKind::Plain)?;
+                    let com = match &l.com {
+                        None => Vector3::zeros(),
+                        Some(c) => rd.vec3(ji, "link.com", c)?,
+                    };
+                    let inertia = match &l.inertia {
+                        None => Matrix3::zeros(),
+                        Some(si) => {
+                            rd.spans.insert((ji, "link.inertia".into()), si.span());
+                            let r = si.get_ref();
+                            let ixx = rd.opt(ji, "link.inertia.ixx", &r.ixx, NumKind::Plain, 0.0)?;
+                            let iyy = rd.opt(ji, "link.inertia.iyy", &r.iyy, NumKind::Plain, 0.0)?;
+                            let izz = rd.opt(ji, "link.inertia.izz", &r.izz, NumKind::Plain, 0.0)?;
+                            let ixy = rd.opt(ji, "link.inertia.ixy", &r.ixy, NumKind::Plain, 0.0)?;
+                            let ixz = rd.opt(ji, "link.inertia.ixz", &r.ixz, NumKind::Plain, 0.0)?;
+                            let iyz = rd.opt(ji, "link.inertia.iyz", &r.iyz, NumKind::Plain, 0.0)?;
+                            Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz)
+                        }
+                    };
+                    Link { mass, com, inertia }
+                }
+            };
+            joints.push(Joint { name: rd.joint_names[i].clone(), kind, dh, limits, link });
+        }
+        let tool = match &raw.tool {
+            None => DhRow::IDENTITY,
+            Some(t) => {
+                let t = t.get_ref();
+                rd.row(None, "tool.", &t.alpha, &t.a, &t.d, &t.theta)?
+            }
+        };
+        let lookup = |joint: Option<usize>, field: &str| -> Option<(usize, usize)> {
+            let key = (joint, field.to_string());
+            rd.spans
+                .get(&key)
+                .or_else(|| rd.spans.get(&(joint, field.split('.').next().unwrap_or(field).to_string())))
+                .map(|s| line_col(text, s.start))
+        };
+        let spans = Spans { file: Some(file.to_string()), lookup: Some(&lookup) };
+        Robot::new_with_spans(name, convention, gravity, joints, tool, &spans)
+    }
+
+    /// Reads a robot file.
+    pub fn from_toml_file(path: impl AsRef<Path>) -> Result<Robot, DhError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path)
+            .map_err(|source| DhError::Io { path: path.display().to_string(), source })?;
+        Robot::from_toml_str_named(&text, &path.display().to_string())
+    }
+
+    /// Writes the robot as TOML in the format [`Robot::from_toml_str`] reads; reading the
+    /// text back gives an equal robot. Unbounded limits and zero defaults are omitted.
+    ///
+    /// ```
+    /// let robot = rpr_dh::Robot::report_arm();
+    /// let again = rpr_dh::Robot::from_toml_str(&robot.to_toml_string()).unwrap();
+    /// assert_eq!(robot, again);
+    /// ```
+    pub fn to_toml_string(&self) -> String {
+        let out = OutRobot {
+            name: self.name(),
+            convention: self.convention().as_str(),
+            gravity: self.gravity().into(),
+            joint: self
+                .joints()
+                .iter()
+                .map(|j| OutJoint {
+                    name: &j.name,
+                    kind: j.kind.as_str(),
+                    alpha: j.dh.alpha,
+                    a: j.dh.a,
+                    d: j.dh.d,
+                    theta: j.dh.theta,
+                    limits: OutLimits {
+                        lower: finite(j.limits.lower),
+                        upper: finite(j.limits.upper),
+                        velocity: finite(j.limits.velocity),
+                        effort: finite(j.limits.effort),
+                    },
+                    link: OutLink {
+                        mass: j.link.mass,
+                        com: j.link.com.into(),
+                        inertia: OutInertia {
+                            ixx: j.link.inertia[(0, 0)],
+                            iyy: j.link.inertia[(1, 1)],
+                            izz: j.link.inertia[(2, 2)],
+                            ixy: j.link.inertia[(0, 1)],
+                            ixz: j.link.inertia[(0, 2)],
+                            iyz: j.link.inertia[(1, 2)],
+                        },
+                    },
+                })
+                .collect(),
+            tool: OutRow {
+                alpha: self.tool().alpha,
+                a: self.tool().a,
+                d: self.tool().d,
+                theta: self.tool().theta,
+            },
+        };
+        // Serialising plain numbers and strings cannot fail.
+        toml::to_string(&out).unwrap_or_else(|e| format!("# cannot write robot: {e}\n"))
+    }
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+#[derive(Serialize)]
+struct OutRobot<'a> {
+    name: &'a str,
+    convention: &'a str,
+    gravity: [f64; 3],
+    joint: Vec<OutJoint<'a>>,
+    tool: OutRow,
+}
+
+#[derive(Serialize)]
+struct OutJoint<'a> {
+    name: &'a str,
+    kind: &'a str,
+    alpha: f64,
+    a: f64,
+    d: f64,
+    theta: f64,
+    limits: OutLimits,
+    link: OutLink,
+}
+
+#[derive(Serialize)]
+struct OutLimits {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    lower: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    upper: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    velocity: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    effort: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct OutLink {
+    mass: f64,
+    com: [f64; 3],
+    inertia: OutInertia,
+}
+
+#[derive(Serialize)]
+struct OutInertia {
+    ixx: f64,
+    iyy: f64,
+    izz: f64,
+    ixy: f64,
+    ixz: f64,
+    iyz: f64,
+}
+
+#[derive(Serialize)]
+struct OutRow {
+    alpha: f64,
+    a: f64,
+    d: f64,
+    theta: f64,
+}

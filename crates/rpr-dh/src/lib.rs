@@ -1,0 +1,60 @@
+//! # rpr-dh — the robot description
+//!
+//! A serial chain of revolute and prismatic joints described by a
+//! Denavit–Hartenberg table (Craig's modified or the standard convention), with
+//! each link's mass, centre of mass and inertia, joint limits, the gravity
+//! acceleration and a tool row. Loaded from (and written to) a TOML robot file,
+//! validated with errors that name the file, line, joint, field, value and rule.
+//! The other rpr crates (`rpr-kin`, `rpr-dyn`, `rpr-traj`) take a `&Robot`.
+//!
+//! ```
+//! use rpr_dh::Robot;
+//! // The ME-452 report's RPR arm, built in (identical to configs/rpr.toml).
+//! let robot = Robot::report_arm();
+//! assert_eq!(robot.dof(), 3);
+//! // T(0, tool) at q = (theta1, d2, theta3) = (0, 2 m, 0): position (1.6, -2.0, 0).
+//! let t = robot.tool_pose(&[0.0, 2.0, 0.0]).unwrap();
+//! assert!((t.translation.vector - nalgebra::Vector3::new(1.6, -2.0, 0.0)).norm() < 1e-12);
+//!
+//! // A misspelt key is an error that names the line.
+//! let err = Robot::from_toml_str("[[joint]]\nkind = \"revolute\"\nalpah = 0.0\n").unwrap_err();
+//! assert!(err.to_string().contains(":3:"), "{err}");
+//! ```
+//!
+//! ## Frames
+//!
+//! Frame i is the frame reached after joint i's whole DH row; link i's COM and
+//! inertia are expressed in frame i. The joint transform is
+//! `T(i-1, i)(q_i) = pre_i · Motion(q_i) · post_i` ([`Placement`]), with `Motion` a
+//! rotation about z (revolute, rad) or a translation along z (prismatic, m).
+#![deny(missing_docs)]
+
+mod angle;
+mod dh;
+mod error;
+mod io;
+mod robot;
+#[cfg(feature = "proptest")]
+pub mod strategy;
+
+pub use angle::{AngleError, parse_angle, parse_number};
+pub use dh::{Convention, DhRow, JointKind, dh_transform, joint_motion};
+pub use error::{DhError, Location, Rule, check_len};
+pub use robot::{Joint, Limits, Link, MAX_JOINTS, Placement, Robot};
+
+/// The robot file of the ME-452 report's RPR arm (`configs/rpr.toml`), built in.
+pub const REPORT_ARM_TOML: &str = include_str!("../../../configs/rpr.toml");
+
+impl Robot {
+    /// The ME-452 report's RPR arm: [`REPORT_ARM_TOML`] parsed.
+    ///
+    /// q = (theta1 rad, d2 m, theta3 rad); l1 = l3 = 0.8 m, 1 kg per link,
+    /// gravity (0, -9.81, 0) m/s^2.
+    pub fn report_arm() -> Robot {
+        match Robot::from_toml_str_named(REPORT_ARM_TOML, "configs/rpr.toml") {
+            Ok(r) => r,
+            // The built-in file is checked by this crate's tests.
+            Err(e) => unreachable!("the built-in configs/rpr.toml is invalid: {e}"),
+        }
+    }
+}

@@ -1,0 +1,6 @@
+//! Shared helpers of rpr's cross-crate integration tests (in `tests/tests/`).
+
+/// The workspace root (where `configs/` lives).
+pub fn workspace_root() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
