@@ -113,6 +113,51 @@ pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
     (line, column)
 }
 
+/// The `[[joint]]` table (1-based index, and its `name` if written) that contains a byte
+/// offset, found by scanning the text: used to name the joint in TOML syntax and type errors,
+/// which the TOML reader reports by position only.
+fn joint_context(text: &str, offset: usize) -> Option<(usize, Option<String>)> {
+    let mut index = 0;
+    let mut in_joint = false;
+    let mut name = None;
+    let mut pos = 0;
+    let mut found: Option<usize> = None;
+    for line in text.split_inclusive('\n') {
+        let start = pos;
+        pos += line.len();
+        let t = line.trim();
+        if t.starts_with('[') {
+            if found.is_some() {
+                break;
+            }
+            let header: String = t.chars().filter(|c| !c.is_whitespace()).collect();
+            if header.starts_with("[[joint]]") {
+                index += 1;
+                in_joint = true;
+                name = None;
+            } else if !header.starts_with("[joint.") {
+                in_joint = false;
+            }
+        } else if in_joint && name.is_none() {
+            if let Some(rest) = t.strip_prefix("name") {
+                if let Some(v) = rest.trim_start().strip_prefix('=') {
+                    let v = v.trim();
+                    if let Some(q) = v.strip_prefix('"') {
+                        name = q.split('"').next().map(str::to_string);
+                    }
+                }
+            }
+        }
+        if found.is_none() && offset < pos && offset >= start {
+            if !in_joint {
+                return None;
+            }
+            found = Some(index);
+        }
+    }
+    found.map(|i| (i, name))
+}
+
 /// Converts raw values to numbers, remembering where each came from.
 struct Reader<'t> {
     text: &'t str,
@@ -249,8 +294,19 @@ impl Robot {
     /// Reads a robot from TOML text, naming it `file` in errors.
     pub fn from_toml_str_named(text: &str, file: &str) -> Result<Robot, DhError> {
         let raw: RawRobot = toml::from_str(text).map_err(|e| {
-            let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
-            DhError::Syntax { file: file.to_string(), line, column, message: e.message().trim().to_string() }
+            let offset = e.span().map_or(0, |s| s.start);
+            let (line, column) = line_col(text, offset);
+            let context = match joint_context(text, offset) {
+                Some((i, Some(name))) => format!("joint {i} ({name:?}): "),
+                Some((i, None)) => format!("joint {i}: "),
+                None => String::new(),
+            };
+            DhError::Syntax {
+                file: file.to_string(),
+                line,
+                column,
+                message: format!("{context}{}", e.message().trim()),
+            }
         })?;
         let joint_names: Vec<String> = raw
             .joints

@@ -1,0 +1,77 @@
+//! load / save / load gives an equal robot.
+
+use proptest::prelude::*;
+use rpr_dh::Robot;
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    #[test]
+    fn random_robots_round_trip(robot in rpr_dh::strategy::robots(1..=7)) {
+        let text = robot.to_toml_string();
+        let again = Robot::from_toml_str(&text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
+        prop_assert_eq!(&robot, &again);
+        prop_assert_eq!(text, again.to_toml_string());
+    }
+
+    #[test]
+    fn random_rpr_arms_round_trip(robot in rpr_dh::strategy::rpr_arms()) {
+        let again = Robot::from_toml_str(&robot.to_toml_string()).unwrap();
+        prop_assert_eq!(robot, again);
+    }
+}
+
+#[test]
+fn report_arm_round_trips_and_keeps_unbounded_limits_unbounded() {
+    let robot = Robot::report_arm();
+    let again = Robot::from_toml_str(&robot.to_toml_string()).unwrap();
+    assert_eq!(robot, again);
+
+    let free = Robot::from_toml_str("[[joint]]\nkind = \"revolute\"\n").unwrap();
+    let text = free.to_toml_string();
+    assert!(!text.contains("inf"), "{text}");
+    let again = Robot::from_toml_str(&text).unwrap();
+    assert_eq!(again.joint(0).limits, rpr_dh::Limits::UNBOUNDED);
+    assert_eq!(free, again);
+}
+
+#[test]
+fn file_round_trip_through_disk() {
+    let dir = std::env::temp_dir().join(format!("rpr-dh-roundtrip-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("arm.toml");
+    std::fs::write(&path, Robot::report_arm().to_toml_string()).unwrap();
+    let again = Robot::from_toml_file(&path).unwrap();
+    assert_eq!(again, Robot::report_arm());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn defaults_are_documented_values() {
+    let r = Robot::from_toml_str("[[joint]]\nkind = \"prismatic\"\n").unwrap();
+    assert_eq!(r.name(), "robot");
+    assert_eq!(r.convention(), rpr_dh::Convention::Modified);
+    assert_eq!(r.gravity(), nalgebra::Vector3::new(0.0, 0.0, -9.81));
+    assert_eq!(r.joint(0).name, "q1");
+    assert_eq!(r.joint(0).link, rpr_dh::Link::MASSLESS);
+    assert!(r.tool().is_identity());
+    let r = Robot::from_toml_str(
+        "[[joint]]\nkind = \"revolute\"\n[joint.link]\nmass = 2\ninertia = { izz = 0.5, ixx = 0.25, iyy = 0.25 }\n",
+    )
+    .unwrap();
+    let i = r.joint(0).link.inertia;
+    assert_eq!((i[(0, 1)], i[(0, 2)], i[(1, 2)]), (0.0, 0.0, 0.0));
+    assert_eq!(r.joint(0).link.mass, 2.0);
+}
+
+#[test]
+fn angle_strings_in_files() {
+    let r = Robot::from_toml_str(
+        "[[joint]]\nkind = \"revolute\"\nalpha = \"-pi/4\"\ntheta = \"90deg\"\nlimits = { lower = \"-3*pi/4\", upper = \"3*pi/4\" }\n",
+    )
+    .unwrap();
+    let j = r.joint(0);
+    assert!((j.dh.alpha + std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+    assert!((j.dh.theta - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+    assert!((j.limits.upper - 3.0 * std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+}
