@@ -1,11 +1,50 @@
-//! # rpr-dyn
+//! # rpr-dyn — dynamics of serial chains of revolute and prismatic joints
 //!
-//! Dynamics for rpr: RNEA, CRBA, Coriolis matrix, gravity, forward dynamics, energy, the RPR closed form, simulation.
+//! The joint-space equation of motion
 //!
-//! This crate is a skeleton; its issue fills it.
+//! ```text
+//! tau = M(q) qdd + C(q, qd) qd + G(q)
+//! ```
+//!
+//! for any `rpr_dh::Robot` (either DH convention), with an immutable robot and a
+//! caller-owned [`DynWorkspace`] (Pinocchio's Model/Data split): the workspace functions
+//! allocate nothing; each has an allocating `*_alloc` twin for one-off calls.
+//!
+//! | quantity | workspace function | file |
+//! |---|---|---|
+//! | `tau(q, qd, qdd)` (RNEA) | [`rnea`] | `rnea.rs` |
+//! | `G(q) = RNEA(q, 0, 0)` | [`gravity`] | `rnea.rs` |
+//! | `V = C qd = RNEA(q, qd, 0) - G` | [`velocity_terms`] | `rnea.rs` |
+//! | `RNEA(q, qd, 0) = V + G` | [`nonlinear_effects`] | `rnea.rs` |
+//! | `M(q)` (CRBA) | [`crba`] | `crba.rs` |
+//! | `C(q, qd)`, `Mdot - 2C` skew | [`coriolis_matrix`] | `coriolis.rs` |
+//! | `qdd = M⁻¹ (tau - V - G)` | [`forward_dynamics`] | `forward.rs` |
+//!
+//! Units: SI throughout (rad, m, s, kg, N, N m).
 //!
 //! ```
+//! use rpr_dyn::{DynWorkspace, rnea};
 //! let robot = rpr_dh::Robot::report_arm();
-//! assert_eq!(robot.dof(), 3);
+//! let mut ws = DynWorkspace::new(&robot);
+//! let tau = rnea(&robot, &mut ws, &[0.3, 2.0, -0.2], &[0.1, 0.2, 0.3], &[1.0, 0.0, -1.0]).unwrap();
+//! assert_eq!(tau.len(), 3);
 //! ```
 #![deny(missing_docs)]
+// Joint-indexed numerics read more clearly with index loops over several arrays.
+#![allow(clippy::needless_range_loop)]
+
+mod coriolis;
+mod crba;
+mod error;
+mod forward;
+mod rnea;
+mod workspace;
+
+pub use coriolis::{coriolis_matrix, coriolis_matrix_alloc};
+pub use crba::{crba, crba_alloc};
+pub use error::DynError;
+pub use forward::{forward_dynamics, forward_dynamics_alloc};
+pub use rnea::{
+    gravity, gravity_alloc, nonlinear_effects, rnea, rnea_alloc, velocity_terms, velocity_terms_alloc,
+};
+pub use workspace::DynWorkspace;

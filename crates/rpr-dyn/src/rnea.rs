@@ -1,0 +1,220 @@
+//! Inverse dynamics by the recursive Newton–Euler algorithm (RNEA), and its special cases:
+//! the generalized gravity `G(q) = RNEA(q, 0, 0)`, the velocity terms
+//! `V(q, qd) = C(q, qd) qd = RNEA(q, qd, 0) - G(q)` and the nonlinear effects
+//! `RNEA(q, qd, 0) = V + G`.
+//!
+//! Each body is handled in its motion frame `J_i` (joint axis = z; see
+//! [`DynWorkspace`]). Outward pass, for body i with parent quantities in `J_{i-1}`
+//! (Craig, *Introduction to Robotics*, §6.5; Featherstone, *Rigid Body Dynamics
+//! Algorithms*, §5.3), with `R`, `p` the rotation and origin of `J_i` in `J_{i-1}`:
+//!
+//! ```text
+//! a'   = a_{i-1} + wd_{i-1} × p + w_{i-1} × (w_{i-1} × p)          origin acceleration, m/s^2
+//! revolute:  w_i  = Rᵀ w_{i-1} + qd_i z
+//!            wd_i = Rᵀ wd_{i-1} + (Rᵀ w_{i-1}) × qd_i z + qdd_i z
+//!            a_i  = Rᵀ a'
+//! prismatic: w_i  = Rᵀ w_{i-1},  wd_i = Rᵀ wd_{i-1}
+//!            a_i  = Rᵀ a' + 2 w_i × qd_i z + qdd_i z
+//! f_i = m a_i + wd_i × h + w_i × (w_i × h)                          net force, N
+//! n_i = I_o wd_i + w_i × (I_o w_i) + h × a_i                        net moment about the origin, N m
+//! ```
+//!
+//! with `h = m c` the first moment and `I_o` the inertia about the origin of `J_i`. Gravity
+//! enters as a base acceleration `a_0 = -g` (`g` = [`Robot::gravity`], the gravity
+//! acceleration). Inward pass: `F_i = f_i + R_{i+1} F_{i+1}`,
+//! `N_i = n_i + R_{i+1} N_{i+1} + p_{i+1} × (R_{i+1} F_{i+1})`, and
+//! `tau_i = N_i · z` (revolute, N m) or `F_i · z` (prismatic, N).
+
+use nalgebra::Vector3;
+use rpr_dh::{Robot, check_len};
+
+use crate::DynError;
+use crate::workspace::{DynWorkspace, cross, place};
+
+/// Inverse dynamics `tau = M(q) qdd + C(q, qd) qd + G(q)` by RNEA, into the workspace.
+///
+/// `q` (rad or m), `qd` (rad/s or m/s), `qdd` (rad/s^2 or m/s^2) have `robot.dof()`
+/// entries each; the result holds the joint torques (N m) or forces (N) and stays in
+/// `ws` (also [`DynWorkspace::tau`]). Allocates nothing.
+///
+/// ```
+/// use rpr_dyn::{DynWorkspace, rnea};
+/// let robot = rpr_dh::Robot::report_arm();
+/// let mut ws = DynWorkspace::new(&robot);
+/// // At rest, tau = G(q); G2 = -(m2 + m3) g cos(theta1) = -2 * 9.81 at theta1 = 0.
+/// let tau = rnea(&robot, &mut ws, &[0.0, 2.0, 0.0], &[0.0; 3], &[0.0; 3]).unwrap();
+/// assert!((tau[1] + 2.0 * 9.81).abs() < 1e-12);
+/// ```
+pub fn rnea<'w>(
+    robot: &Robot,
+    ws: &'w mut DynWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> Result<&'w [f64], DynError> {
+    check(robot, ws, q, qd, qdd)?;
+    pass::<true, true>(ws, q, qd, qdd, -robot.gravity());
+    Ok(&ws.tau)
+}
+
+/// The allocating twin of [`rnea`], for one-off calls.
+pub fn rnea_alloc(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<Vec<f64>, DynError> {
+    let mut ws = DynWorkspace::new(robot);
+    Ok(rnea(robot, &mut ws, q, qd, qdd)?.to_vec())
+}
+
+/// The generalized gravity `G(q) = RNEA(q, 0, 0)` (N m or N): the torques that hold the arm
+/// still at `q`, `G = ∂U/∂q` with `U = -Σ m_i g·p_com_i`. Skips every velocity term.
+/// Allocates nothing.
+pub fn gravity<'w>(robot: &Robot, ws: &'w mut DynWorkspace, q: &[f64]) -> Result<&'w [f64], DynError> {
+    ws.check(robot)?;
+    check_len("q", robot.dof(), q.len())?;
+    pass::<false, false>(ws, q, q, q, -robot.gravity());
+    Ok(&ws.tau)
+}
+
+/// The allocating twin of [`gravity`].
+pub fn gravity_alloc(robot: &Robot, q: &[f64]) -> Result<Vec<f64>, DynError> {
+    let mut ws = DynWorkspace::new(robot);
+    Ok(gravity(robot, &mut ws, q)?.to_vec())
+}
+
+/// The velocity (centrifugal and Coriolis) terms `V(q, qd) = C(q, qd) qd
+/// = RNEA(q, qd, 0) - G(q)`, computed as one RNEA pass with zero gravity and zero
+/// acceleration. Allocates nothing.
+pub fn velocity_terms<'w>(
+    robot: &Robot,
+    ws: &'w mut DynWorkspace,
+    q: &[f64],
+    qd: &[f64],
+) -> Result<&'w [f64], DynError> {
+    check(robot, ws, q, qd, qd)?;
+    pass::<true, false>(ws, q, qd, qd, Vector3::zeros());
+    Ok(&ws.tau)
+}
+
+/// The allocating twin of [`velocity_terms`].
+pub fn velocity_terms_alloc(robot: &Robot, q: &[f64], qd: &[f64]) -> Result<Vec<f64>, DynError> {
+    let mut ws = DynWorkspace::new(robot);
+    Ok(velocity_terms(robot, &mut ws, q, qd)?.to_vec())
+}
+
+/// The nonlinear effects `RNEA(q, qd, 0) = V(q, qd) + G(q)` (Pinocchio's
+/// `nonLinearEffects`): the torque needed for zero acceleration. Allocates nothing.
+pub fn nonlinear_effects<'w>(
+    robot: &Robot,
+    ws: &'w mut DynWorkspace,
+    q: &[f64],
+    qd: &[f64],
+) -> Result<&'w [f64], DynError> {
+    check(robot, ws, q, qd, qd)?;
+    pass::<true, false>(ws, q, qd, qd, -robot.gravity());
+    Ok(&ws.tau)
+}
+
+fn check(robot: &Robot, ws: &DynWorkspace, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<(), DynError> {
+    ws.check(robot)?;
+    let n = robot.dof();
+    check_len("q", n, q.len())?;
+    check_len("qd", n, qd.len())?;
+    check_len("qdd", n, qdd.len())?;
+    Ok(())
+}
+
+/// One RNEA pass. `VEL`: use `qd` (else qd = 0); `ACC`: use `qdd` (else qdd = 0).
+/// `a0` is the base acceleration (`-g` for gravity). Result in `ws.tau`.
+#[inline(always)]
+pub(crate) fn pass<const VEL: bool, const ACC: bool>(
+    ws: &mut DynWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    a0: Vector3<f64>,
+) {
+    place(ws, q);
+    outward::<VEL, ACC>(ws, qd, qdd, a0);
+    inward(ws);
+}
+
+/// Outward pass on placed nodes (`r`, `p` filled): velocities, accelerations, body forces.
+#[inline(always)]
+pub(crate) fn outward<const VEL: bool, const ACC: bool>(
+    ws: &mut DynWorkspace,
+    qd: &[f64],
+    qdd: &[f64],
+    a0: Vector3<f64>,
+) {
+    let n = ws.bodies.len();
+    let mut w = Vector3::zeros();
+    let mut wd = Vector3::zeros();
+    let mut a = a0;
+    for i in 0..n {
+        let b = &ws.bodies[i];
+        let node = &mut ws.nodes[i];
+        let (r, p) = (&node.r, &node.p);
+        let qdi = if VEL { qd[i] } else { 0.0 };
+        let qddi = if ACC { qdd[i] } else { 0.0 };
+        if VEL {
+            let ap = a + cross(&wd, p) + cross(&w, &cross(&w, p));
+            let wl = r.tr_mul(&w);
+            let wdl = r.tr_mul(&wd);
+            let al = r.tr_mul(&ap);
+            if b.revolute {
+                w = Vector3::new(wl.x, wl.y, wl.z + qdi);
+                wd = Vector3::new(wdl.x + wl.y * qdi, wdl.y - wl.x * qdi, wdl.z + qddi);
+                a = al;
+            } else {
+                w = wl;
+                wd = wdl;
+                let k = 2.0 * qdi;
+                a = Vector3::new(al.x + k * wl.y, al.y - k * wl.x, al.z + qddi);
+            }
+            let iw = b.io * w;
+            node.f = a * b.mass + cross(&wd, &b.h) + cross(&w, &cross(&w, &b.h));
+            node.n = b.io * wd + cross(&w, &iw) + cross(&b.h, &a);
+            node.w = w;
+            node.wd = wd;
+            node.a = a;
+        } else {
+            // No velocity: w = 0 throughout; wd and a only from qdd and gravity.
+            if ACC {
+                let ap = a + cross(&wd, p);
+                wd = r.tr_mul(&wd);
+                a = r.tr_mul(&ap);
+                if b.revolute {
+                    wd.z += qddi;
+                } else {
+                    a.z += qddi;
+                }
+                node.f = a * b.mass + cross(&wd, &b.h);
+                node.n = b.io * wd + cross(&b.h, &a);
+            } else {
+                a = r.tr_mul(&a);
+                node.f = a * b.mass;
+                node.n = cross(&b.h, &a);
+            }
+        }
+    }
+}
+
+/// Inward pass: joint forces from body forces; writes `ws.tau`.
+#[inline(always)]
+pub(crate) fn inward(ws: &mut DynWorkspace) {
+    let n = ws.bodies.len();
+    let mut fc = Vector3::zeros();
+    let mut nc = Vector3::zeros();
+    for i in (0..n).rev() {
+        let node = &ws.nodes[i];
+        let mut f = node.f;
+        let mut m = node.n;
+        if i + 1 < n {
+            let child = &ws.nodes[i + 1];
+            let rf = child.r * fc;
+            f += rf;
+            m += child.r * nc + cross(&child.p, &rf);
+        }
+        ws.tau[i] = if ws.bodies[i].revolute { m.z } else { f.z };
+        fc = f;
+        nc = m;
+    }
+}
