@@ -1,11 +1,70 @@
-//! # rpr-kin
+//! # rpr-kin — kinematics of serial arms
 //!
-//! Kinematics for rpr: forward kinematics, Jacobians, Jdot, singularities, inverse kinematics (closed form and numeric), workspace.
+//! Forward kinematics (every joint frame and the tool), the geometric 6xN Jacobian and the
+//! planar (x, y, phi) task Jacobian, their exact time derivatives Jdot(q, qd),
+//! singularity measures, inverse kinematics (closed form with every branch for RPR arms,
+//! numeric for any chain) and the reachable and dexterous workspace, for any chain of
+//! revolute and prismatic joints described by an [`rpr_dh::Robot`].
 //!
-//! This crate is a skeleton; its issue fills it.
+//! The robot is immutable; the hot paths take a caller-owned [`Workspace`] built once per
+//! robot and allocate nothing (as Pinocchio's `Model` / `Data`). Units: m, rad, s.
 //!
 //! ```
-//! let robot = rpr_dh::Robot::report_arm();
-//! assert_eq!(robot.dof(), 3);
+//! use std::f64::consts::FRAC_PI_2;
+//! use rpr_dh::Robot;
+//! use rpr_kin::{PlanarPose, Workspace, ik_closed_form, planar_jacobian, planar_pose};
+//!
+//! let robot = Robot::report_arm(); // the ME-452 RPR arm, q = (theta1, d2, theta3)
+//! let mut ws = Workspace::new(&robot);
+//!
+//! // Forward kinematics: q = (0, 2 m, 0) puts the tool at (1.6, -2.0) with phi = 0.
+//! let p = planar_pose(&robot, &ws, &[0.0, 2.0, 0.0]).unwrap();
+//! assert!((p.x - 1.6).abs() < 1e-12 && (p.y + 2.0).abs() < 1e-12 && p.phi == 0.0);
+//!
+//! // Inverse kinematics: both branches, d2+ and d2-, each checked against the limits.
+//! let target = PlanarPose::new(1.5, 2.0, FRAC_PI_2);
+//! let [plus, minus] = ik_closed_form(&robot, &ws, target).unwrap();
+//! assert!((plus.q[0] - 1.8159855).abs() < 1e-7 && plus.within_limits);
+//! assert!((minus.q[1] + 1.7464249).abs() < 1e-7);
+//! for s in [plus, minus] {
+//!     assert!(planar_pose(&robot, &ws, &s.q).unwrap().max_error(&target) < 1e-12);
+//! }
+//!
+//! // The planar Jacobian: det J = -d2.
+//! let j = planar_jacobian(&robot, &mut ws, &plus.q).unwrap();
+//! assert!((j.fixed_view::<3, 3>(0, 0).determinant() + plus.q[1]).abs() < 1e-12);
 //! ```
+//!
+//! Modules are named after their algorithm: [`forward_kinematics`] (`forward.rs`),
+//! the planar model ([`planar_pose`], `planar.rs`), Jacobians (`jacobian.rs`), Jdot
+//! (`jdot.rs`), singularities (`singularity.rs`), resolved rates (`resolved_rate.rs`),
+//! inverse kinematics ([`ik`]: `ik/rpr.rs`).
 #![deny(missing_docs)]
+
+mod error;
+mod forward;
+pub mod ik;
+mod jacobian;
+mod jdot;
+mod planar;
+mod pose;
+mod resolved_rate;
+mod singularity;
+mod trig;
+mod workspace;
+
+pub use error::KinError;
+pub use forward::{
+    forward_kinematics, forward_kinematics_into, frames, frames_into, tool_pose, tool_pose_ws,
+};
+pub use ik::rpr::{RprArm, RprBranch, RprSolution, ik_closed_form};
+pub use jacobian::{jacobian, planar_jacobian};
+pub use jdot::{jacobian_and_dot, jacobian_dot, planar_jacobian_and_dot, planar_jacobian_dot};
+pub use planar::planar_pose;
+pub use pose::{PlanarPose, Pose, from_isometry, to_isometry, wrap_angle};
+pub use resolved_rate::{JointRates, planar_joint_rates};
+pub use singularity::{
+    SINGULAR_TOLERANCE, Singularity, condition_number, manipulability, planar_singularity, singularity,
+    spatial_singularity,
+};
+pub use workspace::Workspace;

@@ -1,0 +1,279 @@
+//! Closed-form inverse kinematics of the planar RPR arm, every branch.
+//!
+//! **Structure recognised.** Three joints, revolute–prismatic–revolute, on a planar arm
+//! ([`Robot::is_planar`]). The geometry is read off the robot at q = 0 (nothing is a
+//! constant of the code): joint 1 turns by `s1 q1` (s1 = ±1) about the point c1, joint 2
+//! slides along the in-plane unit direction u, joint 3 turns by `s3 q3` about c3, and the
+//! tool point is p0 with tool angle phi0. This covers the report's row pattern (modified
+//! DH, alpha = (0, pi/2, -pi/2), l1 = a of joint 2, l3 = a of the tool) **and** any
+//! nonzero offsets (theta offsets, d offsets, a_0, a_2, d_3, tool d/theta) or the standard
+//! convention, handled exactly, as long as the arm stays planar. Other structures are
+//! rejected with [`KinError::NotRpr`] saying why (number of joints, joint kinds, or the
+//! joint that is not planar).
+//!
+//! **Solution** (a product of exponentials in the plane). With b = c3 − c1 and
+//! r0 = p0 − c3, the forward kinematics is
+//! `p = c1 + R(s1 q1) [ b + q2 u + R(s3 q3) r0 ]` and `phi = phi0 + s1 q1 + s3 q3`. So the
+//! wrist point
+//!
+//! ```text
+//! w = p − c1 − R(phi − phi0) r0                 (report's arm: w = (x', y') = (x − l3 cos phi, y − l3 sin phi))
+//! |w|² = |b + q2 u|² = l1² + (q2 + b·u)²        l1 = |b − (b·u) u|, the base axis's distance to the slide line
+//! q2 = −b·u ± sqrt(|w|² − l1²)                   branches "d2+" and "d2−"   (report's arm: d2 = ±sqrt(x'² + y'² − l1²))
+//! s1 q1 = angle from v = b + q2 u to w = atan2(v × w, v · w)   (report's arm: t1 = atan2(y', x') + atan2(d2, l1))
+//! s3 q3 = phi − phi0 − s1 q1                      (report's arm: t3 = phi − t1)
+//! ```
+//!
+//! Revolute angles are wrapped to (−pi, pi] (or shifted by 2 pi when that alone brings
+//! them within the joint's limits). `|w| < l1` is [`KinError::Unreachable`] with the
+//! shortfall in metres; at `|w| = l1` (d2 = 0 for the report's arm, the singular
+//! configuration, det J = −d2) the two branches coincide. Cost: one `sin_cos`, one
+//! `sqrt`, two `atan2`; no allocation.
+//!
+//! The report's own formula (its eq. 9, a half-angle form with discriminant
+//! `d2² − l1² − x'²`) is wrong: the discriminant must be `d2² + l1² − x'²` (= y'²). See
+//! PHYSICS.md, errors 1–2; the tests keep a copy of the printed formula to show it
+//! returning NaN for the reachable pose (1.5, 1.0, pi/2).
+
+use std::f64::consts::TAU;
+use std::fmt;
+use std::str::FromStr;
+
+use rpr_dh::{JointKind, Limits, Robot};
+
+use crate::error::KinError;
+use crate::planar::PlanarModel;
+use crate::pose::{PlanarPose, wrap_angle};
+use crate::trig;
+use crate::workspace::Workspace;
+
+/// The two branches of the RPR inverse: the larger and the smaller root for the prismatic
+/// joint (for the report's arm: d2 > 0 and d2 < 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum RprBranch {
+    /// `q2 = −b·u + sqrt(|w|² − l1²)`; named `"d2+"`.
+    D2Plus,
+    /// `q2 = −b·u − sqrt(|w|² − l1²)`; named `"d2-"`.
+    D2Minus,
+}
+
+impl RprBranch {
+    /// Both branches, in the order [`RprArm::solve`] returns them.
+    pub const ALL: [RprBranch; 2] = [RprBranch::D2Plus, RprBranch::D2Minus];
+
+    /// `"d2+"` or `"d2-"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            RprBranch::D2Plus => "d2+",
+            RprBranch::D2Minus => "d2-",
+        }
+    }
+}
+
+impl fmt::Display for RprBranch {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for RprBranch {
+    type Err = String;
+    /// Parses `"d2+"` / `"d2-"` (also `"+"`, `"-"`, `"plus"`, `"minus"`).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim() {
+            "d2+" | "+" | "plus" | "d2plus" => Ok(RprBranch::D2Plus),
+            "d2-" | "-" | "minus" | "d2minus" => Ok(RprBranch::D2Minus),
+            other => Err(format!("unknown RPR branch {other:?}; use \"d2+\" or \"d2-\"")),
+        }
+    }
+}
+
+/// One closed-form solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RprSolution {
+    /// Joint values (rad, m, rad); revolute angles in (−pi, pi] unless shifted into the limits.
+    pub q: [f64; 3],
+    /// Which root.
+    pub branch: RprBranch,
+    /// True when every joint is within its position limits.
+    pub within_limits: bool,
+}
+
+/// An arm recognised as a planar RPR structure, with its geometry (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RprArm {
+    s1: f64,
+    s3: f64,
+    c1: [f64; 2],
+    u: [f64; 2],
+    b: [f64; 2],
+    bu: f64,
+    r0: [f64; 2],
+    phi0: f64,
+    l1: f64,
+    l3: f64,
+    limits: [Limits; 3],
+}
+
+impl RprArm {
+    /// Recognises the RPR structure, or says why the robot is not one
+    /// ([`KinError::NotRpr`]).
+    ///
+    /// ```
+    /// let arm = rpr_kin::RprArm::recognise(&rpr_dh::Robot::report_arm()).unwrap();
+    /// assert!((arm.l1() - 0.8).abs() < 1e-15 && (arm.l3() - 0.8).abs() < 1e-15);
+    /// ```
+    pub fn recognise(robot: &Robot) -> Result<RprArm, KinError> {
+        let no = |reason: String| KinError::NotRpr { robot: robot.name().to_string(), reason };
+        if robot.dof() != 3 {
+            return Err(no(format!(
+                "it has {} joints; the closed form needs exactly 3 (revolute, prismatic, revolute)",
+                robot.dof()
+            )));
+        }
+        let kinds: Vec<JointKind> = robot.joints().iter().map(|j| j.kind).collect();
+        if kinds != [JointKind::Revolute, JointKind::Prismatic, JointKind::Revolute] {
+            let k: Vec<&str> = kinds.iter().map(|k| k.as_str()).collect();
+            return Err(no(format!(
+                "its joints are {}; the closed form needs revolute, prismatic, revolute",
+                k.join(", ")
+            )));
+        }
+        let model = PlanarModel::new(robot).map_err(|e| match e {
+            KinError::NotPlanar { reason, .. } => no(format!("it is not planar ({reason})")),
+            other => other,
+        })?;
+        let [j1, j2, j3] = [model.joints[0], model.joints[1], model.joints[2]];
+        let (c1, u, c3) = (j1.v, j2.v, j3.v);
+        let b = [c3[0] - c1[0], c3[1] - c1[1]];
+        let bu = b[0] * u[0] + b[1] * u[1];
+        let bp = [b[0] - bu * u[0], b[1] - bu * u[1]];
+        let r0 = [model.p0[0] - c3[0], model.p0[1] - c3[1]];
+        let lim = |i: usize| robot.joint(i).limits;
+        Ok(RprArm {
+            s1: j1.s,
+            s3: j3.s,
+            c1,
+            u,
+            b,
+            bu,
+            r0,
+            phi0: model.phi0,
+            l1: bp[0].hypot(bp[1]),
+            l3: r0[0].hypot(r0[1]),
+            limits: [lim(0), lim(1), lim(2)],
+        })
+    }
+
+    /// Distance of the base joint's axis from the prismatic joint's line, m (the report's
+    /// l1 = a of joint 2): the smallest reachable wrist distance.
+    pub fn l1(&self) -> f64 {
+        self.l1
+    }
+
+    /// Distance from the wrist axis to the tool point, m (the report's l3 = the tool's a).
+    pub fn l3(&self) -> f64 {
+        self.l3
+    }
+
+    /// Every branch for the planar target, `[d2+, d2-]`, each flagged within or outside
+    /// the joint limits. Allocates nothing.
+    ///
+    /// Errors: [`KinError::Unreachable`] (with the shortfall), [`KinError::NotFinite`],
+    /// [`KinError::InfiniteSolutions`] (wrist point on the base axis with l1 = 0).
+    ///
+    /// ```
+    /// use rpr_kin::{PlanarPose, RprArm};
+    /// let arm = RprArm::recognise(&rpr_dh::Robot::report_arm()).unwrap();
+    /// let [plus, minus] = arm.solve(PlanarPose::new(1.5, 2.0, std::f64::consts::FRAC_PI_2)).unwrap();
+    /// assert!((plus.q[1] - 1.7464249).abs() < 1e-7 && plus.within_limits);
+    /// assert!((minus.q[1] + 1.7464249).abs() < 1e-7 && !minus.within_limits); // d2 < 0 is below the limit
+    /// ```
+    pub fn solve(&self, target: PlanarPose) -> Result<[RprSolution; 2], KinError> {
+        let PlanarPose { x, y, phi } = target;
+        for (index, value) in [x, y, phi].into_iter().enumerate() {
+            if !value.is_finite() {
+                return Err(KinError::NotFinite { what: "target pose", index, value });
+            }
+        }
+        let (sp, cp) = trig::sin_cos(phi - self.phi0);
+        let r0 = self.r0;
+        let w = [x - self.c1[0] - (cp * r0[0] - sp * r0[1]), y - self.c1[1] - (sp * r0[0] + cp * r0[1])];
+        let ww = w[0] * w[0] + w[1] * w[1];
+        let ll = self.l1 * self.l1;
+        let disc = ww - ll;
+        let r = if disc >= 0.0 {
+            disc.sqrt()
+        } else if disc >= -1e-12 * ll.max(1.0) {
+            0.0
+        } else {
+            let distance = ww.sqrt();
+            return Err(KinError::Unreachable {
+                x,
+                y,
+                phi,
+                distance,
+                minimum: self.l1,
+                short: self.l1 - distance,
+            });
+        };
+        let one = |branch: RprBranch, q2: f64| -> Result<RprSolution, KinError> {
+            let v = [self.b[0] + q2 * self.u[0], self.b[1] + q2 * self.u[1]];
+            let cross = v[0] * w[1] - v[1] * w[0];
+            let dot = v[0] * w[0] + v[1] * w[1];
+            if cross == 0.0 && dot == 0.0 {
+                return Err(KinError::InfiniteSolutions {
+                    pose: target.to_string(),
+                    reason: "the wrist point lies on the base joint's axis, so every theta1 reaches it",
+                });
+            }
+            let th = trig::atan2(cross, dot);
+            let q1 = fit_angle(self.s1 * th, &self.limits[0]);
+            let q3 = fit_angle(self.s3 * (phi - self.phi0 - th), &self.limits[2]);
+            let within_limits =
+                self.limits[0].contains(q1) && self.limits[1].contains(q2) && self.limits[2].contains(q3);
+            Ok(RprSolution { q: [q1, q2, q3], branch, within_limits })
+        };
+        Ok([one(RprBranch::D2Plus, r - self.bu)?, one(RprBranch::D2Minus, -r - self.bu)?])
+    }
+}
+
+/// Wraps to (−pi, pi]; when that is outside the limits but a 2 pi shift is inside, the shift.
+#[inline]
+fn fit_angle(a: f64, lim: &Limits) -> f64 {
+    let w = wrap_angle(a);
+    if lim.contains(w) {
+        w
+    } else if lim.contains(w + TAU) {
+        w + TAU
+    } else if lim.contains(w - TAU) {
+        w - TAU
+    } else {
+        w
+    }
+}
+
+/// Closed-form inverse kinematics of an RPR arm (both branches, `[d2+, d2-]`), using the
+/// structure recognised when the workspace was built. Allocates nothing.
+///
+/// Errors: [`KinError::NotRpr`] (saying why the structure is not RPR), and those of
+/// [`RprArm::solve`].
+///
+/// ```
+/// use rpr_kin::{PlanarPose, Workspace, ik_closed_form};
+/// let robot = rpr_dh::Robot::report_arm();
+/// let ws = Workspace::new(&robot);
+/// let sols = ik_closed_form(&robot, &ws, PlanarPose::new(1.6, -2.0, 0.0)).unwrap();
+/// assert!((sols[0].q[1] - 2.0).abs() < 1e-12 && sols[0].q[0].abs() < 1e-12);
+/// ```
+pub fn ik_closed_form(
+    robot: &Robot,
+    ws: &Workspace,
+    target: PlanarPose,
+) -> Result<[RprSolution; 2], KinError> {
+    ws.check(robot);
+    match &ws.rpr {
+        Ok(arm) => arm.solve(target),
+        Err(reason) => Err(KinError::NotRpr { robot: ws.name.clone(), reason: reason.clone() }),
+    }
+}
