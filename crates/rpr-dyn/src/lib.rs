@@ -19,6 +19,9 @@
 //! | `M(q)` (CRBA) | [`crba`] | `crba.rs` |
 //! | `C(q, qd)`, `Mdot - 2C` skew | [`coriolis_matrix`] | `coriolis.rs` |
 //! | `qdd = M⁻¹ (tau - V - G)` | [`forward_dynamics`] | `forward.rs` |
+//! | kinetic, potential, total energy; power | [`energy`], [`power`] | `energy.rs` |
+//! | the RPR arm in closed form (tau, M, C, V, G) | [`RprClosedForm`] | `closed_form.rs` |
+//! | simulation: RK4, Dormand–Prince 5(4), joint limits | [`simulate`] | `simulate.rs`, `rk4.rs`, `dopri5.rs` |
 //!
 //! Units: SI throughout (rad, m, s, kg, N, N m).
 //!
@@ -33,18 +36,26 @@
 // Joint-indexed numerics read more clearly with index loops over several arrays.
 #![allow(clippy::needless_range_loop)]
 
+mod closed_form;
 mod coriolis;
 mod crba;
+mod dopri5;
+mod energy;
 mod error;
 mod forward;
+mod rk4;
 mod rnea;
+mod simulate;
 mod workspace;
 
+pub use closed_form::RprClosedForm;
 pub use coriolis::{coriolis_matrix, coriolis_matrix_alloc};
 pub use crba::{crba, crba_alloc};
+pub use energy::{Energy, energy, kinetic_energy, potential_energy, power};
 pub use error::DynError;
 pub use forward::{forward_dynamics, forward_dynamics_alloc};
 pub use rnea::{
     gravity, gravity_alloc, nonlinear_effects, rnea, rnea_alloc, velocity_terms, velocity_terms_alloc,
 };
+pub use simulate::{ClampEvent, Integrator, LimitPolicy, SimOptions, SimSample, Simulation, simulate};
 pub use workspace::DynWorkspace;

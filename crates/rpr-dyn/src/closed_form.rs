@@ -1,0 +1,259 @@
+//! The RPR arm's dynamics in closed form (PHYSICS.md), a second implementation independent
+//! of the recursive algorithms, with fixed-size types.
+//!
+//! # Model
+//!
+//! q = (theta1, d2, theta3) on Craig's modified DH table
+//!
+//! | i | alpha_{i-1} | a_{i-1} | d_i | theta_i | joint |
+//! |---|---|---|---|---|---|
+//! | 1 | 0 | 0 | any | t1 + offset | revolute |
+//! | 2 | pi/2 | l1 | d2 + offset | 0 | prismatic |
+//! | 3 | -pi/2 | 0 | any | t3 + offset | revolute |
+//!
+//! Every revolute axis is parallel to the base z, so every link turns about z only and
+//! the Lagrangian is exact with these inertial parameters, read from the robot file:
+//! link 1: mass m1, COM (r1, 0, ·) in frame 1, `Izz1` about the COM; link 2: mass m2 at
+//! the origin of frame 2 (COM (0, ·, 0): its y2 = z1 component leaves the plane), `Iyy2`
+//! (its axis y2 is z1); link 3: mass m3, COM (r3, 0, ·) in frame 3, `Izz3`. The other
+//! inertia entries never enter (the angular velocities are along z). The report's arm has
+//! r1 = l1/2, r3 = l3/2, Izz = m l²/12, Iyy2 = 0. Gravity may point anywhere: its
+//! out-of-plane part does no work.
+//!
+//! With `mu = m2 + m3`, `k = m3 r3`, `J1 = Izz1 + m1 r1² + Iyy2`, `J3 = Izz3 + m3 r3²`,
+//! `P = l1 c3 − d2 s3`, `Q = l1 s3 + d2 c3` (so `∂P/∂d2 = −s3`, `∂P/∂t3 = −Q`):
+//!
+//! ```text
+//! M11 = J1 + J3 + mu (l1² + d2²) + 2 k P     M12 = −(mu l1 + k c3)    M13 = J3 + k P
+//! M22 = mu                                   M23 = −k c3              M33 = J3
+//! ```
+//!
+//! (PHYSICS.md's M with r = l/2, Izz = m l²/12.) The only non-zero partial derivatives are
+//! `∂2 M11 = 2a`, `∂3 M11 = −2b`, `∂3 M12 = s`, `∂2 M13 = −s`, `∂3 M13 = −b`, `∂3 M23 = s`
+//! with `a = mu d2 − k s3`, `b = k Q`, `s = k s3`. The Christoffel symbols
+//! `Γ_ijk = ½ (∂k M_ij + ∂j M_ik − ∂i M_jk)` that are not zero are
+//! `Γ112 = a`, `Γ113 = Γ133 = −b`, `Γ211 = −a`, `Γ213 = Γ233 = s`, `Γ311 = b`, `Γ312 = −s`
+//! (and their j↔k mirrors), so `C_ij = Σ_k Γ_ijk qd_k` is
+//!
+//! ```text
+//!      [ a v2 − b w3     a w1    −b (w1 + w3) ]
+//! C =  [ −a w1 + s w3    0        s (w1 + w3) ]      (w1, v2, w3) = qd
+//!      [ b w1 − s v2    −s w1     0           ]
+//! V = C qd = ( 2 a w1 v2 − b w3 (2 w1 + w3),  −mu d2 w1² + s (w1 + w3)²,  b w1² − 2 s w1 v2 )
+//! ```
+//!
+//! (V agrees with the peers' hand-derived C header.) With `U = −Σ m g·p_com`,
+//! `u = (c1, s1)`, `n = (−s1, c1)`, `e⊥ = (−s13, c13)` and `A = m1 r1 + mu l1`:
+//!
+//! ```text
+//! G1 = −[A g·n + mu d2 g·u + k g·e⊥]    G2 = mu g·n    G3 = −k g·e⊥
+//! ```
+//!
+//! which for `g = (0, −g, 0)` is PHYSICS.md's `G1 = g [m1 l1 c1/2 + mu (l1 c1 + d2 s1)
+//! + m3 l3 c13/2]`, `G2 = −mu g c1`, `G3 = m3 g l3 c13/2`.
+
+use std::f64::consts::FRAC_PI_2;
+
+use nalgebra::{Matrix3, Vector3};
+use rpr_dh::{Convention, JointKind, Robot};
+
+use crate::DynError;
+
+/// Tolerance of the structure checks (rad for angles, m for lengths).
+const TOL: f64 = 1e-9;
+
+/// The closed-form dynamics of an RPR arm, built from its robot file.
+///
+/// ```
+/// use nalgebra::Vector3;
+/// use rpr_dyn::{RprClosedForm, rnea_alloc};
+/// let robot = rpr_dh::Robot::report_arm();
+/// let cf = RprClosedForm::from_robot(&robot).unwrap();
+/// let (q, qd, qdd) = (Vector3::new(0.3, 2.0, -0.4), Vector3::new(0.5, -0.2, 1.0), Vector3::new(1.0, 2.0, 3.0));
+/// let tau = cf.tau(&q, &qd, &qdd);
+/// let generic = rnea_alloc(&robot, q.as_slice(), qd.as_slice(), qdd.as_slice()).unwrap();
+/// assert!((0..3).all(|i| (tau[i] - generic[i]).abs() < 1e-10));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RprClosedForm {
+    /// Joint offsets added to q (theta1 rad, d2 m, theta3 rad).
+    offset: Vector3<f64>,
+    l1: f64,
+    mu: f64,
+    k: f64,
+    j3: f64,
+    /// J1 + J3 + mu l1²
+    c0: f64,
+    /// mu l1
+    mul1: f64,
+    /// A = m1 r1 + mu l1
+    a: f64,
+    /// In-plane gravity (gx, gy), m/s^2.
+    gx: f64,
+    gy: f64,
+}
+
+impl RprClosedForm {
+    /// Reads the lengths, masses, inertias and gravity of an arm with the RPR structure
+    /// (see the module docs); [`DynError::NotRpr`] names the first joint and field that
+    /// differ from it.
+    pub fn from_robot(robot: &Robot) -> Result<RprClosedForm, DynError> {
+        let bad = |reason: String| DynError::NotRpr { robot: robot.name().to_string(), reason };
+        if robot.dof() != 3 {
+            return Err(bad(format!("it has {} joints, the RPR arm has 3", robot.dof())));
+        }
+        if robot.convention() != Convention::Modified {
+            return Err(bad(
+                "its DH table is in the standard convention; the closed form reads a modified (Craig) table"
+                    .into(),
+            ));
+        }
+        let j = robot.joints();
+        let kinds = [JointKind::Revolute, JointKind::Prismatic, JointKind::Revolute];
+        for (i, (joint, kind)) in j.iter().zip(kinds).enumerate() {
+            if joint.kind != kind {
+                return Err(bad(format!(
+                    "joint {} ({:?}) is {}, the RPR arm's joint {} is {}",
+                    i + 1,
+                    joint.name,
+                    joint.kind.as_str(),
+                    i + 1,
+                    kind.as_str()
+                )));
+            }
+        }
+        let want = |i: usize, field: &str, value: f64, expected: f64, what: &str| {
+            if (value - expected).abs() <= TOL {
+                Ok(())
+            } else {
+                Err(bad(format!(
+                    "joint {} ({:?}) has {field} = {value}, the closed form needs {expected} ({what})",
+                    i + 1,
+                    j[i].name
+                )))
+            }
+        };
+        want(0, "alpha", j[0].dh.alpha, 0.0, "the base axis is z0")?;
+        want(0, "a", j[0].dh.a, 0.0, "joint 1 on the base origin")?;
+        want(1, "alpha", j[1].dh.alpha, FRAC_PI_2, "the slide lies in the plane")?;
+        want(1, "theta", j[1].dh.theta, 0.0, "no twist of the slide")?;
+        want(2, "alpha", j[2].dh.alpha, -FRAC_PI_2, "the wrist axis parallel to z0")?;
+        want(2, "a", j[2].dh.a, 0.0, "the wrist on the slide")?;
+        let (l1, m1, m2, m3) = (j[1].dh.a, j[0].link.mass, j[1].link.mass, j[2].link.mass);
+        want(0, "link.com[1]", j[0].link.com.y, 0.0, "link 1's COM on x1")?;
+        want(1, "link.com[0]", j[1].link.com.x, 0.0, "link 2's COM on the slide axis")?;
+        want(1, "link.com[2]", j[1].link.com.z, 0.0, "link 2's COM at the slide point")?;
+        want(2, "link.com[1]", j[2].link.com.y, 0.0, "link 3's COM on x3")?;
+        let (r1, r3) = (j[0].link.com.x, j[2].link.com.x);
+        let izz1 = j[0].link.inertia[(2, 2)];
+        let iyy2 = j[1].link.inertia[(1, 1)];
+        let izz3 = j[2].link.inertia[(2, 2)];
+        let mu = m2 + m3;
+        let k = m3 * r3;
+        let j1 = izz1 + m1 * r1 * r1 + iyy2;
+        let j3 = izz3 + m3 * r3 * r3;
+        let g = robot.gravity();
+        Ok(RprClosedForm {
+            offset: Vector3::new(j[0].dh.theta, j[1].dh.d, j[2].dh.theta),
+            l1,
+            mu,
+            k,
+            j3,
+            c0: j1 + j3 + mu * l1 * l1,
+            mul1: mu * l1,
+            a: m1 * r1 + mu * l1,
+            gx: g.x,
+            gy: g.y,
+        })
+    }
+
+    /// Inverse dynamics `tau = M qdd + V + G` (N m, N, N m). Allocates nothing.
+    #[inline]
+    pub fn tau(&self, q: &Vector3<f64>, qd: &Vector3<f64>, qdd: &Vector3<f64>) -> Vector3<f64> {
+        let (t1, d2, t3) = (q.x + self.offset.x, q.y + self.offset.y, q.z + self.offset.z);
+        let (s1, c1) = t1.sin_cos();
+        let (s3, c3) = t3.sin_cos();
+        let (w1, v2, w3) = (qd.x, qd.y, qd.z);
+        let k = self.k;
+        let p = self.l1 * c3 - d2 * s3;
+        let qq = self.l1 * s3 + d2 * c3;
+        let kp = k * p;
+        let b = k * qq;
+        let s = k * s3;
+        let a = self.mu * d2 - s;
+        let m11 = self.c0 + self.mu * d2 * d2 + 2.0 * kp;
+        let m12 = -(self.mul1 + k * c3);
+        let m13 = self.j3 + kp;
+        let m23 = -k * c3;
+        let ww = w1 + w3;
+        let w1v2 = w1 * v2;
+        let v1 = 2.0 * a * w1v2 - b * w3 * (w1 + ww);
+        let vv2 = -self.mu * d2 * w1 * w1 + s * ww * ww;
+        let v3 = b * w1 * w1 - 2.0 * s * w1v2;
+        let (gn, gu, ge) = self.gravity_dots(s1, c1, s3, c3);
+        let g1 = -(self.a * gn + self.mu * d2 * gu + k * ge);
+        let g2 = self.mu * gn;
+        let g3 = -k * ge;
+        Vector3::new(
+            m11 * qdd.x + m12 * qdd.y + m13 * qdd.z + v1 + g1,
+            m12 * qdd.x + self.mu * qdd.y + m23 * qdd.z + vv2 + g2,
+            m13 * qdd.x + m23 * qdd.y + self.j3 * qdd.z + v3 + g3,
+        )
+    }
+
+    /// `g·n`, `g·u`, `g·e⊥` with `u = (c1, s1)`, `n = (−s1, c1)`, `e⊥ = (−s13, c13)`.
+    #[inline(always)]
+    fn gravity_dots(&self, s1: f64, c1: f64, s3: f64, c3: f64) -> (f64, f64, f64) {
+        let c13 = c1 * c3 - s1 * s3;
+        let s13 = s1 * c3 + c1 * s3;
+        (-self.gx * s1 + self.gy * c1, self.gx * c1 + self.gy * s1, -self.gx * s13 + self.gy * c13)
+    }
+
+    /// The mass matrix `M(q)` (symmetric; kg, kg m, kg m^2).
+    pub fn mass_matrix(&self, q: &Vector3<f64>) -> Matrix3<f64> {
+        let (d2, t3) = (q.y + self.offset.y, q.z + self.offset.z);
+        let (s3, c3) = t3.sin_cos();
+        let kp = self.k * (self.l1 * c3 - d2 * s3);
+        let m11 = self.c0 + self.mu * d2 * d2 + 2.0 * kp;
+        let m12 = -(self.mul1 + self.k * c3);
+        let m13 = self.j3 + kp;
+        let m23 = -self.k * c3;
+        Matrix3::new(m11, m12, m13, m12, self.mu, m23, m13, m23, self.j3)
+    }
+
+    /// The Coriolis matrix `C(q, qd)` from the Christoffel symbols of M (module docs):
+    /// `C qd = V` and `Mdot − 2C` is skew-symmetric.
+    pub fn coriolis(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Matrix3<f64> {
+        let (d2, t3) = (q.y + self.offset.y, q.z + self.offset.z);
+        let (s3, c3) = t3.sin_cos();
+        let (w1, v2, w3) = (qd.x, qd.y, qd.z);
+        let s = self.k * s3;
+        let a = self.mu * d2 - s;
+        let b = self.k * (self.l1 * s3 + d2 * c3);
+        Matrix3::new(
+            a * v2 - b * w3,
+            a * w1,
+            -b * (w1 + w3),
+            -a * w1 + s * w3,
+            0.0,
+            s * (w1 + w3),
+            b * w1 - s * v2,
+            -s * w1,
+            0.0,
+        )
+    }
+
+    /// The velocity terms `V(q, qd) = C(q, qd) qd`.
+    pub fn velocity_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Vector3<f64> {
+        self.tau(q, qd, &Vector3::zeros()) - self.gravity(q)
+    }
+
+    /// The gravity torques `G(q) = ∂U/∂q`.
+    pub fn gravity(&self, q: &Vector3<f64>) -> Vector3<f64> {
+        let (t1, d2, t3) = (q.x + self.offset.x, q.y + self.offset.y, q.z + self.offset.z);
+        let (s1, c1) = t1.sin_cos();
+        let (s3, c3) = t3.sin_cos();
+        let (gn, gu, ge) = self.gravity_dots(s1, c1, s3, c3);
+        Vector3::new(-(self.a * gn + self.mu * d2 * gu + self.k * ge), self.mu * gn, -self.k * ge)
+    }
+}

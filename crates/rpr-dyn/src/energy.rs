@@ -1,0 +1,100 @@
+//! Mechanical energy and power.
+//!
+//! * kinetic `T = ½ qdᵀ M(q) qd = Σ_i ½ (m_i v_i·v_i + 2 v_i·(w_i × h_i) + w_i·I_i w_i)`, J,
+//!   summed over the bodies' velocities (an O(n) outward pass; no mass matrix);
+//! * potential `U = −Σ_i m_i g·p_com_i`, J, with `g` = [`Robot::gravity`] and the COM in
+//!   the base frame (zero at the base origin);
+//! * total `E = T + U`, conserved when `tau = 0` (no friction in the model);
+//! * power `P = tau·qd`, W, and `dE/dt = P`.
+
+use nalgebra::Vector3;
+use rpr_dh::{Robot, check_len};
+
+use crate::DynError;
+use crate::workspace::{DynWorkspace, cross, place, place_world};
+
+/// Kinetic, potential and total energy, J.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Energy {
+    /// `½ qdᵀ M qd`, J.
+    pub kinetic: f64,
+    /// `−Σ m_i g·p_com_i`, J.
+    pub potential: f64,
+    /// `kinetic + potential`, J.
+    pub total: f64,
+}
+
+/// Kinetic energy `½ qdᵀ M(q) qd`, J. Allocates nothing.
+pub fn kinetic_energy(robot: &Robot, ws: &mut DynWorkspace, q: &[f64], qd: &[f64]) -> Result<f64, DynError> {
+    ws.check(robot)?;
+    check_len("q", robot.dof(), q.len())?;
+    check_len("qd", robot.dof(), qd.len())?;
+    place(ws, q);
+    Ok(kinetic_placed(ws, qd))
+}
+
+fn kinetic_placed(ws: &DynWorkspace, qd: &[f64]) -> f64 {
+    let mut w = Vector3::zeros();
+    let mut v = Vector3::zeros();
+    let mut t = 0.0;
+    for ((b, node), &qdi) in ws.bodies.iter().zip(&ws.nodes).zip(qd) {
+        let vo = v + cross(&w, &node.p);
+        w = node.r.tr_mul(&w);
+        v = node.r.tr_mul(&vo);
+        if b.revolute {
+            w.z += qdi;
+        } else {
+            v.z += qdi;
+        }
+        t += 0.5 * (b.mass * v.norm_squared() + w.dot(&(b.io * w))) + v.dot(&cross(&w, &b.h));
+    }
+    t
+}
+
+/// Potential energy `U = −Σ m_i g·p_com_i`, J. Allocates nothing.
+pub fn potential_energy(robot: &Robot, ws: &mut DynWorkspace, q: &[f64]) -> Result<f64, DynError> {
+    ws.check(robot)?;
+    check_len("q", robot.dof(), q.len())?;
+    place(ws, q);
+    place_world(ws);
+    Ok(potential_placed(ws, &robot.gravity()))
+}
+
+fn potential_placed(ws: &DynWorkspace, g: &Vector3<f64>) -> f64 {
+    // Σ m p_com = Σ (m p_origin + R h)
+    let mut first_moment = Vector3::zeros();
+    for (b, node) in ws.bodies.iter().zip(&ws.nodes) {
+        first_moment += node.pw * b.mass + node.rw * b.h;
+    }
+    -g.dot(&first_moment)
+}
+
+/// Kinetic, potential and total energy at `(q, qd)`. Allocates nothing.
+///
+/// ```
+/// use rpr_dyn::{DynWorkspace, energy};
+/// let robot = rpr_dh::Robot::report_arm();
+/// let mut ws = DynWorkspace::new(&robot);
+/// // At rest at q = 0 the COMs are at y = 0, 0 and 0: U = 0.
+/// let e = energy(&robot, &mut ws, &[0.0, 0.0, 0.0], &[0.0; 3]).unwrap();
+/// assert!(e.total.abs() < 1e-12);
+/// // theta1 = pi/2 lifts the COMs to y = 0.4, 0.8 and 0.8 + 0.4 (d2 = 0).
+/// let e = energy(&robot, &mut ws, &[std::f64::consts::FRAC_PI_2, 0.0, 0.0], &[0.0; 3]).unwrap();
+/// assert!((e.potential - 9.81 * (0.4 + 0.8 + 1.2)).abs() < 1e-12);
+/// ```
+pub fn energy(robot: &Robot, ws: &mut DynWorkspace, q: &[f64], qd: &[f64]) -> Result<Energy, DynError> {
+    ws.check(robot)?;
+    check_len("q", robot.dof(), q.len())?;
+    check_len("qd", robot.dof(), qd.len())?;
+    place(ws, q);
+    place_world(ws);
+    let kinetic = kinetic_placed(ws, qd);
+    let potential = potential_placed(ws, &robot.gravity());
+    Ok(Energy { kinetic, potential, total: kinetic + potential })
+}
+
+/// Mechanical power delivered by the joints, `tau·qd`, W.
+pub fn power(tau: &[f64], qd: &[f64]) -> Result<f64, DynError> {
+    check_len("qd", tau.len(), qd.len())?;
+    Ok(tau.iter().zip(qd).map(|(t, v)| t * v).sum())
+}
