@@ -32,6 +32,7 @@
 mod angle;
 mod dh;
 mod error;
+pub mod interop;
 mod io;
 mod robot;
 #[cfg(feature = "proptest")]
@@ -40,6 +41,7 @@ pub mod strategy;
 pub use angle::{AngleError, parse_angle, parse_number};
 pub use dh::{Convention, DhRow, JointKind, dh_transform, joint_motion};
 pub use error::{DhError, Location, Rule, check_len};
+pub use interop::{ImportError, MJCF_MIN_INERTIA, UNBOUNDED_LIMIT, from_urdf_str, to_mjcf, to_urdf};
 pub use robot::{Joint, Limits, Link, MAX_JOINTS, Placement, Robot};
 
 /// The robot file of the ME-452 report's RPR arm (`configs/rpr.toml`), built in.

@@ -1,0 +1,226 @@
+//! Interoperability: export a robot to URDF (ROS, Pinocchio, RViz) and MJCF (MuJoCo),
+//! and import serial-chain URDFs back into DH form.
+//!
+//! ```
+//! use rpr_dh::{Robot, from_urdf_str, to_mjcf, to_urdf};
+//! let robot = Robot::report_arm();
+//! let urdf = to_urdf(&robot);
+//! assert!(urdf.contains(r#"<joint name="d2" type="prismatic">"#));
+//! assert!(to_mjcf(&robot).contains(r#"<option gravity="0.0 -9.81 0.0"/>"#));
+//!
+//! // Importing the export gives the same robot back (the arm is in modified DH).
+//! let again = from_urdf_str(&urdf, "rpr.urdf").unwrap();
+//! assert_eq!(again.dof(), 3);
+//! assert!((again.joint(1).dh.a - 0.8).abs() < 1e-12);
+//! ```
+//!
+//! ## How the DH chain maps to URDF links
+//!
+//! rpr writes joint i's transform as `T(i-1, i)(q) = pre_i · Motion(q) · post_i`
+//! ([`crate::Placement`]): `pre_i` brings frame i-1 to the joint's axis frame (whose z is
+//! the joint axis), `Motion` turns about or slides along that z, and `post_i` reaches
+//! DH frame i. A URDF joint moves its child link's frame about an axis fixed in that
+//! frame, so each URDF link frame is the *moved axis frame* `A_i = T(0, i-1) · pre_i · Motion(q_i)`:
+//!
+//! * joint i's `<origin>` is `post_{i-1} · pre_i` (with `post_0` the identity), its `<axis>` is z;
+//! * link i's inertia, given in DH frame i = `A_i · post_i`, is written with its origin at
+//!   `post_i · com` and its axes turned by `post_i`'s rotation;
+//! * the tool becomes a `fixed` joint at `post_n · tool` to a massless link named `tool`.
+//!
+//! In modified DH `post_i` is the identity, so the URDF link frames are the DH frames;
+//! in standard DH they are the frames *before* each row's constant part.
+//!
+//! ## Gravity
+//!
+//! URDF has no gravity: ROS tools, Pinocchio and MuJoCo's URDF loader assume
+//! (0, 0, -9.81) m/s^2 unless told otherwise. The report's arm moves in a vertical x-y
+//! plane with gravity (0, -9.81, 0), so **consumers of the URDF must set gravity
+//! themselves** (Pinocchio: `model.gravity.linear = g`). rpr writes the robot file's
+//! gravity into a `<rpr gravity="..."/>` element, an extension that URDF readers ignore
+//! and [`from_urdf_str`] reads back. The MJCF carries it in `<option gravity="..."/>`.
+//!
+//! ## Unbounded limits
+//!
+//! A revolute joint with both position limits infinite becomes a URDF `continuous`
+//! joint. Any other infinite limit (a prismatic joint's travel, one side of a revolute
+//! joint, an effort or velocity limit) is written as ±[`UNBOUNDED_LIMIT`] with an XML
+//! comment saying so, because URDF requires finite numbers there; [`from_urdf_str`] reads
+//! values of that size back as infinite. In MJCF a joint is `limited="true"` only when both
+//! position limits are finite; MJCF has no joint velocity limit, and a finite effort limit
+//! becomes `actuatorfrcrange`.
+
+mod mjcf;
+mod urdf;
+mod urdf_import;
+mod xml;
+
+pub use mjcf::{MJCF_MIN_INERTIA, to_mjcf};
+pub use urdf::to_urdf;
+pub use urdf_import::{ImportError, from_urdf_str};
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, UnitQuaternion, Vector3};
+
+use crate::{JointKind, Robot};
+
+/// How an infinite limit is written where URDF needs a finite number: `1e16`
+/// (rad, m, rad/s, m/s, N m or N). On import, any magnitude at least this large is infinite.
+pub const UNBOUNDED_LIMIT: f64 = 1e16;
+
+/// One URDF link of the exported chain, derived from a joint's [`crate::Placement`].
+#[derive(Debug, Clone)]
+pub(crate) struct ChainLink {
+    /// The joint's origin in the parent link's frame: `post_{i-1} · pre_i`.
+    pub origin: Isometry3<f64>,
+    /// DH frame i (where the link's inertia is given) in this link's frame: `post_i`.
+    pub inertia_frame: Isometry3<f64>,
+}
+
+/// The URDF link frames of `robot` (see the module docs) and the tool's pose in the last link frame.
+pub(crate) fn chain(robot: &Robot) -> (Vec<ChainLink>, Isometry3<f64>) {
+    let mut prev_post = Isometry3::identity();
+    let mut links = Vec::with_capacity(robot.dof());
+    for p in robot.placements() {
+        links.push(ChainLink { origin: prev_post * p.pre, inertia_frame: p.post });
+        prev_post = p.post;
+    }
+    (links, prev_post * robot.tool_transform())
+}
+
+/// URDF roll, pitch, yaw of a rotation: `R = Rz(yaw) · Ry(pitch) · Rx(roll)`.
+///
+/// Pitch comes from `atan2`, not `asin`, and roll is taken from what is left once yaw and
+/// pitch are undone, so that rebuilding the rotation is accurate to rounding even at
+/// pitch = ±pi/2 (where roll and yaw are not unique).
+pub(crate) fn rpy(rot: &UnitQuaternion<f64>) -> Vector3<f64> {
+    let r = rot.to_rotation_matrix();
+    let m = r.matrix();
+    let h = m[(0, 0)].hypot(m[(1, 0)]);
+    let pitch = (-m[(2, 0)]).atan2(h);
+    let yaw = if h > 1e-12 { m[(1, 0)].atan2(m[(0, 0)]) } else { 0.0 };
+    let undo = Rotation3::from_axis_angle(&Vector3::y_axis(), -pitch)
+        * Rotation3::from_axis_angle(&Vector3::z_axis(), -yaw)
+        * r;
+    let u = undo.matrix();
+    let roll = u[(2, 1)].atan2(u[(2, 2)]);
+    Vector3::new(roll, pitch, yaw)
+}
+
+/// The rotation of URDF roll, pitch, yaw: `Rz(yaw) · Ry(pitch) · Rx(roll)`.
+pub(crate) fn from_rpy(rpy: &Vector3<f64>) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_euler_angles(rpy.x, rpy.y, rpy.z)
+}
+
+/// A number as XML text: the shortest decimal that reads back to the same `f64`
+/// (`-0.0` is written as `0.0`).
+pub(crate) fn num(x: f64) -> String {
+    let x = if x == 0.0 { 0.0 } else { x };
+    format!("{x:?}")
+}
+
+/// Three numbers separated by spaces.
+pub(crate) fn vec3(v: &Vector3<f64>) -> String {
+    format!("{} {} {}", num(v.x), num(v.y), num(v.z))
+}
+
+/// A limit for a field that URDF requires to be finite: ±[`UNBOUNDED_LIMIT`] for infinities.
+pub(crate) fn finite_limit(x: f64) -> f64 {
+    if x == f64::INFINITY {
+        UNBOUNDED_LIMIT
+    } else if x == f64::NEG_INFINITY {
+        -UNBOUNDED_LIMIT
+    } else {
+        x
+    }
+}
+
+/// The inverse of [`finite_limit`]: magnitudes of [`UNBOUNDED_LIMIT`] and more are infinite.
+pub(crate) fn read_limit(x: f64) -> f64 {
+    if x >= UNBOUNDED_LIMIT {
+        f64::INFINITY
+    } else if x <= -UNBOUNDED_LIMIT {
+        f64::NEG_INFINITY
+    } else {
+        x
+    }
+}
+
+/// The tensor `R I R^T`: an inertia given in axes turned by `R`, in the unturned axes.
+pub(crate) fn rotate_inertia(rot: &UnitQuaternion<f64>, inertia: &Matrix3<f64>) -> Matrix3<f64> {
+    let r = rot.to_rotation_matrix();
+    let m = r.matrix() * inertia * r.matrix().transpose();
+    (m + m.transpose()) * 0.5
+}
+
+/// Unique link names: `base_link`, `<joint>_link` for each joint, `tool`; a name that
+/// clashes with an earlier one gets `_` appended until it is unique.
+pub(crate) fn link_names(robot: &Robot) -> (String, Vec<String>, String) {
+    let mut used: Vec<String> = Vec::with_capacity(robot.dof() + 2);
+    let take = |want: String, used: &mut Vec<String>| {
+        let mut name = want;
+        while used.contains(&name) {
+            name.push('_');
+        }
+        used.push(name.clone());
+        name
+    };
+    let base = take("base_link".to_string(), &mut used);
+    let links = robot.joints().iter().map(|j| take(format!("{}_link", j.name), &mut used)).collect();
+    let tool = take("tool".to_string(), &mut used);
+    (base, links, tool)
+}
+
+/// A joint name for the tool's fixed joint that no rpr joint uses.
+pub(crate) fn tool_joint_name(robot: &Robot) -> String {
+    let mut name = "tool_joint".to_string();
+    while robot.joints().iter().any(|j| j.name == name) {
+        name.push('_');
+    }
+    name
+}
+
+/// Text that can sit inside an XML comment (`--` is not allowed there).
+pub(crate) fn comment_safe(text: &str) -> String {
+    let mut s = text.replace("--", "- -");
+    if s.ends_with('-') {
+        s.push(' ');
+    }
+    s
+}
+
+/// The joint-kind words of URDF and MJCF.
+pub(crate) fn kind_words(kind: JointKind) -> (&'static str, &'static str) {
+    match kind {
+        JointKind::Revolute => ("revolute", "hinge"),
+        JointKind::Prismatic => ("prismatic", "slide"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rpy_rebuilds_the_rotation_even_at_gimbal_lock() {
+        let cases = [
+            (0.3, 0.2, -1.1),
+            (0.3, std::f64::consts::FRAC_PI_2, -1.1),
+            (0.3, -std::f64::consts::FRAC_PI_2, 2.0),
+            (3.0, std::f64::consts::FRAC_PI_2 - 1e-7, 0.1),
+            (-2.0, -0.4, 3.1),
+        ];
+        for (r, p, y) in cases {
+            let q = UnitQuaternion::from_euler_angles(r, p, y);
+            let back = from_rpy(&rpy(&q));
+            let err = (q.to_rotation_matrix().matrix() - back.to_rotation_matrix().matrix()).abs().max();
+            assert!(err < 1e-15, "{r} {p} {y}: {err}");
+        }
+    }
+
+    #[test]
+    fn numbers_read_back_exactly() {
+        for x in [0.1, -0.0, 1e-17, 1.0 / 3.0, 6.02e23, -2.5] {
+            assert_eq!(num(x).parse::<f64>().unwrap(), x);
+        }
+        assert_eq!(num(-0.0), "0.0");
+    }
+}

@@ -1,0 +1,187 @@
+//! Export to URDF, the Unified Robot Description Format of ROS (read by RViz, Pinocchio,
+//! MoveIt, Gazebo, MuJoCo's URDF loader, ...).
+
+use std::io;
+
+use quick_xml::Writer;
+use quick_xml::events::{BytesDecl, BytesText, Event};
+
+use super::{
+    UNBOUNDED_LIMIT, chain, comment_safe, finite_limit, kind_words, link_names, num, rpy, tool_joint_name,
+    vec3,
+};
+use crate::{JointKind, Link, Robot};
+
+/// The robot as a URDF document.
+///
+/// One `<joint>` per rpr joint (same name, `revolute`, `continuous` or `prismatic`, axis z,
+/// origin `post_{i-1} · pre_i`), one `<link>` per joint (`<name>_link`, with the link's
+/// mass, COM and inertia tensor about the COM), a `base_link`, and a `fixed` joint to a
+/// massless link `tool` at the tool row. See the [module docs](crate::interop) for frames,
+/// gravity (which URDF lacks: consumers must set it) and unbounded limits.
+///
+/// ```
+/// let urdf = rpr_dh::to_urdf(&rpr_dh::Robot::report_arm());
+/// assert!(urdf.starts_with("<?xml"));
+/// assert!(urdf.contains(r#"<axis xyz="0.0 0.0 1.0"/>"#));
+/// assert!(urdf.contains(r#"<link name="tool"/>"#));
+/// ```
+pub fn to_urdf(robot: &Robot) -> String {
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    match write_urdf(&mut w, robot) {
+        Ok(()) => String::from_utf8_lossy(&w.into_inner()).into_owned(),
+        // Writing to a Vec<u8> has no I/O to fail.
+        Err(e) => unreachable!("writing XML to memory failed: {e}"),
+    }
+}
+
+fn comment(w: &mut Writer<Vec<u8>>, text: &str) -> io::Result<()> {
+    w.write_event(Event::Comment(BytesText::from_escaped(format!(" {} ", comment_safe(text)))))
+}
+
+fn write_urdf(w: &mut Writer<Vec<u8>>, robot: &Robot) -> io::Result<()> {
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("utf-8"), None)))?;
+    comment(
+        w,
+        &format!(
+            "Written by rpr from the robot file of {:?} ({} DH, {} joints). Link frames are the joints' \
+             moved axis frames; in modified DH they are the DH frames.",
+            robot.name(),
+            robot.convention().as_str(),
+            robot.dof()
+        ),
+    )?;
+    let (links, tool) = chain(robot);
+    let (base, names, tool_link) = link_names(robot);
+    let g = robot.gravity();
+    w.create_element("robot").with_attribute(("name", robot.name())).write_inner_content(|w| {
+        comment(
+            w,
+            &format!(
+                "URDF has no gravity: readers assume (0, 0, -9.81) m/s^2. This robot's gravity is ({}) \
+                 m/s^2 in base_link; set it in the consumer (Pinocchio: model.gravity.linear). \
+                 <rpr gravity> is rpr's extension, ignored by URDF readers.",
+                vec3(&g).replace(' ', ", ")
+            ),
+        )?;
+        w.create_element("rpr").with_attribute(("gravity", vec3(&g).as_str())).write_empty()?;
+        w.create_element("link").with_attribute(("name", base.as_str())).write_empty()?;
+        let mut parent = base.as_str();
+        for (i, (joint, link)) in robot.joints().iter().zip(&links).enumerate() {
+            let child = names[i].as_str();
+            let lim = joint.limits;
+            let continuous =
+                joint.kind == JointKind::Revolute && lim.lower.is_infinite() && lim.upper.is_infinite();
+            let kind = if continuous { "continuous" } else { kind_words(joint.kind).0 };
+            let unbounded: Vec<&str> = [
+                ("lower", lim.lower, !continuous),
+                ("upper", lim.upper, !continuous),
+                ("effort", lim.effort, true),
+                ("velocity", lim.velocity, true),
+            ]
+            .iter()
+            .filter(|(_, v, shown)| *shown && v.is_infinite())
+            .map(|(n, _, _)| *n)
+            .collect();
+            if !unbounded.is_empty() {
+                comment(
+                    w,
+                    &format!(
+                        "joint {:?}: unbounded {} written as +-{} (URDF needs finite numbers)",
+                        joint.name,
+                        unbounded.join(", "),
+                        num(UNBOUNDED_LIMIT)
+                    ),
+                )?;
+            }
+            w.create_element("joint")
+                .with_attributes([("name", joint.name.as_str()), ("type", kind)])
+                .write_inner_content(|w| {
+                    w.create_element("parent").with_attribute(("link", parent)).write_empty()?;
+                    w.create_element("child").with_attribute(("link", child)).write_empty()?;
+                    origin(w, &link.origin)?;
+                    w.create_element("axis").with_attribute(("xyz", "0.0 0.0 1.0")).write_empty()?;
+                    let effort = num(finite_limit(lim.effort));
+                    let velocity = num(finite_limit(lim.velocity));
+                    if continuous {
+                        w.create_element("limit")
+                            .with_attributes([("effort", effort.as_str()), ("velocity", velocity.as_str())])
+                            .write_empty()?;
+                    } else {
+                        let (lower, upper) = (num(finite_limit(lim.lower)), num(finite_limit(lim.upper)));
+                        w.create_element("limit")
+                            .with_attributes([
+                                ("lower", lower.as_str()),
+                                ("upper", upper.as_str()),
+                                ("effort", effort.as_str()),
+                                ("velocity", velocity.as_str()),
+                            ])
+                            .write_empty()?;
+                    }
+                    Ok(())
+                })?;
+            write_link(w, child, &joint.link, &link.inertia_frame)?;
+            parent = child;
+        }
+        let tool_joint = tool_joint_name(robot);
+        w.create_element("joint")
+            .with_attributes([("name", tool_joint.as_str()), ("type", "fixed")])
+            .write_inner_content(|w| {
+                w.create_element("parent").with_attribute(("link", parent)).write_empty()?;
+                w.create_element("child").with_attribute(("link", tool_link.as_str())).write_empty()?;
+                origin(w, &tool)
+            })?;
+        w.create_element("link").with_attribute(("name", tool_link.as_str())).write_empty()?;
+        Ok(())
+    })?;
+    Ok(())
+}
+
+fn origin(w: &mut Writer<Vec<u8>>, t: &nalgebra::Isometry3<f64>) -> io::Result<()> {
+    let xyz = vec3(&t.translation.vector);
+    let rpy = vec3(&rpy(&t.rotation));
+    w.create_element("origin")
+        .with_attributes([("xyz", xyz.as_str()), ("rpy", rpy.as_str())])
+        .write_empty()?;
+    Ok(())
+}
+
+/// A `<link>` whose inertia, given in DH frame i = `frame` (in the link frame), is
+/// written with its origin at `frame · com` and axes turned by `frame`'s rotation.
+fn write_link(
+    w: &mut Writer<Vec<u8>>,
+    name: &str,
+    link: &Link,
+    frame: &nalgebra::Isometry3<f64>,
+) -> io::Result<()> {
+    let el = w.create_element("link").with_attribute(("name", name));
+    if *link == Link::MASSLESS {
+        el.write_empty()?;
+        return Ok(());
+    }
+    el.write_inner_content(|w| {
+        w.create_element("inertial").write_inner_content(|w| {
+            let com = nalgebra::Isometry3::from_parts(
+                (frame * nalgebra::Point3::from(link.com)).into(),
+                frame.rotation,
+            );
+            origin(w, &com)?;
+            w.create_element("mass").with_attribute(("value", num(link.mass).as_str())).write_empty()?;
+            let i = &link.inertia;
+            let v = [i[(0, 0)], i[(0, 1)], i[(0, 2)], i[(1, 1)], i[(1, 2)], i[(2, 2)]].map(num);
+            w.create_element("inertia")
+                .with_attributes([
+                    ("ixx", v[0].as_str()),
+                    ("ixy", v[1].as_str()),
+                    ("ixz", v[2].as_str()),
+                    ("iyy", v[3].as_str()),
+                    ("iyz", v[4].as_str()),
+                    ("izz", v[5].as_str()),
+                ])
+                .write_empty()?;
+            Ok(())
+        })?;
+        Ok(())
+    })?;
+    Ok(())
+}
