@@ -2,10 +2,32 @@
 //!
 //! Trajectories for rpr: time laws, via-point plans, task-space paths, exact conversion to joint space, scenario files.
 //!
-//! This crate is a skeleton; its issue fills it.
-//!
-//! ```
-//! let robot = rpr_dh::Robot::report_arm();
-//! assert_eq!(robot.dof(), 3);
-//! ```
+//! (Docs to be completed.)
 #![deny(missing_docs)]
+
+mod cubic;
+mod error;
+mod law;
+mod linear;
+mod motion;
+mod path;
+mod plan;
+mod poly;
+mod quintic;
+mod sample;
+mod segment;
+mod spline;
+mod trapezoid;
+
+pub use cubic::Cubic;
+pub use error::{LimitKind, ScenarioLocation, TrajError};
+pub use law::{Derivatives, Side, TimeLaw};
+pub use linear::Linear;
+pub use motion::{Motion, Space};
+pub use path::{Path, PathMotion};
+pub use plan::{Plan, Profile, Via, Waypoint};
+pub use poly::Poly;
+pub use quintic::Quintic;
+pub use sample::{DEFAULT_MAX_SAMPLES, SampleTime, SampleTimes};
+pub use segment::Segment;
+pub use trapezoid::Trapezoid;
