@@ -1,22 +1,24 @@
-//! The `rpr` command line (skeleton until the CLI issue lands).
+//! The `rpr` binary: see `rpr --help` and the rpr-cli library docs.
 
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let robot = rpr_dh::Robot::report_arm();
-    match args.first().map(String::as_str) {
-        Some("report") => {
-            eprintln!(
-                "rpr report: not implemented yet (the CLI issue builds it); built-in robot {:?} with {} joints loaded",
-                robot.name(),
-                robot.dof()
+    // A panic is caught inside `run`; keep the default hook from printing a backtrace banner.
+    std::panic::set_hook(Box::new(|_| {}));
+    let stdout = std::io::stdout();
+    let stderr = std::io::stderr();
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
+    let mut err = stderr.lock();
+    let code = rpr_cli::run(std::env::args_os(), &mut out, &mut err);
+    let code = match std::io::Write::flush(&mut out) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe && code == 0 => {
+            let _ = std::io::Write::write_all(
+                &mut err,
+                format!("rpr: error: cannot write the output: {e}\n").as_bytes(),
             );
-            ExitCode::SUCCESS
+            1
         }
-        _ => {
-            eprintln!("usage: rpr report   (the other commands come with the CLI issue)");
-            ExitCode::from(2)
-        }
-    }
+        _ => code,
+    };
+    ExitCode::from(code)
 }

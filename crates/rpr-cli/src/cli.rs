@@ -1,0 +1,242 @@
+//! The command-line grammar (clap derive): global options and one struct per command.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::output::Format;
+
+const EXAMPLES: &str = "\
+Examples:
+  rpr report                                  the ME-452 case study -> ./rpr-report/ (index.html, summary.md, SVGs)
+  rpr fk --q 0,2,0                            tool pose at theta1 = 0, d2 = 2 m, theta3 = 0
+  rpr ik --pose 1.5,2.0,pi/2 --all            every closed-form branch for (x, y, phi)
+  rpr jacobian --q=-0.5,1,2 --format json     J, J6, det, manipulability (negative values work)
+  rpr dynamics --q 0.3,2,0.1 --qd 0.1,0.2,0.3 --qdd 0,0,0
+  rpr traj configs/scenarios/pick-place.toml --format csv > samples.csv
+  rpr --robot my_arm.toml workspace --out ws.svg
+
+Angles accept expressions: pi/2, -3*pi/4, 90deg. Exit status: 0 success, 2 bad input, 1 other errors.";
+
+/// rpr — kinematics, dynamics and trajectories of serial robot arms from a DH table.
+#[derive(Debug, Parser)]
+#[command(name = "rpr", version, about, long_about = None, after_help = EXAMPLES, propagate_version = true)]
+pub struct Cli {
+    /// The robot file (TOML); the default is the ME-452 report's RPR arm (configs/rpr.toml, built in).
+    #[arg(long, global = true, value_name = "FILE")]
+    pub robot: Option<PathBuf>,
+    /// Output format: table for people, json or csv for programs.
+    #[arg(long, global = true, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Forward kinematics: the tool pose and every joint frame at q.
+    #[command(
+        after_help = "Example:\n  rpr fk --q 0,2,0\n  -> position (1.6, -2, 0) m, phi 0 rad on the report's arm.\n\nJSON keys: q, position, phi (planar arms), rpy, T, frames."
+    )]
+    Fk(FkArgs),
+    /// Inverse kinematics: joint vectors that reach a pose (closed form for the RPR arm, numeric otherwise).
+    #[command(
+        after_help = "Examples:\n  rpr ik --pose 1.5,2.0,pi/2 --all       x, y (m), phi (rad) of a planar arm, every branch\n  rpr ik --pose 0.5,0.2,0.3,0,0,pi/2      x, y, z, roll, pitch, yaw of a spatial arm (R = Rz(yaw) Ry(pitch) Rx(roll))\n  rpr ik --position 1.5,2.0,0             position only\n\nJSON keys: solutions [{q, branch, within_limits, residual}]."
+    )]
+    Ik(IkArgs),
+    /// The Jacobians at q: planar (x, y, phi) rows, the geometric 6xN, det, manipulability.
+    #[command(
+        after_help = "Example:\n  rpr jacobian --q 0,2,0 --format json\n\nJSON keys: J, J6, det, manipulability, singular."
+    )]
+    Jacobian(QArgs),
+    /// Inverse dynamics: tau = M(q) qdd + C(q, qd) qd + G(q), with M, C, V = C qd and G.
+    #[command(
+        after_help = "Example:\n  rpr dynamics --q 1.815985,1.746425,-0.245189 --qd 0,0,0 --qdd 0.1,0,0\n\nJSON keys: tau, M, C, V, G. Units: N m (revolute), N (prismatic)."
+    )]
+    Dynamics(DynamicsArgs),
+    /// Forward dynamics: qdd = M(q)^-1 (tau - C(q, qd) qd - G(q)).
+    #[command(after_help = "Example:\n  rpr forward --q 0,2,0 --qd 0,0,0 --tau 0,0,0\n\nJSON keys: qdd.")]
+    Forward(ForwardArgs),
+    /// Samples a scenario's trajectory: pose, q, qd, qdd and torques per time step (streamed).
+    #[command(
+        after_help = "Example:\n  rpr traj configs/scenarios/pick-place.toml --format csv\n\nCSV header: t,x,y,phi,q1..qN,qd1..qdN,qdd1..qddN,tau1..tauN (one row per sample).\nA limits summary (peak |tau| and |qd| per joint against the limits) goes to stderr."
+    )]
+    Traj(TrajArgs),
+    /// Simulates a scenario with forward dynamics: planned (feed-forward) torques or a computed-torque controller.
+    #[command(
+        after_help = "Examples:\n  rpr simulate configs/scenarios/pick-place.toml --format csv\n  rpr simulate configs/scenarios/pick-place.toml --controller ct --kp 100 --kd 20\n\nPrints the simulated states; the tracking error summary goes to stderr (and into the JSON)."
+    )]
+    Simulate(SimulateArgs),
+    /// The reachable workspace: area, bounds, and an SVG figure.
+    #[command(after_help = "Example:\n  rpr workspace --out workspace.svg")]
+    Workspace(WorkspaceArgs),
+    /// The whole ME-452 case study: every figure as SVG, animations, index.html and summary.md.
+    #[command(
+        after_help = "Examples:\n  rpr report                         the report's three motions -> ./rpr-report/\n  rpr report my-motion.toml --out out/\n\nOpen rpr-report/index.html in a browser; summary.md holds the key numbers and\nthe list of the ME-452 report's errors with the size of each."
+    )]
+    Report(ReportArgs),
+}
+
+/// `--q` alone.
+#[derive(Debug, Args)]
+pub struct QArgs {
+    /// Joint values, comma-separated (rad for revolute joints, m for prismatic), e.g. 0,2,0 or -0.5,pi/2,1.
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub q: String,
+}
+
+/// Arguments of `rpr fk`.
+#[derive(Debug, Args)]
+pub struct FkArgs {
+    /// Joint values, comma-separated (rad for revolute joints, m for prismatic), e.g. 0,2,0.
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub q: String,
+}
+
+/// Arguments of `rpr ik`.
+#[derive(Debug, Args)]
+#[group(required = true, multiple = false)]
+pub struct IkTarget {
+    /// Target pose: x,y,phi (planar arms; m, m, rad) or x,y,z,roll,pitch,yaw (spatial; m and rad).
+    #[arg(long, value_name = "POSE", allow_hyphen_values = true)]
+    pub pose: Option<String>,
+    /// Target position only: x,y,z (m).
+    #[arg(long, value_name = "XYZ", allow_hyphen_values = true)]
+    pub position: Option<String>,
+}
+
+/// Arguments of `rpr ik`.
+#[derive(Debug, Args)]
+pub struct IkArgs {
+    /// The target.
+    #[command(flatten)]
+    pub target: IkTarget,
+    /// Print every solution (each closed-form branch), not only the first within the limits.
+    #[arg(long)]
+    pub all: bool,
+    /// Starting guess for the numeric solver (joint values, comma-separated).
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub seed: Option<String>,
+}
+
+/// Arguments of `rpr dynamics`.
+#[derive(Debug, Args)]
+pub struct DynamicsArgs {
+    /// Joint positions (rad or m).
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub q: String,
+    /// Joint velocities (rad/s or m/s); zeros when omitted.
+    #[arg(long, value_name = "QD", allow_hyphen_values = true)]
+    pub qd: Option<String>,
+    /// Joint accelerations (rad/s^2 or m/s^2); zeros when omitted.
+    #[arg(long, value_name = "QDD", allow_hyphen_values = true)]
+    pub qdd: Option<String>,
+}
+
+/// Arguments of `rpr forward`.
+#[derive(Debug, Args)]
+pub struct ForwardArgs {
+    /// Joint positions (rad or m).
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub q: String,
+    /// Joint velocities; zeros when omitted.
+    #[arg(long, value_name = "QD", allow_hyphen_values = true)]
+    pub qd: Option<String>,
+    /// Joint torques (N m) or forces (N); zeros when omitted.
+    #[arg(long, value_name = "TAU", allow_hyphen_values = true)]
+    pub tau: Option<String>,
+}
+
+/// Arguments of `rpr traj`.
+#[derive(Debug, Args)]
+pub struct TrajArgs {
+    /// The scenario file (TOML).
+    pub scenario: PathBuf,
+    /// Sampling step in seconds (overrides the scenario's dt).
+    #[arg(long, value_name = "SECONDS")]
+    pub dt: Option<f64>,
+}
+
+/// The controller of `rpr simulate`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Controller {
+    /// Apply the planned (inverse-dynamics) torques open loop.
+    Ff,
+    /// Computed torque: tau = M (qdd_ref + Kd e_dot + Kp e) + C qd + G.
+    Ct,
+}
+
+/// Arguments of `rpr simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// The scenario file (TOML).
+    pub scenario: PathBuf,
+    /// The controller.
+    #[arg(long, value_enum, default_value_t = Controller::Ff)]
+    pub controller: Controller,
+    /// Proportional gain of the computed-torque controller, 1/s^2.
+    #[arg(long, default_value_t = 100.0)]
+    pub kp: f64,
+    /// Derivative gain of the computed-torque controller, 1/s.
+    #[arg(long, default_value_t = 20.0)]
+    pub kd: f64,
+    /// Integration step, s.
+    #[arg(long, value_name = "SECONDS", default_value_t = 1e-3)]
+    pub step: f64,
+}
+
+/// Arguments of `rpr workspace`.
+#[derive(Debug, Args)]
+pub struct WorkspaceArgs {
+    /// Write the workspace figure (SVG) to this file.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Samples per joint of the grid.
+    #[arg(long, default_value_t = 60)]
+    pub samples: usize,
+}
+
+/// Arguments of `rpr report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Scenario files to run; the report's three motions (fk-sweep, ik-circle, pick-place) when none.
+    pub scenarios: Vec<PathBuf>,
+    /// Output directory.
+    #[arg(long, value_name = "DIR", default_value = "rpr-report")]
+    pub out: PathBuf,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn grammar_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn negative_vectors_parse_both_ways() {
+        for args in [["rpr", "fk", "--q", "-0.5,1,2"], ["rpr", "fk", "--q=-0.5,1,2", ""]] {
+            let args: Vec<&str> = args.into_iter().filter(|a| !a.is_empty()).collect();
+            let cli = Cli::try_parse_from(args).unwrap();
+            match cli.command {
+                Command::Fk(a) => assert_eq!(a.q, "-0.5,1,2"),
+                other => panic!("{other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn global_options_anywhere() {
+        let cli = Cli::try_parse_from(["rpr", "jacobian", "--q", "0,2,0", "--format", "json"]).unwrap();
+        assert_eq!(cli.format, Format::Json);
+        let cli = Cli::try_parse_from(["rpr", "--robot", "x.toml", "fk", "--q", "0,2,0"]).unwrap();
+        assert_eq!(cli.robot.unwrap(), PathBuf::from("x.toml"));
+        assert!(Cli::try_parse_from(["rpr", "ik"]).is_err());
+        assert!(Cli::try_parse_from(["rpr", "ik", "--pose", "1,2,3", "--position", "1,2,3"]).is_err());
+    }
+}
