@@ -147,7 +147,7 @@ impl RprBatch {
             .zip(o2.par_chunks_mut(PAR_CHUNK))
             .zip(o3.par_chunks_mut(PAR_CHUNK))
             .enumerate()
-            .for_each(|(c, ((o1, o2, ), o3))| {
+            .for_each(|(c, ((o1, o2), o3))| {
                 let r = c * PAR_CHUNK..c * PAR_CHUNK + o1.len();
                 let sub = |s: [&[f64]; 3]| [&s[0][r.clone()], &s[1][r.clone()], &s[2][r.clone()]];
                 self.run(sub(q), sub(qd), sub(qdd), o1, o2, o3);
@@ -160,23 +160,25 @@ impl RprBatch {
     fn run(&self, q: [&[f64]; 3], qd: [&[f64]; 3], qdd: [&[f64]; 3], o1: &mut [f64], o2: &mut [f64], o3: &mut [f64]) {
         let c = &self.c;
         #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-        {
-            if let Some(simd) = pulp::x86::V3::try_new() {
+        let all_in_range = if let Some(simd) = pulp::x86::V3::try_new() {
                 simd.vectorize(
                     #[inline(always)]
                     || kernel::<true>(c, q, qd, qdd, o1, o2, o3),
-                );
+                )
             } else {
-                kernel::<false>(c, q, qd, qdd, o1, o2, o3);
-            }
-        }
+                kernel::<false>(c, q, qd, qdd, o1, o2, o3)
+            };
         #[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
-        kernel::<false>(c, q, qd, qdd, o1, o2, o3);
-        let limit = |t: f64| t.abs() <= SINCOS_LIMIT;
+        let all_in_range = kernel::<false>(c, q, qd, qdd, o1, o2, o3);
+        if all_in_range {
+            return;
+        }
+        let in_range = |t: f64| t.abs() <= SINCOS_LIMIT;
         for i in 0..o1.len() {
-            if !(limit(q[0][i] + c.o1) && limit(q[2][i] + c.o3)) {
-                let (s1, c1) = (q[0][i] + c.o1).sin_cos();
-                let (s3, c3) = (q[2][i] + c.o3).sin_cos();
+            let (x1, x3) = (q[0][i] + c.o1, q[2][i] + c.o3);
+            if !(in_range(x1) && in_range(x3)) {
+                let (s1, c1) = x1.sin_cos();
+                let (s3, c3) = x3.sin_cos();
                 let state = |s: [&[f64]; 3]| [s[0][i], s[1][i], s[2][i]];
                 let t = body::<false>(c, [s1, c1, s3, c3], state(q), state(qd), state(qdd));
                 (o1[i], o2[i], o3[i]) = (t[0], t[1], t[2]);
@@ -207,7 +209,9 @@ fn check_lengths(q: &[&[f64]; 3], qd: &[&[f64]; 3], qdd: &[&[f64]; 3], tau: &[&m
 }
 
 /// The loop over states; lengths are checked by the caller. Re-slicing every input to
-/// the output's length lets the compiler drop the bounds checks and vectorise.
+/// the output's length lets the compiler drop the bounds checks and vectorise. Returns
+/// whether every angle was within the vectorised sine's range (else the caller redoes
+/// the states that were not).
 #[inline(always)]
 fn kernel<const FMA: bool>(
     c: &Constants,
@@ -217,20 +221,24 @@ fn kernel<const FMA: bool>(
     o1: &mut [f64],
     o2: &mut [f64],
     o3: &mut [f64],
-) {
+) -> bool {
     let n = o1.len();
     let (o2, o3) = (&mut o2[..n], &mut o3[..n]);
     let (t1, d2, t3) = (&q[0][..n], &q[1][..n], &q[2][..n]);
     let (w1, v2, w3) = (&qd[0][..n], &qd[1][..n], &qd[2][..n]);
     let (a1, a2, a3) = (&qdd[0][..n], &qdd[1][..n], &qdd[2][..n]);
+    let mut all_in_range = true;
     for i in 0..n {
-        let (s1, c1) = sin_cos_with::<FMA>(t1[i] + c.o1);
-        let (s3, c3) = sin_cos_with::<FMA>(t3[i] + c.o3);
+        let (x1, x3) = (t1[i] + c.o1, t3[i] + c.o3);
+        all_in_range &= (x1.abs() <= SINCOS_LIMIT) & (x3.abs() <= SINCOS_LIMIT);
+        let (s1, c1) = sin_cos_with::<FMA>(x1);
+        let (s3, c3) = sin_cos_with::<FMA>(x3);
         let t = body::<FMA>(c, [s1, c1, s3, c3], [t1[i], d2[i], t3[i]], [w1[i], v2[i], w3[i]], [a1[i], a2[i], a3[i]]);
         o1[i] = t[0];
         o2[i] = t[1];
         o3[i] = t[2];
     }
+    all_in_range
 }
 
 /// One state of the closed form (the formulas of `closed_form.rs`), given the sines and
