@@ -221,7 +221,24 @@ pub enum TrajError {
         /// Upper limit.
         upper: f64,
     },
-    // KIN_DYN_VARIANTS
+    /// An error of the kinematics crate at a sample.
+    #[error("at t = {t} s: {source}")]
+    Kinematics {
+        /// The time, s.
+        t: f64,
+        /// What rpr-kin said.
+        #[source]
+        source: rpr_kin::KinError,
+    },
+    /// An error of the dynamics crate at a sample.
+    #[error("at t = {t} s: {source}")]
+    Dynamics {
+        /// The time, s.
+        t: f64,
+        /// What rpr-dyn said.
+        #[source]
+        source: rpr_dyn::DynError,
+    },
     /// A scenario file could not be read.
     #[error("cannot read scenario file {path}: {source}")]
     Io {

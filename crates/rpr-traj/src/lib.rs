@@ -7,7 +7,9 @@
 
 mod cubic;
 mod error;
+mod joint_space;
 mod law;
+mod limits;
 mod linear;
 mod motion;
 mod path;
@@ -21,7 +23,9 @@ mod trapezoid;
 
 pub use cubic::Cubic;
 pub use error::{LimitKind, ScenarioLocation, TrajError};
+pub use joint_space::{Branch, DEFAULT_SINGULAR_TOLERANCE, JointEvaluator, Sample, Sampler, Trajectory};
 pub use law::{Derivatives, Side, TimeLaw};
+pub use limits::{LimitExcess, LimitReport};
 pub use linear::Linear;
 pub use motion::{Motion, Space};
 pub use path::{Path, PathMotion};
