@@ -33,12 +33,15 @@ fn circle() -> Trajectory {
     .with_branch(Branch::Rpr(RprBranch::D2Plus))
 }
 
+/// (t, side, q, tau), a row of PHYSICS.md's table.
+type Row = (f64, Option<Side>, [f64; 3], [f64; 3]);
+
 #[test]
 fn pick_place_torques_equal_physics_md() {
     let robot = Robot::report_arm();
     let traj = pick_place();
     // (t, side, q, tau) from PHYSICS.md.
-    let table: [(f64, Option<Side>, [f64; 3], [f64; 3]); 6] = [
+    let table: [Row; 6] = [
         (0.0, None, [1.815985, 1.746425, -0.245189], [11.499579, 16.403652, -2.4]),
         (0.5, None, [1.761110, 2.190890, -0.190314], [38.533552, 3.711456, 0.0]),
         (1.0, Some(Side::Left), [1.725670, 2.655184, -0.154873], [65.319066, -8.829891, 2.4]),
