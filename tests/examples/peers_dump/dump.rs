@@ -1,0 +1,135 @@
+//! Writes robots for the peer comparison (`scripts/check-peers.sh`): for each robot a URDF,
+//! an MJCF and a JSON with random states and rpr's values at them (FK of every URDF link
+//! frame and the tool, M by CRBA, G, and RNEA torques).
+//!
+//! Shared by the `peers_dump` example and the `peers` integration test.
+
+use std::path::Path;
+
+use nalgebra::Isometry3;
+use proptest::strategy::{Strategy, ValueTree};
+use proptest::test_runner::TestRunner;
+use rpr_dh::Robot;
+use serde_json::{Value, json};
+
+/// What to write.
+#[derive(Debug, Clone, Copy)]
+pub struct DumpOptions {
+    /// Random robots from `rpr_dh::strategy::robots(1..=7)`, besides the report's arm.
+    pub random: usize,
+    /// Random states per robot.
+    pub states: usize,
+    /// Seed of the states.
+    pub seed: u64,
+}
+
+impl Default for DumpOptions {
+    fn default() -> Self {
+        DumpOptions { random: 10, states: 100, seed: 452 }
+    }
+}
+
+/// splitmix64: reproducible uniform numbers without another dependency.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+fn mat4(t: &Isometry3<f64>) -> Value {
+    let m = t.to_homogeneous();
+    json!((0..4).map(|r| (0..4).map(|c| m[(r, c)]).collect::<Vec<_>>()).collect::<Vec<_>>())
+}
+
+/// The robots compared: the report's arm, the arm with unbounded revolute joints (URDF
+/// `continuous`, which Pinocchio parametrises by (cos, sin)), and `random` random robots.
+pub fn robots(random: usize) -> Vec<(String, Robot)> {
+    let arm = Robot::report_arm();
+    let unbounded_text = rpr_dh::REPORT_ARM_TOML
+        .replace("limits = { lower = \"-pi\", upper = \"pi\", velocity = 3.0, effort = 150.0 }", "");
+    let mut out = vec![("report_arm".to_string(), arm)];
+    if let Ok(r) = Robot::from_toml_str(&unbounded_text) {
+        out.push(("report_arm_continuous".to_string(), r));
+    }
+    let mut runner = TestRunner::deterministic();
+    let strategy = rpr_dh::strategy::robots(1..=7);
+    for k in 0..random {
+        match strategy.new_tree(&mut runner) {
+            Ok(tree) => out.push((format!("random_{k}"), tree.current())),
+            Err(e) => eprintln!("cannot draw random robot {k}: {e}"),
+        }
+    }
+    out
+}
+
+/// One robot's states and rpr's values at them.
+fn states(robot: &Robot, n: usize, rng: &mut Rng) -> Result<Vec<Value>, String> {
+    let dof = robot.dof();
+    let mut out = Vec::with_capacity(n);
+    for _ in 0..n {
+        let q: Vec<f64> = robot
+            .joints()
+            .iter()
+            .map(|j| rng.uniform(j.limits.lower.max(-3.0), j.limits.upper.min(3.0)))
+            .collect();
+        let qd: Vec<f64> = (0..dof).map(|_| rng.uniform(-2.0, 2.0)).collect();
+        let qdd: Vec<f64> = (0..dof).map(|_| rng.uniform(-2.0, 2.0)).collect();
+        let frames = robot.frames(&q).map_err(|e| e.to_string())?;
+        // URDF link i (MJCF body i) is the moved axis frame: DH frame i · post_i^-1.
+        let links: Vec<Value> =
+            (0..dof).map(|i| mat4(&(frames[i] * robot.placements()[i].post.inverse()))).collect();
+        let m = rpr_dyn::crba_alloc(robot, &q).map_err(|e| e.to_string())?;
+        let g = rpr_dyn::gravity_alloc(robot, &q).map_err(|e| e.to_string())?;
+        let tau = rpr_dyn::rnea_alloc(robot, &q, &qd, &qdd).map_err(|e| e.to_string())?;
+        let m_rows: Vec<Vec<f64>> = (0..dof).map(|r| (0..dof).map(|c| m[(r, c)]).collect()).collect();
+        out.push(json!({
+            "q": q, "qd": qd, "qdd": qdd,
+            "link_frames": links, "tool": mat4(&frames[dof]),
+            "M": m_rows, "G": g, "tau": tau,
+        }));
+    }
+    Ok(out)
+}
+
+/// Writes `<name>.urdf`, `<name>.xml` and `<name>.json` for every robot into `dir`;
+/// returns the names.
+pub fn dump(dir: &Path, opts: DumpOptions) -> Result<Vec<String>, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let mut rng = Rng(opts.seed);
+    let mut names = vec![];
+    for (name, robot) in robots(opts.random) {
+        let write = |ext: &str, text: String| {
+            let path = dir.join(format!("{name}.{ext}"));
+            std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
+        };
+        write("urdf", rpr_dh::to_urdf(&robot))?;
+        write("xml", rpr_dh::to_mjcf(&robot))?;
+        let doc = json!({
+            "name": name,
+            "robot": robot.name(),
+            "convention": robot.convention().as_str(),
+            "dof": robot.dof(),
+            "joints": robot.joints().iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
+            "kinds": robot.joints().iter().map(|j| j.kind.as_str()).collect::<Vec<_>>(),
+            "gravity": robot.gravity().as_slice(),
+            "urdf": format!("{name}.urdf"),
+            "mjcf": format!("{name}.xml"),
+            "states": states(&robot, opts.states, &mut rng)?,
+        });
+        let text = serde_json::to_string(&doc).map_err(|e| e.to_string())?;
+        write("json", text)?;
+        names.push(name);
+    }
+    Ok(names)
+}
