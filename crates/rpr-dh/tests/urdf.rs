@@ -173,6 +173,22 @@ proptest! {
             prop_assert!((inertia - rj.link.inertia).abs().max() < 1e-12);
         }
         prop_assert_eq!(joints[robot.dof()].attr("type"), Some("fixed"));
+        // Each visual cylinder runs from its link's origin to the next joint's (or the tool's).
+        for (i, j) in joints.iter().take(robot.dof()).enumerate() {
+            let child = j.kid("child").unwrap().attr("link").unwrap();
+            let link = doc.all("link").find(|l| l.attr("name") == Some(child)).unwrap();
+            let next = origin(joints[i + 1]).translation.vector;
+            match link.kid("visual") {
+                Some(v) => {
+                    let at = origin(v);
+                    let len = v.kid("geometry").unwrap().kid("cylinder").unwrap().num("length");
+                    let half = at.rotation * Vector3::z() * (len / 2.0);
+                    let (a, b) = (at.translation.vector - half, at.translation.vector + half);
+                    prop_assert!(a.norm() < 1e-12 && (b - next).norm() < 1e-12, "{} {}", a, b);
+                }
+                None => prop_assert!(next.norm() < 1e-9),
+            }
+        }
     }
 
     /// FK from the exported URDF's origins and axes equals rpr's FK, both conventions.

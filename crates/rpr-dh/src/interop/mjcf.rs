@@ -6,7 +6,9 @@ use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, SymmetricEigen, UnitQuater
 use quick_xml::Writer;
 use quick_xml::events::{BytesText, Event};
 
-use super::{ChainLink, chain, comment_safe, kind_words, link_names, num, rotate_inertia, vec3};
+use super::{
+    ChainLink, capsule_radius, chain, comment_safe, kind_words, link_names, num, rotate_inertia, vec3,
+};
 use crate::{Link, Robot};
 
 /// The robot as an MJCF (MuJoCo) model.
@@ -36,13 +38,6 @@ pub fn to_mjcf(robot: &Robot) -> String {
         // Writing to a Vec<u8> has no I/O to fail.
         Err(e) => unreachable!("writing XML to memory failed: {e}"),
     }
-}
-
-/// Radius of the viewer's capsules: 2 % of the chain's reach at q = 0, at least 1 cm.
-fn capsule_radius(links: &[ChainLink], tool: &Isometry3<f64>) -> f64 {
-    let reach: f64 = links.iter().map(|l| l.origin.translation.vector.norm()).sum::<f64>()
-        + tool.translation.vector.norm();
-    (0.02 * reach).max(0.01)
 }
 
 fn write_mjcf(w: &mut Writer<Vec<u8>>, robot: &Robot) -> io::Result<()> {

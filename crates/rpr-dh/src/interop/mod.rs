@@ -151,6 +151,22 @@ pub(crate) fn rotate_inertia(rot: &UnitQuaternion<f64>, inertia: &Matrix3<f64>) 
     (m + m.transpose()) * 0.5
 }
 
+/// A rotation taking z onto the unit vector `axis`.
+pub(crate) fn z_onto(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
+    if (axis - Vector3::z()).norm() == 0.0 {
+        return UnitQuaternion::identity();
+    }
+    UnitQuaternion::rotation_between(&Vector3::z(), axis)
+        .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI))
+}
+
+/// Radius of the viewer's capsules: 2 % of the chain's reach at q = 0, at least 1 cm.
+pub(crate) fn capsule_radius(links: &[ChainLink], tool: &Isometry3<f64>) -> f64 {
+    let reach: f64 = links.iter().map(|l| l.origin.translation.vector.norm()).sum::<f64>()
+        + tool.translation.vector.norm();
+    (0.02 * reach).max(0.01)
+}
+
 /// Unique link names: `base_link`, `<joint>_link` for each joint, `tool`; a name that
 /// clashes with an earlier one gets `_` appended until it is unique.
 pub(crate) fn link_names(robot: &Robot) -> (String, Vec<String>, String) {

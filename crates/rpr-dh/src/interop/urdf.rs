@@ -7,9 +7,11 @@ use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesText, Event};
 
 use super::{
-    UNBOUNDED_LIMIT, chain, comment_safe, finite_limit, kind_words, link_names, num, rpy, tool_joint_name,
-    vec3,
+    UNBOUNDED_LIMIT, capsule_radius, chain, comment_safe, finite_limit, kind_words, link_names, num, rpy,
+    tool_joint_name, vec3, z_onto,
 };
+use nalgebra::{Isometry3, Point3, Vector3};
+
 use crate::{JointKind, Link, Robot};
 
 /// The robot as a URDF document.
@@ -54,6 +56,7 @@ fn write_urdf(w: &mut Writer<Vec<u8>>, robot: &Robot) -> io::Result<()> {
     let (links, tool) = chain(robot);
     let (base, names, tool_link) = link_names(robot);
     let g = robot.gravity();
+    let radius = capsule_radius(&links, &tool);
     w.create_element("robot").with_attribute(("name", robot.name())).write_inner_content(|w| {
         comment(
             w,
@@ -120,7 +123,8 @@ fn write_urdf(w: &mut Writer<Vec<u8>>, robot: &Robot) -> io::Result<()> {
                     }
                     Ok(())
                 })?;
-            write_link(w, child, &joint.link, &link.inertia_frame)?;
+            let next = links.get(i + 1).map_or(tool.translation.vector, |l| l.origin.translation.vector);
+            write_link(w, child, &joint.link, &link.inertia_frame, &next, radius)?;
             parent = child;
         }
         let tool_joint = tool_joint_name(robot);
@@ -137,7 +141,7 @@ fn write_urdf(w: &mut Writer<Vec<u8>>, robot: &Robot) -> io::Result<()> {
     Ok(())
 }
 
-fn origin(w: &mut Writer<Vec<u8>>, t: &nalgebra::Isometry3<f64>) -> io::Result<()> {
+fn origin(w: &mut Writer<Vec<u8>>, t: &Isometry3<f64>) -> io::Result<()> {
     let xyz = vec3(&t.translation.vector);
     let rpy = vec3(&rpy(&t.rotation));
     w.create_element("origin")
@@ -147,40 +151,58 @@ fn origin(w: &mut Writer<Vec<u8>>, t: &nalgebra::Isometry3<f64>) -> io::Result<(
 }
 
 /// A `<link>` whose inertia, given in DH frame i = `frame` (in the link frame), is
-/// written with its origin at `frame · com` and axes turned by `frame`'s rotation.
+/// written with its origin at `frame · com` and axes turned by `frame`'s rotation, and
+/// whose `<visual>` is a cylinder of `radius` from the link origin to `next` (the next
+/// joint's origin, or the tool), for RViz.
 fn write_link(
     w: &mut Writer<Vec<u8>>,
     name: &str,
     link: &Link,
-    frame: &nalgebra::Isometry3<f64>,
+    frame: &Isometry3<f64>,
+    next: &Vector3<f64>,
+    radius: f64,
 ) -> io::Result<()> {
     let el = w.create_element("link").with_attribute(("name", name));
-    if *link == Link::MASSLESS {
+    let length = next.norm();
+    if *link == Link::MASSLESS && length <= 1e-9 {
         el.write_empty()?;
         return Ok(());
     }
     el.write_inner_content(|w| {
-        w.create_element("inertial").write_inner_content(|w| {
-            let com = nalgebra::Isometry3::from_parts(
-                (frame * nalgebra::Point3::from(link.com)).into(),
-                frame.rotation,
-            );
-            origin(w, &com)?;
-            w.create_element("mass").with_attribute(("value", num(link.mass).as_str())).write_empty()?;
-            let i = &link.inertia;
-            let v = [i[(0, 0)], i[(0, 1)], i[(0, 2)], i[(1, 1)], i[(1, 2)], i[(2, 2)]].map(num);
-            w.create_element("inertia")
-                .with_attributes([
-                    ("ixx", v[0].as_str()),
-                    ("ixy", v[1].as_str()),
-                    ("ixz", v[2].as_str()),
-                    ("iyy", v[3].as_str()),
-                    ("iyz", v[4].as_str()),
-                    ("izz", v[5].as_str()),
-                ])
-                .write_empty()?;
-            Ok(())
-        })?;
+        if *link != Link::MASSLESS {
+            w.create_element("inertial").write_inner_content(|w| {
+                let com = Isometry3::from_parts((frame * Point3::from(link.com)).into(), frame.rotation);
+                origin(w, &com)?;
+                w.create_element("mass").with_attribute(("value", num(link.mass).as_str())).write_empty()?;
+                let i = &link.inertia;
+                let v = [i[(0, 0)], i[(0, 1)], i[(0, 2)], i[(1, 1)], i[(1, 2)], i[(2, 2)]].map(num);
+                w.create_element("inertia")
+                    .with_attributes([
+                        ("ixx", v[0].as_str()),
+                        ("ixy", v[1].as_str()),
+                        ("ixz", v[2].as_str()),
+                        ("iyy", v[3].as_str()),
+                        ("iyz", v[4].as_str()),
+                        ("izz", v[5].as_str()),
+                    ])
+                    .write_empty()?;
+                Ok(())
+            })?;
+        }
+        if length > 1e-9 {
+            // A cylinder lies along z of its origin, centred on it.
+            let at = Isometry3::from_parts((next * 0.5).into(), z_onto(&(next / length)));
+            w.create_element("visual").write_inner_content(|w| {
+                origin(w, &at)?;
+                w.create_element("geometry").write_inner_content(|w| {
+                    w.create_element("cylinder")
+                        .with_attributes([("radius", num(radius).as_str()), ("length", num(length).as_str())])
+                        .write_empty()?;
+                    Ok(())
+                })?;
+                Ok(())
+            })?;
+        }
         Ok(())
     })?;
     Ok(())

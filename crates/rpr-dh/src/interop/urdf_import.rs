@@ -36,7 +36,7 @@ use std::f64::consts::PI;
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use super::xml::{self, Element};
-use super::{from_rpy, read_limit};
+use super::{from_rpy, read_limit, z_onto};
 use crate::{Convention, DhError, DhRow, Joint, JointKind, Limits, Link, Robot, dh_transform};
 
 /// Everything that can stop a URDF import. Each message names the file, the line and the
@@ -372,15 +372,6 @@ fn wrap(a: f64) -> f64 {
     } else {
         a
     }
-}
-
-/// A rotation taking z onto the unit vector `axis`.
-fn z_onto(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
-    if (axis - Vector3::z()).norm() == 0.0 {
-        return UnitQuaternion::identity();
-    }
-    UnitQuaternion::rotation_between(&Vector3::z(), axis)
-        .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), PI))
 }
 
 /// Two links' inertia in one frame, as one body's (parallel-axis theorem).
