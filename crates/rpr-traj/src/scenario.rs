@@ -1,0 +1,642 @@
+//! Scenario files: a robot, a motion, a sampling step and an IK branch, in TOML.
+//!
+//! See the crate documentation for the format. Raw structs mirror the file with
+//! `deny_unknown_fields` and every value in `toml::Spanned`, so that a value that parses but
+//! breaks a rule is reported with its file, line, column, field, value and rule.
+
+use std::ops::Range;
+use std::path::{Path as FsPath, PathBuf};
+
+use rpr_dh::{JointKind, Robot, parse_angle, parse_number};
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::error::{ScenarioLocation, TrajError};
+use crate::joint_space::{Branch, DEFAULT_SINGULAR_TOLERANCE, Trajectory};
+use crate::motion::{Motion, Space};
+use crate::path::{Path, PathMotion};
+use crate::plan::{Plan, Profile, Via, Waypoint};
+use crate::sample::{DEFAULT_MAX_SAMPLES, SampleTimes};
+
+/// Default trapezoid blend fraction: accelerate for a third of each segment (cruise at 1.5
+/// times the mean speed).
+pub const DEFAULT_BLEND: f64 = 1.0 / 3.0;
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+enum RawNum {
+    Num(f64),
+    Text(String),
+}
+
+type SNum = Spanned<RawNum>;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    name: Option<Spanned<String>>,
+    robot: Option<Spanned<String>>,
+    dt: SNum,
+    branch: Option<Spanned<String>>,
+    max_samples: Option<Spanned<i64>>,
+    singular_tolerance: Option<SNum>,
+    motion: Spanned<RawMotion>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMotion {
+    space: Spanned<String>,
+    profile: Spanned<String>,
+    via: Option<Spanned<String>>,
+    blend: Option<SNum>,
+    start_velocity: Option<Spanned<Vec<SNum>>>,
+    end_velocity: Option<Spanned<Vec<SNum>>>,
+    #[serde(default, rename = "waypoint")]
+    waypoints: Vec<Spanned<RawWaypoint>>,
+    path: Option<Spanned<RawPath>>,
+    duration: Option<SNum>,
+    start: Option<SNum>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawWaypoint {
+    t: SNum,
+    at: Spanned<Vec<SNum>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPath {
+    kind: Spanned<String>,
+    center: Option<Spanned<Vec<SNum>>>,
+    radius: Option<SNum>,
+    turns: Option<SNum>,
+    start_angle: Option<SNum>,
+    from_angle: Option<SNum>,
+    to_angle: Option<SNum>,
+    phi: Option<SNum>,
+    from: Option<Spanned<Vec<SNum>>>,
+    to: Option<Spanned<Vec<SNum>>>,
+}
+
+/// A validated scenario: the robot, the trajectory, and where they came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// The scenario's name (the file stem when not given).
+    pub name: String,
+    /// The file it came from (`<string>` for text).
+    pub file: String,
+    /// The robot file named by `robot`, resolved against the scenario's folder; `None`
+    /// for the built-in arm.
+    pub robot_file: Option<PathBuf>,
+    /// The robot.
+    pub robot: Robot,
+    /// The motion, space, branch, step and limits.
+    pub trajectory: Trajectory,
+}
+
+#[derive(Clone, Copy)]
+enum NumKind {
+    Angle,
+    Plain,
+}
+
+struct Reader<'t> {
+    text: &'t str,
+    file: String,
+}
+
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text.as_bytes()[..offset];
+    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+    let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
+    let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+    (line, column)
+}
+
+impl Reader<'_> {
+    fn err(
+        &self,
+        field: &str,
+        span: Option<Range<usize>>,
+        value: impl ToString,
+        rule: impl ToString,
+    ) -> TrajError {
+        TrajError::Scenario {
+            at: Box::new(ScenarioLocation {
+                file: self.file.clone(),
+                field: field.to_string(),
+                line_col: span.map(|s| line_col(self.text, s.start)),
+            }),
+            value: value.to_string(),
+            rule: rule.to_string(),
+        }
+    }
+
+    fn num(&self, field: &str, raw: &SNum, kind: NumKind) -> Result<f64, TrajError> {
+        let value = match raw.get_ref() {
+            RawNum::Num(v) => *v,
+            RawNum::Text(t) => {
+                let parsed = match kind {
+                    NumKind::Angle => parse_angle(t),
+                    NumKind::Plain => parse_number(t),
+                };
+                parsed.map_err(|e| {
+                    self.err(
+                        field,
+                        Some(raw.span()),
+                        format!("{t:?}"),
+                        format!(
+                            "does not parse ({}); write a number or an expression such as \"pi/2\", \"-3*pi/4\"{}",
+                            e.reason,
+                            if matches!(kind, NumKind::Angle) { " or \"90deg\"" } else { "" }
+                        ),
+                    )
+                })?
+            }
+        };
+        if !value.is_finite() {
+            return Err(self.err(
+                field,
+                Some(raw.span()),
+                value,
+                "is not finite; every number must be finite",
+            ));
+        }
+        Ok(value)
+    }
+
+    fn positive(&self, field: &str, raw: &SNum) -> Result<f64, TrajError> {
+        let v = self.num(field, raw, NumKind::Plain)?;
+        if v <= 0.0 {
+            return Err(self.err(field, Some(raw.span()), v, "must be positive"));
+        }
+        Ok(v)
+    }
+
+    fn vec(
+        &self,
+        field: &str,
+        raw: &Spanned<Vec<SNum>>,
+        kinds: &[NumKind],
+        what: &str,
+    ) -> Result<Vec<f64>, TrajError> {
+        let items = raw.get_ref();
+        if items.len() != kinds.len() {
+            return Err(self.err(
+                field,
+                Some(raw.span()),
+                format!("an array of {} entries", items.len()),
+                format!("must have {} entries ({what})", kinds.len()),
+            ));
+        }
+        items
+            .iter()
+            .zip(kinds)
+            .enumerate()
+            .map(|(k, (item, &kind))| self.num(&format!("{field}[{k}]"), item, kind))
+            .collect()
+    }
+
+    fn choice<'s>(
+        &self,
+        field: &str,
+        raw: &'s Spanned<String>,
+        allowed: &[&str],
+    ) -> Result<&'s str, TrajError> {
+        let v = raw.get_ref().as_str();
+        if allowed.contains(&v) {
+            Ok(v)
+        } else {
+            let list: Vec<String> = allowed.iter().map(|a| format!("{a:?}")).collect();
+            Err(self.err(
+                field,
+                Some(raw.span()),
+                format!("{v:?}"),
+                format!("is not one of {}", list.join(", ")),
+            ))
+        }
+    }
+}
+
+impl Scenario {
+    /// Reads a scenario file; its `robot` path is relative to the file's folder.
+    ///
+    /// # Errors
+    /// An unreadable file, and everything [`Scenario::from_toml_str_named`] rejects.
+    pub fn from_file(path: impl AsRef<FsPath>) -> Result<Scenario, TrajError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path)
+            .map_err(|source| TrajError::Io { path: path.display().to_string(), source })?;
+        let base = path.parent().map(FsPath::to_path_buf).unwrap_or_default();
+        Scenario::from_toml_str_named(&text, &path.display().to_string(), &base)
+    }
+
+    /// Reads a scenario from text (named `<string>` in errors, robot paths relative to the
+    /// current directory).
+    ///
+    /// ```
+    /// let s = rpr_traj::Scenario::from_toml_str(r#"
+    ///     dt = 0.01
+    ///     branch = "d2+"
+    ///     [motion]
+    ///     space = "task"
+    ///     profile = "linear"
+    ///     duration = 1.0
+    ///     path = { kind = "circle", center = [1.5, 2.5], radius = 0.3, turns = 1.0, phi = "pi/2" }
+    /// "#).unwrap();
+    /// assert_eq!(s.trajectory.motion.end(), 1.0);
+    /// let err = rpr_traj::Scenario::from_toml_str("dt = -0.01\n[motion]\nspace = \"joint\"\nprofile = \"cubic\"\n").unwrap_err();
+    /// assert!(err.to_string().contains("<string>:1:6: field `dt`: value -0.01 must be positive"), "{err}");
+    /// ```
+    pub fn from_toml_str(text: &str) -> Result<Scenario, TrajError> {
+        Scenario::from_toml_str_named(text, "<string>", FsPath::new(""))
+    }
+
+    /// Reads a scenario from text, naming it `file` in errors and resolving a relative
+    /// `robot` path against `base_dir`.
+    ///
+    /// # Errors
+    /// TOML syntax errors and unknown keys ([`TrajError::Syntax`]); values that break a rule
+    /// ([`TrajError::Scenario`], with file, line, column, field, value and rule); an invalid
+    /// or unreadable robot file ([`TrajError::Robot`]).
+    pub fn from_toml_str_named(text: &str, file: &str, base_dir: &FsPath) -> Result<Scenario, TrajError> {
+        let raw: RawScenario = toml::from_str(text).map_err(|e| {
+            let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
+            TrajError::Syntax {
+                file: file.to_string(),
+                line,
+                column,
+                message: e.message().trim().to_string(),
+            }
+        })?;
+        let rd = Reader { text, file: file.to_string() };
+
+        // dt first: it is required and the most common mistake.
+        let dt = rd.positive("dt", &raw.dt)?;
+        let (robot, robot_file) = match &raw.robot {
+            None => (Robot::report_arm(), None),
+            Some(p) => {
+                let rel = PathBuf::from(p.get_ref());
+                let full = if rel.is_absolute() { rel } else { base_dir.join(rel) };
+                let robot = Robot::from_toml_file(&full)
+                    .map_err(|source| TrajError::Robot { scenario: file.to_string(), source })?;
+                (robot, Some(full))
+            }
+        };
+        let name = match &raw.name {
+            Some(n) => n.get_ref().clone(),
+            None => FsPath::new(file)
+                .file_stem()
+                .map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into()),
+        };
+        let branch = match &raw.branch {
+            None => Branch::Nearest,
+            Some(b) => Branch::parse(b.get_ref()).map_err(|e| {
+                rd.err(
+                    "branch",
+                    Some(b.span()),
+                    format!("{:?}", b.get_ref()),
+                    format!("is not an IK branch: {e}"),
+                )
+            })?,
+        };
+        let max_samples = match &raw.max_samples {
+            None => DEFAULT_MAX_SAMPLES,
+            Some(m) => u64::try_from(*m.get_ref()).ok().filter(|&v| v > 0).ok_or_else(|| {
+                rd.err("max_samples", Some(m.span()), m.get_ref(), "must be a positive integer")
+            })?,
+        };
+        let singular_tolerance = match &raw.singular_tolerance {
+            None => DEFAULT_SINGULAR_TOLERANCE,
+            Some(s) => {
+                let v = rd.num("singular_tolerance", s, NumKind::Plain)?;
+                if v < 0.0 {
+                    return Err(rd.err("singular_tolerance", Some(s.span()), v, "must be >= 0"));
+                }
+                v
+            }
+        };
+
+        let m = raw.motion.get_ref();
+        let space = match rd.choice("motion.space", &m.space, &["task", "joint"])? {
+            "task" => Space::Task,
+            _ => Space::Joint,
+        };
+        let profile_name =
+            rd.choice("motion.profile", &m.profile, &["cubic", "quintic", "trapezoid", "linear"])?;
+        let profile = match profile_name {
+            "cubic" => Profile::Cubic,
+            "quintic" => Profile::Quintic,
+            "linear" => Profile::Linear,
+            _ => {
+                let blend = match &m.blend {
+                    None => DEFAULT_BLEND,
+                    Some(b) => {
+                        let v = rd.num("motion.blend", b, NumKind::Plain)?;
+                        if !(v > 0.0 && v <= 0.5) {
+                            return Err(rd.err(
+                                "motion.blend",
+                                Some(b.span()),
+                                v,
+                                "is outside (0, 0.5]; it is the share of each segment spent accelerating",
+                            ));
+                        }
+                        v
+                    }
+                };
+                Profile::Trapezoid { blend }
+            }
+        };
+        if let (Some(b), false) = (&m.blend, matches!(profile, Profile::Trapezoid { .. })) {
+            return Err(rd.err(
+                "motion.blend",
+                Some(b.span()),
+                "given",
+                format!("applies to profile \"trapezoid\" only, not {profile_name:?}"),
+            ));
+        }
+        // Axis kinds: task (x, y: numbers; phi: angle) or joint (revolute: angle; prismatic: number).
+        let kinds: Vec<NumKind> = match space {
+            Space::Task => vec![NumKind::Plain, NumKind::Plain, NumKind::Angle],
+            Space::Joint => robot
+                .joints()
+                .iter()
+                .map(|j| if j.kind == JointKind::Revolute { NumKind::Angle } else { NumKind::Plain })
+                .collect(),
+        };
+        let axes = match space {
+            Space::Task => "[x, y, phi]".to_string(),
+            Space::Joint => format!(
+                "one per joint of robot {:?}: [{}]",
+                robot.name(),
+                robot.joints().iter().map(|j| j.name.as_str()).collect::<Vec<_>>().join(", ")
+            ),
+        };
+
+        let motion = match (&m.path, m.waypoints.is_empty()) {
+            (Some(p), false) => {
+                return Err(rd.err(
+                    "motion.path",
+                    Some(p.span()),
+                    "a path and waypoints",
+                    "give either [[motion.waypoint]] tables or a path, not both",
+                ));
+            }
+            (None, true) => {
+                return Err(rd.err(
+                    "motion",
+                    Some(raw.motion.span()),
+                    "no waypoints and no path",
+                    "needs [[motion.waypoint]] tables (t, at) or a path",
+                ));
+            }
+            (Some(p), true) => {
+                if space != Space::Task {
+                    return Err(rd.err(
+                        "motion.space",
+                        Some(m.space.span()),
+                        "\"joint\"",
+                        "must be \"task\" for a path",
+                    ));
+                }
+                for (field, v) in [
+                    ("motion.via", m.via.as_ref().map(|v| v.span())),
+                    ("motion.start_velocity", m.start_velocity.as_ref().map(|v| v.span())),
+                    ("motion.end_velocity", m.end_velocity.as_ref().map(|v| v.span())),
+                ] {
+                    if let Some(span) = v {
+                        return Err(rd.err(
+                            field,
+                            Some(span),
+                            "given",
+                            "applies to waypoints only, not to a path",
+                        ));
+                    }
+                }
+                let Some(d) = &m.duration else {
+                    return Err(rd.err(
+                        "motion.duration",
+                        Some(p.span()),
+                        "missing",
+                        "is required with a path (s)",
+                    ));
+                };
+                let duration = rd.positive("motion.duration", d)?;
+                let start = match &m.start {
+                    None => 0.0,
+                    Some(s) => rd.num("motion.start", s, NumKind::Plain)?,
+                };
+                let path = read_path(&rd, p)?;
+                Motion::Path(PathMotion::new(path, start, duration, profile)?)
+            }
+            (None, false) => {
+                for (field, v) in [
+                    ("motion.duration", m.duration.as_ref().map(|v| v.span())),
+                    ("motion.start", m.start.as_ref().map(|v| v.span())),
+                ] {
+                    if let Some(span) = v {
+                        return Err(rd.err(
+                            field,
+                            Some(span),
+                            "given",
+                            "applies to a path only; waypoints carry their own times",
+                        ));
+                    }
+                }
+                if m.waypoints.len() < 2 {
+                    return Err(rd.err(
+                        "motion.waypoint",
+                        Some(m.waypoints[0].span()),
+                        "1 waypoint",
+                        "needs at least 2 waypoints",
+                    ));
+                }
+                let mut wps: Vec<Waypoint> = Vec::with_capacity(m.waypoints.len());
+                for (k, sw) in m.waypoints.iter().enumerate() {
+                    let w = sw.get_ref();
+                    let field = format!("motion.waypoint[{}]", k + 1);
+                    let t = rd.num(&format!("{field}.t"), &w.t, NumKind::Plain)?;
+                    if let Some(prev) = wps.last() {
+                        if t <= prev.t {
+                            let rule = if t == prev.t {
+                                format!(
+                                    "equals the previous waypoint's t = {} s; that makes a zero-length segment",
+                                    prev.t
+                                )
+                            } else {
+                                format!(
+                                    "is before the previous waypoint's t = {} s; waypoint times must increase",
+                                    prev.t
+                                )
+                            };
+                            return Err(rd.err(&format!("{field}.t"), Some(w.t.span()), t, rule));
+                        }
+                    }
+                    let at = rd.vec(&format!("{field}.at"), &w.at, &kinds, &axes)?;
+                    wps.push(Waypoint { t, at });
+                }
+                let via_name = match &m.via {
+                    None => "stop",
+                    Some(v) => rd.choice("motion.via", v, &["stop", "continuous"])?,
+                };
+                let via = if via_name == "stop" {
+                    for (field, v) in [
+                        ("motion.start_velocity", &m.start_velocity),
+                        ("motion.end_velocity", &m.end_velocity),
+                    ] {
+                        if let Some(v) = v {
+                            return Err(rd.err(
+                                field,
+                                Some(v.span()),
+                                "given",
+                                "applies to via = \"continuous\" only",
+                            ));
+                        }
+                    }
+                    Via::Stop
+                } else {
+                    let plain = vec![NumKind::Plain; kinds.len()];
+                    let read = |field: &str, v: &Option<Spanned<Vec<SNum>>>| {
+                        v.as_ref().map(|v| rd.vec(field, v, &plain, &axes)).transpose()
+                    };
+                    Via::Continuous {
+                        start_velocity: read("motion.start_velocity", &m.start_velocity)?,
+                        end_velocity: read("motion.end_velocity", &m.end_velocity)?,
+                    }
+                };
+                let plan = Plan::through(&wps, profile, &via).map_err(|e| match e {
+                    TrajError::Unsupported { .. } => rd.err(
+                        "motion.via",
+                        m.via.as_ref().map(|v| v.span()),
+                        format!("{via_name:?}"),
+                        e.to_string(),
+                    ),
+                    other => rd.err("motion", Some(raw.motion.span()), "the waypoints", other.to_string()),
+                })?;
+                Motion::Plan(plan)
+            }
+        };
+        // The sample count: an error now rather than an out-of-memory later.
+        SampleTimes::new(&motion, dt, Some(max_samples))
+            .map_err(|e| rd.err("dt", Some(raw.dt.span()), dt, format!("is too small: {e}")))?;
+        Ok(Scenario {
+            name,
+            file: file.to_string(),
+            robot_file,
+            robot,
+            trajectory: Trajectory { motion, space, branch, dt, max_samples, singular_tolerance },
+        })
+    }
+}
+
+fn read_path(rd: &Reader<'_>, raw: &Spanned<RawPath>) -> Result<Path, TrajError> {
+    let p = raw.get_ref();
+    let kind = rd.choice("motion.path.kind", &p.kind, &["line", "circle", "arc"])?;
+    let allowed: &[&str] = match kind {
+        "line" => &["from", "to"],
+        "circle" => &["center", "radius", "turns", "start_angle", "phi"],
+        _ => &["center", "radius", "from_angle", "to_angle", "phi"],
+    };
+    let present: [(&str, Option<Range<usize>>); 9] = [
+        ("center", p.center.as_ref().map(|v| v.span())),
+        ("radius", p.radius.as_ref().map(|v| v.span())),
+        ("turns", p.turns.as_ref().map(|v| v.span())),
+        ("start_angle", p.start_angle.as_ref().map(|v| v.span())),
+        ("from_angle", p.from_angle.as_ref().map(|v| v.span())),
+        ("to_angle", p.to_angle.as_ref().map(|v| v.span())),
+        ("phi", p.phi.as_ref().map(|v| v.span())),
+        ("from", p.from.as_ref().map(|v| v.span())),
+        ("to", p.to.as_ref().map(|v| v.span())),
+    ];
+    for (name, span) in &present {
+        if span.is_some() && !allowed.contains(name) {
+            return Err(rd.err(
+                &format!("motion.path.{name}"),
+                span.clone(),
+                "given",
+                format!("does not apply to a {kind:?} path, which takes {}", allowed.join(", ")),
+            ));
+        }
+    }
+    let need = |name: &str, v: &Option<SNum>, k: NumKind| -> Result<f64, TrajError> {
+        match v {
+            Some(v) => rd.num(&format!("motion.path.{name}"), v, k),
+            None => Err(rd.err(
+                &format!("motion.path.{name}"),
+                Some(raw.span()),
+                "missing",
+                format!("is required for a {kind:?} path"),
+            )),
+        }
+    };
+    let pose = [NumKind::Plain, NumKind::Plain, NumKind::Angle];
+    let geometry = |e: TrajError| rd.err("motion.path", Some(raw.span()), format!("{kind:?}"), e.to_string());
+    match kind {
+        "line" => {
+            let get = |name: &str, v: &Option<Spanned<Vec<SNum>>>| -> Result<[f64; 3], TrajError> {
+                let Some(v) = v else {
+                    return Err(rd.err(
+                        &format!("motion.path.{name}"),
+                        Some(raw.span()),
+                        "missing",
+                        "is required for a \"line\" path: [x, y, phi]",
+                    ));
+                };
+                let x = rd.vec(&format!("motion.path.{name}"), v, &pose, "[x, y, phi]")?;
+                Ok([x[0], x[1], x[2]])
+            };
+            Path::line(get("from", &p.from)?, get("to", &p.to)?).map_err(geometry)
+        }
+        _ => {
+            let Some(c) = &p.center else {
+                return Err(rd.err(
+                    "motion.path.center",
+                    Some(raw.span()),
+                    "missing",
+                    format!("is required for a {kind:?} path: [x, y]"),
+                ));
+            };
+            let c = rd.vec("motion.path.center", c, &[NumKind::Plain; 2], "[x, y]")?;
+            let radius = need("radius", &p.radius, NumKind::Plain)?;
+            if radius <= 0.0 {
+                let span = p.radius.as_ref().map(|r| r.span());
+                return Err(rd.err("motion.path.radius", span, radius, "must be positive"));
+            }
+            let phi = need("phi", &p.phi, NumKind::Angle)?;
+            if kind == "circle" {
+                let turns = need("turns", &p.turns, NumKind::Plain)?;
+                if turns == 0.0 {
+                    let span = p.turns.as_ref().map(|r| r.span());
+                    return Err(rd.err(
+                        "motion.path.turns",
+                        span,
+                        turns,
+                        "must not be zero (negative turns run clockwise)",
+                    ));
+                }
+                let a0 = match &p.start_angle {
+                    None => 0.0,
+                    Some(a) => rd.num("motion.path.start_angle", a, NumKind::Angle)?,
+                };
+                Path::arc([c[0], c[1]], radius, a0, a0 + turns * std::f64::consts::TAU, phi).map_err(geometry)
+            } else {
+                let a0 = need("from_angle", &p.from_angle, NumKind::Angle)?;
+                let a1 = need("to_angle", &p.to_angle, NumKind::Angle)?;
+                if a0 == a1 {
+                    let span = p.to_angle.as_ref().map(|r| r.span());
+                    return Err(rd.err(
+                        "motion.path.to_angle",
+                        span,
+                        a1,
+                        "equals from_angle; an arc must sweep a non-zero angle",
+                    ));
+                }
+                Path::arc([c[0], c[1]], radius, a0, a1, phi).map_err(geometry)
+            }
+        }
+    }
+}
