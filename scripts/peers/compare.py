@@ -19,6 +19,9 @@ Conventions handled here:
     RNEA = mj_rne(flg_acc=1) with qacc set after mj_forward.
   * FK: Pinocchio's joint placements oMi and MuJoCo's body poses are the URDF link frames
     (rpr's moved axis frames); the tool is Pinocchio's frame "tool" and MuJoCo's site "tool".
+  * Robots named imported_*: the URDF is a general one rpr did not write, and rpr's values
+    are those of its import (rpr_dh::from_urdf_str); Pinocchio reads the original URDF.
+    Their link frames differ by design, so FK compares the tool pose only.
 """
 
 import argparse
@@ -154,6 +157,8 @@ def compare(directory, tol):
             scale = dict.fromkeys(QUANTITIES, 0.0)
             for s in doc["states"]:
                 links, tool, M, G, tau = peer.eval(s)
+                # Imported robots have no link frames to compare (their DH frames are not the
+                # URDF's link frames): only the tool.
                 fk = max(
                     [float(np.max(np.abs(np.array(a) - b))) for a, b in zip(s["link_frames"], links)]
                     + [float(np.max(np.abs(np.array(s["tool"]) - tool)))]
