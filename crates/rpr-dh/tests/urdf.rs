@@ -450,3 +450,40 @@ fn urdf_without_rpr_gravity_gets_urdf_gravity() {
     assert_eq!(robot.gravity(), Vector3::new(0.0, 0.0, -9.81));
     assert_eq!(robot.joint(0).limits, rpr_dh::Limits::UNBOUNDED);
 }
+
+#[test]
+fn names_with_xml_characters_survive_export_and_import() {
+    let text = rpr_dh::REPORT_ARM_TOML
+        .replace("name = \"RPR planar arm (ME-452)\"", "name = \"arm <a & b> \\\"q\\\" -- x\"")
+        .replace("name = \"d2\"", "name = \"d<2>&\"");
+    let robot = Robot::from_toml_str(&text).unwrap();
+    for xml in [to_urdf(&robot), rpr_dh::to_mjcf(&robot)] {
+        let doc = parse(&xml);
+        assert!(doc.attr("name").or(doc.attr("model")) == Some(robot.name()), "{xml}");
+    }
+    let back = from_urdf_str(&to_urdf(&robot), "x.urdf").unwrap();
+    assert_eq!(back.name(), robot.name());
+    assert_eq!(back.joint(1).name, "d<2>&");
+}
+
+#[test]
+fn fixed_joints_before_the_first_moving_joint_fold_into_its_row() {
+    // base --fixed (up 0.3, turned 0.5 about z)--> plate --revolute about z--> l1 --fixed--> tool
+    let text = r#"<robot name="on a plate">
+      <link name="base"/><link name="plate"/><link name="l1"/><link name="tool"/>
+      <joint name="mount" type="fixed"><parent link="base"/><child link="plate"/>
+        <origin xyz="0 0 0.3" rpy="0 0 0.5"/></joint>
+      <joint name="q1" type="revolute"><parent link="plate"/><child link="l1"/>
+        <origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="5" velocity="1"/></joint>
+      <joint name="tcp" type="fixed"><parent link="l1"/><child link="tool"/>
+        <origin xyz="0.5 0 0"/></joint>
+    </robot>"#;
+    let robot = from_urdf_str(text, "plate.urdf").unwrap();
+    assert_eq!(robot.dof(), 1);
+    let dh = robot.joint(0).dh;
+    assert!((dh.d - 0.4).abs() < 1e-15 && (dh.theta - 0.5).abs() < 1e-15, "{dh:?}");
+    let t = robot.tool_pose(&[0.25]).unwrap();
+    let want = Vector3::new(0.5 * 0.75f64.cos(), 0.5 * 0.75f64.sin(), 0.4);
+    assert!((t.translation.vector - want).norm() < 1e-15);
+}
