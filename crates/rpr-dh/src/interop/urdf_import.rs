@@ -392,7 +392,7 @@ fn merge(a: &Link, b: &Link) -> Link {
     Link { mass: m, com, inertia: shift(a) + shift(b) }
 }
 
-/// A link's inertia given in the frame `frame` (of the frame it is expressed in).
+/// A link given in frame B, expressed in frame A, where `frame` is B's pose in A.
 fn moved(link: &Link, frame: &Isometry3<f64>) -> Link {
     Link {
         mass: link.mass,
@@ -417,7 +417,8 @@ impl Ctx<'_> {
         }
     }
 
-    /// `count` finite numbers from attribute `attr` of `el` (`who` names the owner in errors).
+    /// `N` finite numbers from attribute `attr` of `el`, `None` when it is absent (`who`
+    /// names the owner in errors).
     fn numbers<const N: usize>(
         &self,
         el: &Element,
