@@ -1,10 +1,176 @@
-//! `rpr report`: the ME-452 case study, figures, animations, index.html and summary.md.
+//! `rpr report [SCENARIO...] [--out DIR]`: the ME-452 case study.
+//!
+//! With no scenario it runs the report's three motions (fk-sweep, ik-circle,
+//! pick-place; built into the binary) on the robot and writes, into DIR
+//! (default `rpr-report/`):
+//!
+//! - every figure of the seed report, corrected, as SVG (`fig01-...svg` to `fig26-...svg`),
+//!   plus the workspace and an energy plot of a simulation when the libraries provide them;
+//! - an animation of the arm along each motion (`anim-*.svg`, SMIL: plays in a browser);
+//! - `index.html` (every figure, table and animation on one page) and `summary.md` (the key
+//!   numbers and where the ME-452 report's printed values are wrong, by how much);
+//! - `.rpr-manifest`, the list of the files rpr wrote: a re-run replaces those and removes
+//!   the ones it no longer writes, and never touches any other file in DIR.
+//!
+//! Every file is written atomically (temporary file, then rename).
+
+pub mod data;
+pub mod errata;
+pub mod figures;
+pub mod motions;
+pub mod page;
+
+use std::path::Path;
 
 use crate::Ctx;
+use crate::atomic::write_atomic;
 use crate::cli::ReportArgs;
 use crate::error::{CliError, Result};
+use data::MotionData;
+use figures::Figure;
+
+/// The manifest file name.
+pub const MANIFEST: &str = ".rpr-manifest";
+
+/// Everything the report computed, for the pages.
+#[derive(Debug, Default)]
+pub struct Report {
+    /// The robot's name.
+    pub robot_name: String,
+    /// The figures (and animations), in page order.
+    pub figures: Vec<Figure>,
+    /// The motions.
+    pub motions: Vec<MotionData>,
+    /// The summary (Markdown).
+    pub summary_md: String,
+    /// The page (HTML).
+    pub index_html: String,
+}
+
+struct Progress(Option<indicatif::ProgressBar>);
+
+impl Progress {
+    fn new(show: bool, len: u64) -> Progress {
+        if !show {
+            return Progress(None);
+        }
+        let pb = indicatif::ProgressBar::new(len);
+        pb.set_style(
+            indicatif::ProgressStyle::with_template("{spinner} rpr report [{bar:30}] {pos}/{len} {msg}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+                .progress_chars("=> "),
+        );
+        Progress(Some(pb))
+    }
+
+    fn step(&self, msg: &str) {
+        if let Some(pb) = &self.0 {
+            pb.set_message(msg.to_string());
+            pb.inc(1);
+        }
+    }
+
+    fn done(&self) {
+        if let Some(pb) = &self.0 {
+            pb.finish_and_clear();
+        }
+    }
+}
+
+/// Builds the whole report in memory (no file is written).
+pub fn build(ctx: &Ctx<'_>, args: &ReportArgs, progress: &dyn Fn(&str)) -> Result<Report> {
+    let default_run = args.scenarios.is_empty();
+    let mut loaded = Vec::new();
+    if default_run {
+        for (name, text) in motions::BUILTIN {
+            let file = format!("configs/scenarios/{name}.toml (built in)");
+            let mut l = motions::load_str(text, &file, Path::new(""), &ctx.robot, true)?;
+            l.name = name.to_string();
+            loaded.push(l);
+        }
+    } else {
+        for p in &args.scenarios {
+            loaded.push(motions::load_file(p, &ctx.robot, ctx.robot_given)?);
+        }
+    }
+    let mut data = Vec::new();
+    for l in &loaded {
+        progress(&format!("sampling {}", l.name));
+        data.push(motions::collect(l)?);
+    }
+    let robot = &ctx.robot;
+    let mut figs = Vec::new();
+    if default_run {
+        progress("arm figures");
+        figs.extend(page::default_figures(robot, &data)?);
+    } else {
+        for (l, d) in loaded.iter().zip(&data) {
+            progress(&format!("figures of {}", l.name));
+            figs.extend(page::scenario_figures(&l.robot, d)?);
+        }
+    }
+    for (l, d) in loaded.iter().zip(&data) {
+        progress(&format!("animation of {}", l.name));
+        figs.push(figures::animation_figure(&format!("anim-{}.svg", d.name), &l.robot, d)?);
+    }
+    progress("summary");
+    let pick = data.iter().find(|d| d.name == "pick-place");
+    let errata = if default_run || ctx.robot_given { errata::errata(robot, pick)? } else { Vec::new() };
+    let blocks = page::summary_blocks(robot, &loaded, &data, &errata)?;
+    let summary_md = page::blocks_md(&blocks);
+    let index_html = page::index_html(robot, &figs, &blocks);
+    Ok(Report { robot_name: robot.name().to_string(), figures: figs, motions: data, summary_md, index_html })
+}
+
+/// Writes the report's files into `dir` (atomically) and updates the manifest: files of an
+/// earlier run that this run does not write are removed; other files are left alone.
+pub fn write(dir: &Path, report: &Report) -> Result<Vec<String>> {
+    std::fs::create_dir_all(dir).map_err(|source| CliError::WriteFile { path: dir.to_path_buf(), source })?;
+    let mut written = Vec::new();
+    for f in &report.figures {
+        write_atomic(&dir.join(&f.file), f.svg.as_bytes())?;
+        written.push(f.file.clone());
+    }
+    write_atomic(&dir.join("summary.md"), report.summary_md.as_bytes())?;
+    written.push("summary.md".into());
+    write_atomic(&dir.join("index.html"), report.index_html.as_bytes())?;
+    written.push("index.html".into());
+    let manifest = dir.join(MANIFEST);
+    if let Ok(old) = std::fs::read_to_string(&manifest) {
+        for name in old.lines().map(str::trim).filter(|l| !l.is_empty() && !l.starts_with('#')) {
+            // Only plain file names that rpr itself could have written.
+            let plain = !name.contains(['/', '\\']) && name != ".." && name != ".";
+            if plain && !written.iter().any(|w| w == name) {
+                let _ = std::fs::remove_file(dir.join(name));
+            }
+        }
+    }
+    let mut text =
+        String::from("# Files written by `rpr report`; a re-run replaces or removes exactly these.\n");
+    for w in &written {
+        text.push_str(w);
+        text.push('\n');
+    }
+    write_atomic(&manifest, text.as_bytes())?;
+    Ok(written)
+}
 
 /// Runs `rpr report`.
-pub fn run(_ctx: &mut Ctx<'_>, _a: &ReportArgs) -> Result<()> {
-    Err(CliError::NotAvailable { command: "report", needs: "rpr-kin, rpr-dyn and rpr-traj" })
+pub fn run(ctx: &mut Ctx<'_>, args: &ReportArgs) -> Result<()> {
+    let steps = 4 + 3 * args.scenarios.len().max(3) as u64;
+    let bar = Progress::new(ctx.err_is_terminal, steps);
+    let report = build(ctx, args, &|m| bar.step(m))?;
+    bar.step("writing");
+    let written = write(&args.out, &report)?;
+    bar.done();
+    let mut msg = format!(
+        "rpr report: wrote {} files to {} (open {})\n",
+        written.len(),
+        args.out.display(),
+        args.out.join("index.html").display()
+    );
+    for d in &report.motions {
+        msg.push_str(&format!("  {}: {} samples, t = {} .. {} s\n", d.name, d.len(), d.span().0, d.span().1));
+    }
+    ctx.err.write_all(msg.as_bytes()).map_err(CliError::output)
 }

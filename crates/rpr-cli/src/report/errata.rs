@@ -1,0 +1,372 @@
+//! Where the ME-452 report's printed values differ from the correct ones
+//! (PHYSICS.md, "Where the report errs"), each evaluated at a stated state.
+//!
+//! The report's expressions are reproduced here *as printed* (they are wrong by
+//! design: that is the point); the true values come from the libraries —
+//! rpr-kin for forward and inverse kinematics, rpr-dyn for M (CRBA), V = C qd and
+//! G (RNEA) — never from a second copy of the physics.
+
+use std::f64::consts::FRAC_PI_2;
+
+use crate::commands::dynamics::dyn_err;
+use crate::commands::ik::kin_err;
+use crate::error::Result;
+use crate::report::data::MotionData;
+
+/// One difference between the report and the truth.
+#[derive(Debug, Clone)]
+pub struct Erratum {
+    /// Number in PHYSICS.md's list ("1", "10–12", ...).
+    pub number: String,
+    /// What is wrong, in a sentence.
+    pub what: String,
+    /// The state at which both are evaluated.
+    pub state: String,
+    /// The report's value, as text.
+    pub report: String,
+    /// The correct value, as text.
+    pub truth: String,
+    /// The size of the difference, as text with unit.
+    pub difference: String,
+}
+
+fn f(x: f64) -> String {
+    if x.is_nan() { "NaN".into() } else { format!("{x:.6}") }
+}
+
+fn v3(v: &[f64]) -> String {
+    format!("({})", v.iter().map(|x| f(*x)).collect::<Vec<_>>().join(", "))
+}
+
+/// The report arm's parameters, read from the robot (l1, l3 from the DH table, masses
+/// from the links, g from the gravity vector).
+#[derive(Debug, Clone, Copy)]
+pub struct Params {
+    /// l1, m.
+    pub l1: f64,
+    /// l3, m.
+    pub l3: f64,
+    /// Link masses, kg.
+    pub m: [f64; 3],
+    /// |gravity|, m/s^2.
+    pub g: f64,
+}
+
+impl Params {
+    /// Reads the parameters of an RPR arm; `None` for other robots.
+    pub fn of(robot: &rpr_dh::Robot) -> Option<Params> {
+        let arm = rpr_kin::RprArm::recognise(robot).ok()?;
+        let m = [robot.joint(0).link.mass, robot.joint(1).link.mass, robot.joint(2).link.mass];
+        Some(Params { l1: arm.l1(), l3: arm.l3(), m, g: robot.gravity().norm() })
+    }
+}
+
+/// The report's mass matrix as printed (section 4.1).
+pub fn report_mass_matrix(p: &Params, q: &[f64]) -> [[f64; 3]; 3] {
+    let (l1, l3, [m1, m2, m3]) = (p.l1, p.l3, p.m);
+    let (s1, c1, s3, d2) = (q[0].sin(), q[0].cos(), q[2].sin(), q[1]);
+    let m11 = m1 * l1 * l1 / 3.0
+        + m2 * l1 * l1
+        + m2 * d2 * d2
+        + 4.0 * m2 * l1 * s1 * c1 * d2
+        + m3 * l1 * l1
+        + m3 * d2 * d2
+        + l3 * l3 * m3 / 3.0
+        - m3 * l3 * s3 * d2;
+    let m12 = m2 * l1 * s1 * s1 - m2 * l1 * c1 * c1 - m3 * l1;
+    let m13 = l3 * l3 * m3 / 3.0 - 0.5 * m3 * l3 * s3 * d2;
+    [[m11, m12, m13], [m12, m2 + m3, 0.0], [m13, 0.0, l3 * l3 * m3 / 3.0]]
+}
+
+/// The report's gravity vector as printed.
+pub fn report_gravity(p: &Params, q: &[f64]) -> [f64; 3] {
+    let (l1, l3, [m1, m2, m3], g) = (p.l1, p.l3, p.m, p.g);
+    let (s1, c1, c13, d2) = (q[0].sin(), q[0].cos(), (q[0] + q[2]).cos(), q[1]);
+    [
+        m1 * g * l1 * c1 / 2.0
+            + m2 * g * l1 * c1
+            + m2 * g * d2 * s1
+            + m3 * g * l1 * c1
+            + m3 * g * d2 * s1
+            + m3 * g * l3 / 2.0 * c13,
+        m2 * g * c1 - m3 * g * c1,
+        m3 * g * l3 / 2.0 * c13,
+    ]
+}
+
+/// The report's velocity vector V as printed.
+pub fn report_velocity(p: &Params, q: &[f64], qd: &[f64]) -> [f64; 3] {
+    let (l1, l3, [_, m2, m3]) = (p.l1, p.l3, p.m);
+    let (s1, c1, s3, c3, d2) = (q[0].sin(), q[0].cos(), q[2].sin(), q[2].cos(), q[1]);
+    let (w1, v2, w3) = (qd[0], qd[1], qd[2]);
+    let v1 = 2.0 * m2 * w1 * v2 + 4.0 * m2 * l1 * s1 * c1 * v2 * w1 + 4.0 * m2 * l1 * c1 * c1 * d2 * w1 * w1
+        - 4.0 * m2 * l1 * s1 * s1 * d2 * w1 * w1
+        + 4.0 * m2 * l1 * s1 * c1 * v2 * w1
+        + 2.0 * m3 * d2 * v2 * w1
+        - m3 * l3 * c3 * d2 * w1 * w3
+        - m3 * l3 * s3 * v2 * (w1 + 0.5 * w3)
+        - 0.5 * m3 * l3 * c3 * d2 * w3 * w3;
+    let v2_ = 4.0 * m2 * l1 * s1 * c1 * w1 * w1;
+    let v3 = -0.5 * m3 * l3 * c3 * d2 * w1 * w3 - 0.5 * m3 * l3 * s3 * v2 * w1;
+    [v1, v2_, v3]
+}
+
+/// The report's printed joint-1 IK (the half-angle formula with its discriminant
+/// d2^2 - l1^2 - x'^2), for a pose: returns (d2, theta1, discriminant).
+pub fn report_ik(p: &Params, x: f64, y: f64, phi: f64) -> (f64, f64, f64) {
+    let xi = x - p.l3 * phi.cos();
+    let yi = y - p.l3 * phi.sin();
+    let d2 = (xi * xi + yi * yi - p.l1 * p.l1).sqrt();
+    let disc = d2 * d2 - p.l1 * p.l1 - xi * xi;
+    (d2, 2.0 * (d2 + disc.sqrt()).atan2(p.l1 + xi), disc)
+}
+
+/// The report's polynomial fits of the joint velocities and accelerations
+/// (its MATLAB listing, section 5): `(qd, qdd)` at time t.
+pub fn report_fitted_rates(t: f64) -> ([f64; 3], [f64; 3]) {
+    if t <= 1.0 {
+        (
+            [
+                0.0057 * t * t + 0.0354 * t - 0.028,
+                -5.5023 * t * t + 5.5280 * t - 0.0539,
+                -0.0057 * t * t + 0.0354 * t + 0.0678,
+            ],
+            [0.0114 * t + 0.0354, -11.0046 * t + 5.5280, -0.0114 * t + 0.0354],
+        )
+    } else {
+        (
+            [
+                -1.5159 * t * t + 4.2712 * t - 2.5556,
+                -1.5624 * t * t + 4.7596 * t - 3.2332,
+                1.4586 * t * t - 4.0676 * t + 2.3841,
+            ],
+            [-3.0318 * t + 4.2712, -3.1248 * t + 4.7596, 2.9172 * t - 4.0676],
+        )
+    }
+}
+
+/// The report's polynomial fits of the joint positions, equations (38)–(43), at time t.
+pub fn report_fitted_positions(t: f64) -> [f64; 3] {
+    let c = |a: f64, b: f64, c: f64, d: f64| a * t * t * t + b * t * t + c * t + d;
+    if t <= 1.0 {
+        [
+            c(0.0019, 0.0177, -0.028, 1.503),
+            c(-1.8341, 2.764, -0.0539, 1.79),
+            c(-0.0019, -0.0177, 0.028, 0.0678),
+        ]
+    } else {
+        [
+            c(-0.5053, 2.1356, -2.5556, 2.412),
+            c(-0.5208, 2.3798, -3.2332, 4.0309),
+            c(0.4862, -2.0338, 2.3841, -0.7531),
+        ]
+    }
+}
+
+/// Every erratum of PHYSICS.md's list, evaluated on `robot` (the report's arm) and the
+/// pick-and-place motion `pick` (for the state of errors 4–13).
+pub fn errata(robot: &rpr_dh::Robot, pick: Option<&MotionData>) -> Result<Vec<Erratum>> {
+    let Some(p) = Params::of(robot) else { return Ok(Vec::new()) };
+    let mut out = Vec::new();
+    let kin = rpr_kin::Workspace::new(robot);
+    // 1. The IK y-equation's sign.
+    let target = rpr_kin::PlanarPose::new(1.5, 2.0, FRAC_PI_2);
+    let sols = rpr_kin::ik_closed_form(robot, &kin, target).map_err(kin_err)?;
+    let q = sols[0].q;
+    let y_report = p.l3 * (q[0] + q[2]).sin() + p.l1 * q[0].sin() + q[1] * q[0].cos();
+    out.push(Erratum {
+        number: "1".into(),
+        what: "IK: the y equation is written with +d2 cos(theta1); forward kinematics has -d2 cos(theta1)"
+            .into(),
+        state: format!("q = {} (the true d2+ solution of (1.5, 2.0, pi/2))", v3(&q)),
+        report: format!("y = {} m", f(y_report)),
+        truth: "y = 2.000000 m".into(),
+        difference: format!("{} m", f((y_report - 2.0).abs())),
+    });
+    // 2. The half-angle discriminant.
+    let (d2, t1, disc) = report_ik(&p, 1.5, 1.0, FRAC_PI_2);
+    let xi = 1.5 - p.l3 * FRAC_PI_2.cos();
+    let good = d2 * d2 + p.l1 * p.l1 - xi * xi;
+    let true_sol = rpr_kin::ik_closed_form(robot, &kin, rpr_kin::PlanarPose::new(1.5, 1.0, FRAC_PI_2))
+        .map_err(kin_err)?[0];
+    out.push(Erratum {
+        number: "2".into(),
+        what: "IK: the half-angle discriminant is d2^2 - l1^2 - x'^2; it must be d2^2 + l1^2 - x'^2 (= y'^2)"
+            .into(),
+        state: "pose (1.5, 1.0, pi/2), reachable".into(),
+        report: format!("discriminant {} m^2, theta1 = {}", f(disc), f(t1)),
+        truth: format!("discriminant {} m^2, theta1 = {} rad", f(good), f(true_sol.q[0])),
+        difference: "the printed formula returns NaN for a reachable pose".into(),
+    });
+    // 3. Table 3.
+    let table3 = [1.5017, 1.7464, 0.0691];
+    let reached = robot.tool_pose(&table3)?;
+    let (rx, ry) = (reached.translation.vector.x, reached.translation.vector.y);
+    out.push(Erratum {
+        number: "3".into(),
+        what: "IK result: Table 3's joint values do not reach the target (1.5, 2.0)".into(),
+        state: format!("q = {} (Table 3)", v3(&table3)),
+        report: format!("reaches ({}, {}) m", f(rx), f(ry)),
+        truth: format!("target (1.5, 2.0) m, reached by q = {}", v3(&q)),
+        difference: format!(
+            "{} m in x, {} m in y ({} m apart)",
+            f((rx - 1.5).abs()),
+            f((ry - 2.0).abs()),
+            f(((rx - 1.5).powi(2) + (ry - 2.0).powi(2)).sqrt())
+        ),
+    });
+    // 4-12 at the pick-and-place state at t = 0.5 s (moving, so V is not zero).
+    let (qs, qds, ts) = match pick {
+        Some(d) if !d.is_empty() => {
+            let i = d.index_at(0.5);
+            (d.q[i].clone(), d.qd[i].clone(), d.t[i])
+        }
+        _ => (q.to_vec(), vec![0.1, 0.2, 0.3], f64::NAN),
+    };
+    let state = if ts.is_nan() {
+        format!("q = {}, qd = {}", v3(&qs), v3(&qds))
+    } else {
+        format!("pick-and-place at t = {ts} s: q = {}, qd = {}", v3(&qs), v3(&qds))
+    };
+    let m_true = rpr_dyn::crba_alloc(robot, &qs).map_err(dyn_err)?;
+    let g_true = rpr_dyn::gravity_alloc(robot, &qs).map_err(dyn_err)?;
+    let v_true = rpr_dyn::velocity_terms_alloc(robot, &qs, &qds).map_err(dyn_err)?;
+    let m_rep = report_mass_matrix(&p, &qs);
+    let g_rep = report_gravity(&p, &qs);
+    let v_rep = report_velocity(&p, &qs, &qds);
+    let (s1, c1, c3) = (qs[0].sin(), qs[0].cos(), qs[2].cos());
+    let entry = |number: &str, what: &str, rep: f64, tru: f64, unit: &str| Erratum {
+        number: number.into(),
+        what: what.into(),
+        state: state.clone(),
+        report: format!("{} {unit}", f(rep)),
+        truth: format!("{} {unit}", f(tru)),
+        difference: format!("{} {unit}", f((rep - tru).abs())),
+    };
+    out.push(entry(
+        "4",
+        &format!(
+            "M11 contains +4 m2 l1 s1 c1 d2 (= {} kg m^2 here): a base joint about a fixed axis cannot make M depend on theta1",
+            f(4.0 * p.m[1] * p.l1 * s1 * c1 * qs[1])
+        ),
+        m_rep[0][0],
+        m_true[(0, 0)],
+        "kg m^2",
+    ));
+    out.push(entry(
+        "5",
+        &format!(
+            "M11 lacks + m3 l1 l3 c3 (= {} kg m^2 here); the report's M11 against the true one",
+            f(p.m[2] * p.l1 * p.l3 * c3)
+        ),
+        m_rep[0][0],
+        m_true[(0, 0)],
+        "kg m^2",
+    ));
+    out.push(entry(
+        "6",
+        "M12 is printed as -m2 l1 cos(2 theta1) - m3 l1 (depends on theta1, lacks -m3 l3 c3 / 2)",
+        m_rep[0][1],
+        m_true[(0, 1)],
+        "kg m",
+    ));
+    out.push(entry(
+        "7",
+        &format!("M13 lacks + m3 l1 l3 c3 / 2 (= {} kg m^2 here)", f(p.m[2] * p.l1 * p.l3 * c3 / 2.0)),
+        m_rep[0][2],
+        m_true[(0, 2)],
+        "kg m^2",
+    ));
+    out.push(entry("8", "M23 is given as 0; it is -m3 l3 c3 / 2", m_rep[1][2], m_true[(1, 2)], "kg m"));
+    out.push(entry(
+        "9",
+        "G2 is (m2 - m3) g c1 (identically zero for equal masses); it is -(m2 + m3) g c1",
+        g_rep[1],
+        g_true[1],
+        "N",
+    ));
+    let _ = g_rep;
+    for (k, unit) in [(0, "N m"), (1, "N"), (2, "N m")] {
+        out.push(entry(
+            &format!("{}", 10 + k),
+            &format!(
+                "V{}: the velocity terms are wrong (theta1-dependent terms, a term missing a factor d2, missing qd1^2 terms)",
+                k + 1
+            ),
+            v_rep[k],
+            v_true[k],
+            unit,
+        ));
+    }
+    // 13. The method: fitted polynomials instead of qd = J^-1 xdot, qdd = J^-1 (xddot - Jdot qd).
+    if let Some(d) = pick
+        && !d.is_empty()
+    {
+        let i = d.index_at(0.5);
+        let t = d.t[i];
+        let (fqd, fqdd) = report_fitted_rates(t);
+        let fq = report_fitted_positions(t);
+        let names = ["theta1", "d2", "theta3"];
+        let units = [("rad", "rad/s", "rad/s^2"), ("m", "m/s", "m/s^2"), ("rad", "rad/s", "rad/s^2")];
+        for j in 0..3 {
+            out.push(Erratum {
+                number: "13".into(),
+                what: format!(
+                    "Method: {} and its rates from cubic fits of sampled angles (of the report's own wrong IK), not from qd = J^-1 xdot, qdd = J^-1 (xddot - Jdot qd)",
+                    names[j]
+                ),
+                state: format!("pick-and-place at t = {t} s"),
+                report: format!(
+                    "q = {} {}, qd = {} {}, qdd = {} {}",
+                    f(fq[j]),
+                    units[j].0,
+                    f(fqd[j]),
+                    units[j].1,
+                    f(fqdd[j]),
+                    units[j].2
+                ),
+                truth: format!(
+                    "q = {} {}, qd = {} {}, qdd = {} {}",
+                    f(d.q[i][j]),
+                    units[j].0,
+                    f(d.qd[i][j]),
+                    units[j].1,
+                    f(d.qdd[i][j]),
+                    units[j].2
+                ),
+                difference: format!(
+                    "{} {}, {} {}, {} {}",
+                    f((fq[j] - d.q[i][j]).abs()),
+                    units[j].0,
+                    f((fqd[j] - d.qd[i][j]).abs()),
+                    units[j].1,
+                    f((fqdd[j] - d.qdd[i][j]).abs()),
+                    units[j].2
+                ),
+            });
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn report_errors_show_up() {
+        let robot = rpr_dh::Robot::report_arm();
+        let p = Params::of(&robot).unwrap();
+        // Error 2: NaN for the reachable pose (1.5, 1.0, pi/2).
+        let (_, t1, disc) = report_ik(&p, 1.5, 1.0, FRAC_PI_2);
+        assert!(disc < 0.0 && t1.is_nan());
+        // The report's G2 vanishes for equal masses.
+        assert_eq!(report_gravity(&p, &[0.3, 2.0, 0.1])[1], 0.0);
+        let e = errata(&robot, None).unwrap();
+        assert_eq!(e.len(), 12);
+        // Error 3: Table 3 reaches (1.7975, 1.4776), as the report's own T04 says.
+        assert!(e[2].report.contains("1.797") && e[2].report.contains("1.477"), "{:?}", e[2]);
+        // Error 8: M23 true value is -m3 l3 c3 / 2, not 0.
+        assert!(e[7].truth.starts_with('-'), "{:?}", e[7]);
+    }
+}

@@ -1,0 +1,329 @@
+//! The report's figures as SVG: arm drawings (Figs. 1–8), joint positions,
+//! velocities and accelerations against time (Figs. 9–23, exact, with the
+//! report's polynomial fits dashed beside them), torques with the effort limits
+//! (Figs. 24–26), and the animations.
+
+use rpr_dh::Robot;
+
+use super::data::MotionData;
+use super::errata;
+use crate::error::Result;
+use crate::svg::arm::{self, ArmStyle};
+use crate::svg::plot::{Animation, Plot, Series, Shape};
+
+/// One figure file of the report.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// File name inside the report directory, e.g. `fig09-q1.svg`.
+    pub file: String,
+    /// The seed report's figure number, when it has one.
+    pub number: Option<u32>,
+    /// Title (also the SVG's title).
+    pub title: String,
+    /// One-sentence caption for index.html.
+    pub caption: String,
+    /// The SVG document.
+    pub svg: String,
+}
+
+impl Figure {
+    fn new(file: &str, number: Option<u32>, plot: &Plot, caption: impl Into<String>) -> Figure {
+        Figure {
+            file: file.to_string(),
+            number,
+            title: plot.title.clone(),
+            caption: caption.into(),
+            svg: plot.to_svg(),
+        }
+    }
+}
+
+const SNAP_COLORS: [&str; 6] = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9"];
+
+fn joint_symbol(robot: &Robot, j: usize) -> String {
+    robot.joint(j).name.clone()
+}
+
+fn unit(robot: &Robot, j: usize, flag: &str) -> &'static str {
+    crate::commands::unit_of(robot.joint(j).kind, flag)
+}
+
+/// Adds the drawing of the arm at `q` to a plot.
+pub fn add_arm(plot: &mut Plot, robot: &Robot, q: &[f64], style: &ArmStyle) -> Result<()> {
+    let g = arm::geometry(robot, q)?;
+    plot.shapes.extend(arm::shapes(&g, style));
+    Ok(())
+}
+
+fn xy_plot(title: &str) -> Plot {
+    let mut p = Plot::new(title, "x (m)", "y (m)").equal();
+    p.size = (720.0, 560.0);
+    p
+}
+
+fn label(at: (f64, f64), text: impl Into<String>, color: &str) -> Shape {
+    Shape::Label { at, text: text.into(), color: color.to_string() }
+}
+
+/// The arm at one joint vector with its frames (a schematic: Fig. 1, 2, 6, 7).
+#[allow(clippy::too_many_arguments)]
+pub fn arm_figure(
+    file: &str,
+    number: Option<u32>,
+    title: &str,
+    caption: &str,
+    robot: &Robot,
+    q: &[f64],
+    frames: bool,
+    coms: bool,
+) -> Result<Figure> {
+    let mut p = xy_plot(title);
+    add_arm(&mut p, robot, q, &ArmStyle { frames, coms, ..ArmStyle::default() })?;
+    let g = arm::geometry(robot, q)?;
+    p.shapes.push(label(
+        (g.tool.x, g.tool.y),
+        format!("tool ({:.4}, {:.4}) m", g.tool.x, g.tool.y),
+        "#D55E00",
+    ));
+    // The tool point as a one-point series, so the data is in the file and the legend says what it is.
+    p.series.push(Series::new("tool point", vec![(g.tool.x, g.tool.y)]).color("#D55E00").markers());
+    Ok(Figure::new(file, number, &p, caption))
+}
+
+/// A motion's tool path with the arm drawn at a few instants (Figs. 3, 5, 8).
+pub fn path_figure(
+    file: &str,
+    number: Option<u32>,
+    title: &str,
+    caption: &str,
+    robot: &Robot,
+    d: &MotionData,
+    snapshots: usize,
+) -> Result<Figure> {
+    let mut p = xy_plot(title);
+    for (k, i) in d.snapshot_indices(snapshots).into_iter().enumerate() {
+        let color = SNAP_COLORS[k % SNAP_COLORS.len()];
+        add_arm(
+            &mut p,
+            robot,
+            &d.q[i],
+            &ArmStyle { color: color.into(), width: 4.0, opacity: 0.8, ..ArmStyle::default() },
+        )?;
+        let pose = d.pose[i];
+        p.shapes.push(label((pose[0], pose[1]), format!("t = {:.2} s", d.t[i]), color));
+    }
+    p.series.push(Series::new("tool path", d.path()).color("#000000"));
+    Ok(Figure::new(file, number, &p, caption))
+}
+
+/// One joint quantity against time, optionally with the report's fitted curve dashed.
+#[allow(clippy::too_many_arguments)]
+fn time_figure(
+    file: &str,
+    number: Option<u32>,
+    title: &str,
+    caption: &str,
+    y_label: &str,
+    exact: Vec<(f64, f64)>,
+    report: Option<Vec<(f64, f64)>>,
+    breaks: &[f64],
+) -> Figure {
+    let mut p = Plot::new(title, "t (s)", y_label).series(Series::new("exact (rpr)", exact).color("#0072B2"));
+    if let Some(r) = report {
+        p = p.series(Series::new("ME-452 report (polynomial fit)", r).color("#D55E00").dashed());
+    }
+    for &b in breaks {
+        p.vlines.push((b, "via point".into()));
+    }
+    Figure::new(file, number, &p, caption)
+}
+
+fn sample_fn(t0: f64, t1: f64, n: usize, f: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
+    (0..=n).map(|k| t0 + (t1 - t0) * k as f64 / n as f64).map(|t| (t, f(t))).collect()
+}
+
+/// Figs. 9–26 of the pick-and-place motion: joint positions (whole motion and each
+/// half), velocities, accelerations and torques with the effort limits.
+///
+/// `numbered`: the report's file names and figure numbers (the default run); otherwise
+/// the files are named after the motion and the half-motion figures are left out.
+pub fn joint_figures(robot: &Robot, d: &MotionData, report_fits: bool, numbered: bool) -> Vec<Figure> {
+    let mut out = Vec::new();
+    let file = |num: u32, rest: String| {
+        if numbered { format!("fig{num:02}-{rest}.svg") } else { format!("{}-{rest}.svg", d.name) }
+    };
+    let number = |num: u32| numbered.then_some(num);
+    let (t0, t1) = d.span();
+    let mid =
+        d.breakpoints.iter().copied().find(|b| *b > t0 + 1e-9 && *b < t1 - 1e-9).unwrap_or(0.5 * (t0 + t1));
+    let inner: Vec<f64> =
+        d.breakpoints.iter().copied().filter(|b| *b > t0 + 1e-9 && *b < t1 - 1e-9).collect();
+    let n = d.dof().min(robot.dof());
+    let fits = report_fits && n == 3;
+    let nth = |j: usize| ["first", "second", "third"].get(j).copied().unwrap_or("a");
+    // Figs. 9-11: displacement of each joint over the whole motion.
+    for j in 0..n {
+        let sym = joint_symbol(robot, j);
+        out.push(time_figure(
+            &file(9 + j as u32, format!("{sym}-position")),
+            number(9 + j as u32),
+            &format!("Displacement of the {} joint ({sym})", nth(j)),
+            &format!("{sym} against time along the pick-and-place motion, from the exact inverse kinematics (branch of the scenario)."),
+            &format!("{sym} ({})", unit(robot, j, "q")),
+            d.series(&d.q, j, t0, t1),
+            fits.then(|| {
+                let mut v = sample_fn(t0, mid, 100, |t| errata::report_fitted_positions(t)[j]);
+                v.extend(sample_fn(mid, t1, 100, |t| errata::report_fitted_positions(t + 1e-12)[j]));
+                v
+            }),
+            &inner,
+        ));
+    }
+    // Figs. 12-17: each half.
+    let halves: &[(usize, (f64, f64), u32)] =
+        if numbered { &[(0, (t0, mid), 12), (1, (mid, t1), 15)] } else { &[] };
+    for &(half, (a, b), base) in halves {
+        for j in 0..n {
+            let sym = joint_symbol(robot, j);
+            let which = if half == 0 { "first" } else { "second" };
+            out.push(time_figure(
+                &format!("fig{:02}-{}-{which}-half.svg", base + j as u32, sym),
+                Some(base + j as u32),
+                &format!("Joint {} {which} half displacement ({sym})", j + 1),
+                &format!("{sym} from t = {a} s to t = {b} s; dashed: the report's cubic fit (eqs. 38-43), which fits its own wrong inverse kinematics."),
+                &format!("{sym} ({})", unit(robot, j, "q")),
+                d.series(&d.q, j, a, b),
+                fits.then(|| sample_fn(a, b, 100, |t| errata::report_fitted_positions(if half == 0 { t.min(1.0) } else { t.max(1.0 + 1e-12) })[j])),
+                &[],
+            ));
+        }
+    }
+    // Figs. 18-23, in the report's order: (18 acc 1, 19 vel 1), (20 acc 2, 21 vel 2), (22 vel 3, 23 acc 3).
+    let order: [(u32, usize, bool); 6] =
+        [(18, 0, true), (19, 0, false), (20, 1, true), (21, 1, false), (22, 2, false), (23, 2, true)];
+    for (num, j, acc) in order {
+        if j >= n {
+            continue;
+        }
+        let sym = joint_symbol(robot, j);
+        let (col, flag, word) = if acc { (&d.qdd, "qdd", "Acceleration") } else { (&d.qd, "qd", "Velocity") };
+        out.push(time_figure(
+            &file(num, format!("{sym}-{}", if acc { "acceleration" } else { "velocity" })),
+            number(num),
+            &format!("{word} of joint {} ({sym}) against time", j + 1),
+            &format!(
+                "Exact {} from {} (rpr-kin's Jacobian and Jdot); dashed: the report's differentiated polynomial fit.",
+                word.to_lowercase(),
+                if acc { "qdd = J^-1 (xddot - Jdot qd)" } else { "qd = J^-1 xdot" }
+            ),
+            &format!("{} of {sym} ({})", if acc { "qdd" } else { "qd" }, unit(robot, j, flag)),
+            d.series(col, j, t0, t1),
+            fits.then(|| {
+                let pick = |t: f64| {
+                    let (v, a) = errata::report_fitted_rates(t);
+                    if acc { a[j] } else { v[j] }
+                };
+                let mut v = sample_fn(t0, mid, 100, pick);
+                v.extend(sample_fn(mid, t1, 100, |t| pick(t + 1e-12)));
+                v
+            }),
+            &inner,
+        ));
+    }
+    // Figs. 24-26: torques with the effort limits.
+    for j in 0..n {
+        let sym = joint_symbol(robot, j);
+        let u = unit(robot, j, "tau");
+        let effort = robot.joint(j).limits.effort;
+        let peak = d.peak(&d.tau, j);
+        let mut p = Plot::new(
+            format!("{} at joint {} ({sym})", if u == "N" { "Force" } else { "Torque" }, j + 1),
+            "t (s)",
+            format!("tau{} ({u})", j + 1),
+        )
+        .series(Series::new("tau (RNEA, exact qd and qdd)", d.series(&d.tau, j, t0, t1)).color("#0072B2"));
+        if effort.is_finite() {
+            p = p.hline(effort, format!("effort limit +{effort} {u}"), "#C00000").hline(
+                -effort,
+                format!("effort limit -{effort} {u}"),
+                "#C00000",
+            );
+        }
+        p.shapes.push(label(
+            (peak.t, peak.value),
+            format!("peak {:.3} {u} at t = {:.2} s", peak.value, peak.t),
+            "#333",
+        ));
+        for &b in &inner {
+            p.vlines.push((b, "via point".into()));
+        }
+        out.push(Figure::new(
+            &file(24 + j as u32, format!("{sym}-torque")),
+            number(24 + j as u32),
+            &p,
+            format!(
+                "{sym} effort along the motion; peak |tau| {:.4} {u} at t = {} s against the limit {effort} {u}.",
+                peak.value.abs(),
+                peak.t
+            ),
+        ));
+    }
+    out
+}
+
+/// An animated SVG of the arm along a motion (SMIL; plays in any browser, no script).
+pub fn animation_figure(file: &str, robot: &Robot, d: &MotionData) -> Result<Figure> {
+    let mut p = xy_plot(&format!("Animation: {}", d.title));
+    let frames = 120.min(d.len().max(1));
+    let idx = d.snapshot_indices(frames);
+    let mut anim_frames = Vec::with_capacity(idx.len());
+    for &i in &idx {
+        anim_frames.push(arm::anim_frame(robot, &d.q[i])?);
+    }
+    let (t0, t1) = d.span();
+    p.animation =
+        Some(Animation { duration: (t1 - t0).max(1.0), frames: anim_frames, color: "#0072B2".into() });
+    p.series.push(Series::new("tool path", d.path()).color("#999999").dashed());
+    Ok(Figure::new(file, None, &p, format!("The arm along \"{}\" ({} s, looping).", d.title, t1 - t0)))
+}
+
+/// Fig. 4: the arm at both IK solutions of (1.5, 2.0, pi/2), beside the report's Table 3.
+pub fn ik_figure(robot: &Robot, target: [f64; 3]) -> Result<Figure> {
+    let mut p = xy_plot("Inverse kinematics of (1.5, 2.0, pi/2): both branches");
+    let ws = rpr_kin::Workspace::new(robot);
+    let sols = rpr_kin::ik_closed_form(robot, &ws, rpr_kin::PlanarPose::new(target[0], target[1], target[2]))
+        .map_err(crate::commands::ik::kin_err)?;
+    let colors = ["#0072B2", "#009E73"];
+    for (s, c) in sols.iter().zip(colors) {
+        add_arm(&mut p, robot, &s.q, &ArmStyle { color: c.into(), ..ArmStyle::default() })?;
+        let g = arm::geometry(robot, &s.q)?;
+        let mid = g.chain[g.chain.len() / 2];
+        p.shapes.push(label(
+            (mid.x, mid.y),
+            format!("{}: q = ({:.4}, {:.4}, {:.4})", s.branch.name(), s.q[0], s.q[1], s.q[2]),
+            c,
+        ));
+    }
+    if errata::Params::of(robot).is_some() && robot.dof() == 3 {
+        let table3 = [1.5017, 1.7464, 0.0691];
+        add_arm(
+            &mut p,
+            robot,
+            &table3,
+            &ArmStyle { color: "#D55E00".into(), width: 3.0, opacity: 0.6, ..ArmStyle::default() },
+        )?;
+        let g = arm::geometry(robot, &table3)?;
+        p.shapes.push(label(
+            (g.tool.x, g.tool.y),
+            format!("report's Table 3 reaches ({:.4}, {:.4})", g.tool.x, g.tool.y),
+            "#D55E00",
+        ));
+    }
+    p.series.push(Series::new("target (1.5, 2.0)", vec![(target[0], target[1])]).color("#000000").markers());
+    Ok(Figure::new(
+        "fig04-ik-both-branches.svg",
+        Some(4),
+        &p,
+        "Both closed-form branches reach the target exactly; the report's Table 3 (orange, thin) misses it by 0.30 m in x and 0.52 m in y.",
+    ))
+}

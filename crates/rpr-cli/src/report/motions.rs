@@ -1,0 +1,140 @@
+//! Scenarios to sampled motions: loading (rpr-traj), sampling (rpr-traj's streaming
+//! [`rpr_traj::Sampler`]: exact IK, qd = J^-1 xdot, qdd = J^-1 (xddot - Jdot qd), RNEA
+//! torques) and collecting the samples into [`MotionData`].
+
+use std::path::Path;
+
+use rpr_dh::Robot;
+use rpr_traj::{Sampler, TrajError, Trajectory};
+
+use super::data::MotionData;
+use crate::error::{CliError, Result};
+
+/// Maps a trajectory error: scenario, reachability, singularity and limit problems are bad
+/// input (exit 2); failures inside the kinematics or dynamics are not.
+pub fn traj_err(e: TrajError) -> CliError {
+    match e {
+        TrajError::Kinematics { .. } | TrajError::Dynamics { .. } => CliError::Library(e.to_string()),
+        TrajError::Unreachable { .. } => CliError::Unreachable { pose: String::new(), reason: e.to_string() },
+        other => CliError::Scenario(other.to_string()),
+    }
+}
+
+/// A scenario ready to sample: its name, title, robot and trajectory.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    /// Short name (file stem).
+    pub name: String,
+    /// The scenario's title.
+    pub title: String,
+    /// The robot it runs on.
+    pub robot: Robot,
+    /// The trajectory.
+    pub traj: Trajectory,
+}
+
+/// The report's three motions, built into the binary (configs/scenarios/*.toml).
+pub const BUILTIN: [(&str, &str); 3] = [
+    ("fk-sweep", include_str!("../../../../configs/scenarios/fk-sweep.toml")),
+    ("ik-circle", include_str!("../../../../configs/scenarios/ik-circle.toml")),
+    ("pick-place", include_str!("../../../../configs/scenarios/pick-place.toml")),
+];
+
+/// Removes a top-level `robot = "..."` line, so a scenario runs on the robot given
+/// instead (the built-in scenarios name `../rpr.toml`, which need not exist beside the binary).
+/// The line is left empty so that line numbers in errors still match the file.
+pub fn strip_robot_line(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut top_level = true;
+    for line in text.lines() {
+        let t = line.trim_start();
+        if t.starts_with('[') {
+            top_level = false;
+        }
+        let is_robot =
+            top_level && t.strip_prefix("robot").is_some_and(|rest| rest.trim_start().starts_with('='));
+        if !is_robot {
+            out.push_str(line);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// Loads a scenario from its text. `file` names it in errors; `base` is the directory
+/// relative robot paths start from. With `force_robot` (the built-in motions, or the user
+/// gave `--robot`) the scenario runs on `robot` whatever file it names; otherwise on the
+/// robot file it names, or the built-in arm.
+pub fn load_str(text: &str, file: &str, base: &Path, robot: &Robot, force_robot: bool) -> Result<Loaded> {
+    let sc = if force_robot {
+        rpr_traj::Scenario::from_toml_str_named(&strip_robot_line(text), file, base)
+    } else {
+        rpr_traj::Scenario::from_toml_str_named(text, file, base)
+    }
+    .map_err(traj_err)?;
+    let robot = if force_robot { robot.clone() } else { sc.robot.clone() };
+    let name =
+        Path::new(file).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| file.into());
+    Ok(Loaded { name, title: sc.name.clone(), robot, traj: sc.trajectory })
+}
+
+/// Loads a scenario file.
+pub fn load_file(path: &Path, robot: &Robot, force_robot: bool) -> Result<Loaded> {
+    let text = std::fs::read_to_string(path).map_err(|source| CliError::ReadFile {
+        what: "scenario file",
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    load_str(&text, &path.display().to_string(), &base, robot, force_robot)
+}
+
+/// Samples a loaded scenario into memory (the report's motions are short; `rpr traj`
+/// streams instead).
+pub fn collect(l: &Loaded) -> Result<MotionData> {
+    let mut d = MotionData {
+        name: l.name.clone(),
+        title: l.title.clone(),
+        breakpoints: {
+            let mut b = vec![l.traj.motion.start()];
+            b.extend(l.traj.motion.breakpoints());
+            b.push(l.traj.motion.end());
+            b
+        },
+        ..MotionData::default()
+    };
+    let sampler = Sampler::new(&l.robot, &l.traj).map_err(traj_err)?;
+    sampler
+        .for_each(|s| {
+            d.t.push(s.t);
+            d.pose.push(s.pose);
+            d.q.push(s.q.clone());
+            d.qd.push(s.qd.clone());
+            d.qdd.push(s.qdd.clone());
+            d.tau.push(s.tau.clone());
+        })
+        .map_err(traj_err)?;
+    Ok(d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn strips_only_the_top_level_robot_key() {
+        let t = "name = \"x\"\nrobot = \"../rpr.toml\"\nrobots = 1\n[motion]\nrobot = 2\n";
+        // The line is blanked, not removed, so error line numbers still match the file.
+        assert_eq!(strip_robot_line(t), "name = \"x\"\n\nrobots = 1\n[motion]\nrobot = 2\n");
+    }
+
+    #[test]
+    fn builtin_scenarios_load_anywhere() {
+        let robot = Robot::report_arm();
+        for (name, text) in BUILTIN {
+            let l = load_str(text, name, Path::new("/nonexistent"), &robot, true).unwrap();
+            let d = collect(&l).unwrap();
+            assert!(d.len() > 50, "{name}: {}", d.len());
+        }
+    }
+}
