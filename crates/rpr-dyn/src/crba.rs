@@ -48,57 +48,88 @@ pub fn crba_alloc(robot: &Robot, q: &[f64]) -> Result<DMatrix<f64>, DynError> {
 }
 
 /// CRBA on placed nodes; writes `ws.mass`.
+///
+/// Tip first: column i is written as soon as the composite inertia of bodies i..n is
+/// known, then the composite is moved into the parent's frame. Two shortcuts that change
+/// no value: the composite of the whole chain is only needed for `M_11` (one quadratic
+/// form), and a force carried down to joint 1 is only needed for one component.
 #[inline(always)]
 pub(crate) fn composite(ws: &mut DynWorkspace) {
     let n = ws.bodies.len();
-    // Composite inertias, tip first.
-    let mut cm = 0.0;
-    let mut ch = Vector3::zeros();
-    let mut ci = Matrix3::zeros();
-    for i in (0..n).rev() {
-        let b = &ws.bodies[i];
-        if i + 1 < n {
-            // Child's composite (cm, ch, ci) moved from J_{i+1} to J_i.
-            let child = &ws.nodes[i + 1];
-            let (r, p) = (&child.r, &child.p);
-            let hr = r * ch;
-            let irt = r * ci * r.transpose();
-            let hp = hr.dot(p);
-            let pp = p.norm_squared();
-            let sym = p * hr.transpose();
-            let shifted = irt + Matrix3::identity() * (2.0 * hp + cm * pp)
-                - (sym + sym.transpose())
-                - p * p.transpose() * cm;
-            ch = hr + p * cm + b.h;
-            ci = shifted + b.io;
-            cm += b.mass;
-        } else {
-            cm = b.mass;
-            ch = b.h;
-            ci = b.io;
-        }
-        let node = &mut ws.nodes[i];
-        node.cm = cm;
-        node.ch = ch;
-        node.ci = ci;
+    let last = n - 1;
+    let lb = &ws.bodies[last];
+    let (mut cm, mut ch, mut ci) = (lb.mass, lb.h, lb.io);
+    if n == 1 {
+        ws.mass[(0, 0)] = if lb.revolute { ci[(2, 2)] } else { cm };
+        return;
     }
+    let mut i = last;
+    loop {
+        column(ws, i, cm, &ch, &ci);
+        // Move the composite (cm, ch, ci) of bodies i..n from J_i to J_{i-1}.
+        let (child, cb) = (&ws.nodes[i], &ws.bodies[i]);
+        let p = child.p;
+        let hr = cb.rot(child, &ch);
+        let hp = hr.dot(&p);
+        let diag = 2.0 * hp + cm * p.norm_squared();
+        let b = &ws.bodies[i - 1];
+        if i == 1 {
+            // Only M_11 is left: (R ci Rᵀ)_zz is the quadratic form of R's last row.
+            ws.mass[(0, 0)] = if b.revolute {
+                let rz = Vector3::new(cb.sa * child.s, cb.sa * child.c, cb.ca);
+                rz.dot(&(ci * rz)) + diag - 2.0 * p.z * hr.z - cm * p.z * p.z + b.io[(2, 2)]
+            } else {
+                cm + b.mass
+            };
+            return;
+        }
+        let ir = cb.rot_sym(child, &ci);
+        // I' = R I Rᵀ + 2 (h_r·p) E − (p h_rᵀ + h_r pᵀ) + m (|p|² E − p pᵀ)
+        let e = |r: usize, c: usize| -(p[r] * hr[c] + hr[r] * p[c]) - cm * p[r] * p[c];
+        let (xx, yy, zz) =
+            (ir[(0, 0)] + diag + e(0, 0), ir[(1, 1)] + diag + e(1, 1), ir[(2, 2)] + diag + e(2, 2));
+        let (xy, xz, yz) = (ir[(0, 1)] + e(0, 1), ir[(0, 2)] + e(0, 2), ir[(1, 2)] + e(1, 2));
+        ci = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz) + b.io;
+        ch = hr + p * cm + b.h;
+        cm += b.mass;
+        i -= 1;
+    }
+}
+
+/// Column (and row) i >= 1 of M from the composite inertia of bodies i..n in `J_i`.
+#[inline(always)]
+fn column(ws: &mut DynWorkspace, i: usize, cm: f64, ch: &Vector3<f64>, ci: &Matrix3<f64>) {
     let m = &mut ws.mass;
-    for i in 0..n {
-        let node = &ws.nodes[i];
-        let (mut f, mut t) = if ws.bodies[i].revolute {
-            (Vector3::new(-node.ch.y, node.ch.x, 0.0), node.ci.column(2).into_owned())
-        } else {
-            (Vector3::new(0.0, 0.0, node.cm), Vector3::new(node.ch.y, -node.ch.x, 0.0))
-        };
-        m[(i, i)] = if ws.bodies[i].revolute { t.z } else { f.z };
-        for j in (0..i).rev() {
-            let below = &ws.nodes[j + 1];
-            let rf = below.r * f;
-            t = below.r * t + cross(&below.p, &rf);
-            f = rf;
-            let mij = if ws.bodies[j].revolute { t.z } else { f.z };
-            m[(i, j)] = mij;
-            m[(j, i)] = mij;
-        }
+    // F = I^c S_i as (f, t): force and moment about the origin of J_i.
+    let (mut f, mut t) = if ws.bodies[i].revolute {
+        (Vector3::new(-ch.y, ch.x, 0.0), ci.column(2).into_owned())
+    } else {
+        (Vector3::new(0.0, 0.0, cm), Vector3::new(ch.y, -ch.x, 0.0))
+    };
+    m[(i, i)] = if ws.bodies[i].revolute { t.z } else { f.z };
+    for j in (1..i).rev() {
+        let (below, bb) = (&ws.nodes[j + 1], &ws.bodies[j + 1]);
+        let rf = bb.rot(below, &f);
+        t = bb.rot(below, &t) + cross(&below.p, &rf);
+        f = rf;
+        let mij = if ws.bodies[j].revolute { t.z } else { f.z };
+        m[(i, j)] = mij;
+        m[(j, i)] = mij;
     }
+    // Joint 1: one component of the force carried into J_1.
+    let (below, bb) = (&ws.nodes[1], &ws.bodies[1]);
+    let (s, c) = (below.s, below.c);
+    let fx = c * f.x - s * f.y;
+    let fy_ = s * f.x + c * f.y;
+    let rfz = bb.sa * fy_ + bb.ca * f.z;
+    let mi0 = if ws.bodies[0].revolute {
+        let rfy = bb.ca * fy_ - bb.sa * f.z;
+        let ty_ = s * t.x + c * t.y;
+        let rtz = bb.sa * ty_ + bb.ca * t.z;
+        rtz + below.p.x * rfy - below.p.y * fx
+    } else {
+        rfz
+    };
+    m[(i, 0)] = mi0;
+    m[(0, i)] = mi0;
 }

@@ -39,8 +39,8 @@ fn kinetic_placed(ws: &DynWorkspace, qd: &[f64]) -> f64 {
     let mut t = 0.0;
     for ((b, node), &qdi) in ws.bodies.iter().zip(&ws.nodes).zip(qd) {
         let vo = v + cross(&w, &node.p);
-        w = node.r.tr_mul(&w);
-        v = node.r.tr_mul(&vo);
+        w = b.rot_t(node, &w);
+        v = b.rot_t(node, &vo);
         if b.revolute {
             w.z += qdi;
         } else {

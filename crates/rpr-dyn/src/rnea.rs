@@ -136,7 +136,8 @@ pub(crate) fn pass<const VEL: bool, const ACC: bool>(
     inward(ws);
 }
 
-/// Outward pass on placed nodes (`r`, `p` filled): velocities, accelerations, body forces.
+/// Outward pass on placed nodes (`s`, `c`, `p` filled): velocities, accelerations, body
+/// forces. The first body, whose parent is the still base, is handled on its own.
 #[inline(always)]
 pub(crate) fn outward<const VEL: bool, const ACC: bool>(
     ws: &mut DynWorkspace,
@@ -145,20 +146,37 @@ pub(crate) fn outward<const VEL: bool, const ACC: bool>(
     a0: Vector3<f64>,
 ) {
     let n = ws.bodies.len();
-    let mut w = Vector3::zeros();
-    let mut wd = Vector3::zeros();
-    let mut a = a0;
-    for i in 0..n {
+    let mut w;
+    let mut wd;
+    let mut a;
+    {
+        // Body 1: w_0 = wd_0 = 0, a_0 = -g.
+        let b = &ws.bodies[0];
+        let node = &mut ws.nodes[0];
+        let qdi = if VEL { qd[0] } else { 0.0 };
+        let qddi = if ACC { qdd[0] } else { 0.0 };
+        a = b.rot_t(node, &a0);
+        if b.revolute {
+            w = Vector3::new(0.0, 0.0, qdi);
+            wd = Vector3::new(0.0, 0.0, qddi);
+        } else {
+            w = Vector3::zeros();
+            wd = Vector3::zeros();
+            a.z += qddi;
+        }
+        forces::<VEL, ACC>(b, node, &w, &wd, &a);
+    }
+    for i in 1..n {
         let b = &ws.bodies[i];
         let node = &mut ws.nodes[i];
-        let (r, p) = (&node.r, &node.p);
+        let p = &node.p;
         let qdi = if VEL { qd[i] } else { 0.0 };
         let qddi = if ACC { qdd[i] } else { 0.0 };
         if VEL {
             let ap = a + cross(&wd, p) + cross(&w, &cross(&w, p));
-            let wl = r.tr_mul(&w);
-            let wdl = r.tr_mul(&wd);
-            let al = r.tr_mul(&ap);
+            let wl = b.rot_t(node, &w);
+            let wdl = b.rot_t(node, &wd);
+            let al = b.rot_t(node, &ap);
             if b.revolute {
                 w = Vector3::new(wl.x, wl.y, wl.z + qdi);
                 wd = Vector3::new(wdl.x + wl.y * qdi, wdl.y - wl.x * qdi, wdl.z + qddi);
@@ -169,50 +187,62 @@ pub(crate) fn outward<const VEL: bool, const ACC: bool>(
                 let k = 2.0 * qdi;
                 a = Vector3::new(al.x + k * wl.y, al.y - k * wl.x, al.z + qddi);
             }
-            let iw = b.io * w;
-            node.f = a * b.mass + cross(&wd, &b.h) + cross(&w, &cross(&w, &b.h));
-            node.n = b.io * wd + cross(&w, &iw) + cross(&b.h, &a);
-            node.w = w;
-            node.wd = wd;
-            node.a = a;
-        } else {
+        } else if ACC {
             // No velocity: w = 0 throughout; wd and a only from qdd and gravity.
-            if ACC {
-                let ap = a + cross(&wd, p);
-                wd = r.tr_mul(&wd);
-                a = r.tr_mul(&ap);
-                if b.revolute {
-                    wd.z += qddi;
-                } else {
-                    a.z += qddi;
-                }
-                node.f = a * b.mass + cross(&wd, &b.h);
-                node.n = b.io * wd + cross(&b.h, &a);
+            let ap = a + cross(&wd, p);
+            wd = b.rot_t(node, &wd);
+            a = b.rot_t(node, &ap);
+            if b.revolute {
+                wd.z += qddi;
             } else {
-                a = r.tr_mul(&a);
-                node.f = a * b.mass;
-                node.n = cross(&b.h, &a);
+                a.z += qddi;
             }
+        } else {
+            a = b.rot_t(node, &a);
         }
+        forces::<VEL, ACC>(b, node, &w, &wd, &a);
     }
+}
+
+/// Net force and moment (about the origin) on a body from its motion.
+#[inline(always)]
+fn forces<const VEL: bool, const ACC: bool>(
+    b: &crate::workspace::Body,
+    node: &mut crate::workspace::Node,
+    w: &Vector3<f64>,
+    wd: &Vector3<f64>,
+    a: &Vector3<f64>,
+) {
+    if VEL {
+        let iw = b.io * w;
+        node.f = a * b.mass + cross(wd, &b.h) + cross(w, &cross(w, &b.h));
+        node.n = b.io * wd + cross(w, &iw) + cross(&b.h, a);
+    } else if ACC {
+        node.f = a * b.mass + cross(wd, &b.h);
+        node.n = b.io * wd + cross(&b.h, a);
+    } else {
+        node.f = a * b.mass;
+        node.n = cross(&b.h, a);
+    }
+    node.w = *w;
+    node.wd = *wd;
+    node.a = *a;
 }
 
 /// Inward pass: joint forces from body forces; writes `ws.tau`.
 #[inline(always)]
 pub(crate) fn inward(ws: &mut DynWorkspace) {
     let n = ws.bodies.len();
-    let mut fc = Vector3::zeros();
-    let mut nc = Vector3::zeros();
-    for i in (0..n).rev() {
+    let last = n - 1;
+    let mut fc = ws.nodes[last].f;
+    let mut nc = ws.nodes[last].n;
+    ws.tau[last] = if ws.bodies[last].revolute { nc.z } else { fc.z };
+    for i in (0..last).rev() {
         let node = &ws.nodes[i];
-        let mut f = node.f;
-        let mut m = node.n;
-        if i + 1 < n {
-            let child = &ws.nodes[i + 1];
-            let rf = child.r * fc;
-            f += rf;
-            m += child.r * nc + cross(&child.p, &rf);
-        }
+        let (child, cb) = (&ws.nodes[i + 1], &ws.bodies[i + 1]);
+        let rf = cb.rot(child, &fc);
+        let f = node.f + rf;
+        let m = node.n + cb.rot(child, &nc) + cross(&child.p, &rf);
         ws.tau[i] = if ws.bodies[i].revolute { m.z } else { f.z };
         fc = f;
         nc = m;

@@ -1,22 +1,45 @@
 //! The caller-owned workspace: per-body constants precomputed once, and every buffer the
 //! algorithms write into, so that repeated calls allocate nothing.
 
-use nalgebra::{DMatrix, Matrix3, Vector3};
-use rpr_dh::{JointKind, Robot};
+use nalgebra::{DMatrix, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use rpr_dh::{Convention, JointKind, Robot};
 
 use crate::DynError;
 
-/// Constant data of body i, expressed in its *motion frame* `J_i`: the frame reached after
-/// `pre_i · Motion(q_i)`, in which the joint axis is z. Frame i of the robot file is
-/// `J_i · post_i`.
+/// Constant data of body i, expressed in its *motion frame* `J_i`, in which the joint
+/// axis is z and the transform from `J_{i-1}` has the canonical (Craig) form
+///
+/// ```text
+/// T(J_{i-1}, J_i) = RotX(alpha) · TransX(a) · RotZ(theta) · TransZ(d)
+/// ```
+///
+/// with the joint variable added to `theta` (revolute) or `d` (prismatic). Modified DH
+/// rows are already of this form (`J_i` = frame i). A standard row i,
+/// `RotZ(theta_i) TransZ(d_i) TransX(a_i) RotX(alpha_i)`, is brought to it by moving its
+/// `TransX(a_i) RotX(alpha_i)` into the next joint's transform (they commute with nothing,
+/// but the joint motion commutes with `RotZ` and `TransZ`): `J_i = frame_i ·
+/// (TransX(a_i) RotX(alpha_i))⁻¹`, and joint i+1's canonical `(alpha, a)` are
+/// `(alpha_i, a_i)`. Both give the same chain of rigid motions as the robot's
+/// `Placement`s (`pre · Motion(q) · post`); the link data are moved into `J_i` once.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Body {
     /// Revolute (true) or prismatic (false).
     pub revolute: bool,
-    /// Rotation of the axis frame (before the motion) in `J_{i-1}`: that of `post_{i-1} · pre_i`.
-    pub rc: Matrix3<f64>,
-    /// Origin of the axis frame in `J_{i-1}`, m.
-    pub pc: Vector3<f64>,
+    /// sin, cos of the canonical twist alpha, and its squares and product.
+    pub sa: f64,
+    pub ca: f64,
+    pub sa2: f64,
+    pub ca2: f64,
+    pub sca: f64,
+    /// The canonical length a, m, and offsets theta (rad) and d (m).
+    pub a: f64,
+    pub theta: f64,
+    pub d: f64,
+    /// sin, cos of theta (used as is by prismatic joints).
+    pub st: f64,
+    pub ct: f64,
+    /// Origin of `J_i` in `J_{i-1}`, `(a, -sa d, ca d)`, for revolute joints (constant).
+    pub p0: Vector3<f64>,
     /// Mass, kg.
     pub mass: f64,
     /// First moment of mass `m c` in `J_i`, kg m.
@@ -25,11 +48,64 @@ pub(crate) struct Body {
     pub io: Matrix3<f64>,
 }
 
+impl Body {
+    /// `R v` with `R = RotX(alpha) RotZ(theta)` the rotation of `J_i` in `J_{i-1}`.
+    #[inline(always)]
+    pub fn rot(&self, node: &Node, v: &Vector3<f64>) -> Vector3<f64> {
+        let (s, c) = (node.s, node.c);
+        let ux = c * v.x - s * v.y;
+        let uy = s * v.x + c * v.y;
+        Vector3::new(ux, self.ca * uy - self.sa * v.z, self.sa * uy + self.ca * v.z)
+    }
+
+    /// `Rᵀ v`.
+    #[inline(always)]
+    pub fn rot_t(&self, node: &Node, v: &Vector3<f64>) -> Vector3<f64> {
+        let (s, c) = (node.s, node.c);
+        let uy = self.ca * v.y + self.sa * v.z;
+        let uz = self.ca * v.z - self.sa * v.y;
+        Vector3::new(c * v.x + s * uy, c * uy - s * v.x, uz)
+    }
+
+    /// `R` as a matrix.
+    #[inline(always)]
+    pub fn rot_matrix(&self, node: &Node) -> Matrix3<f64> {
+        let (s, c, sa, ca) = (node.s, node.c, self.sa, self.ca);
+        Matrix3::new(c, -s, 0.0, ca * s, ca * c, -sa, sa * s, sa * c, ca)
+    }
+
+    /// `R S Rᵀ` for a symmetric `S`: a rotation about z by theta, then about x by alpha,
+    /// each acting on a 2×2 block and a 2-vector of the tensor.
+    #[inline(always)]
+    pub fn rot_sym(&self, node: &Node, m: &Matrix3<f64>) -> Matrix3<f64> {
+        let (s, c) = (node.s, node.c);
+        let (c2, s2, cs) = (c * c, s * s, c * s);
+        let (xx, yy, zz, xy, xz, yz) = (m[(0, 0)], m[(1, 1)], m[(2, 2)], m[(0, 1)], m[(0, 2)], m[(1, 2)]);
+        // RotZ(theta): the x-y block and the (xz, yz) vector turn.
+        let cross_term = 2.0 * cs * xy;
+        let xx1 = c2 * xx - cross_term + s2 * yy;
+        let yy1 = s2 * xx + cross_term + c2 * yy;
+        let xy1 = cs * (xx - yy) + (c2 - s2) * xy;
+        let xz1 = c * xz - s * yz;
+        let yz1 = s * xz + c * yz;
+        // RotX(alpha): the y-z block and the (xy, xz) vector turn.
+        let (ca2, sa2, sca) = (self.ca2, self.sa2, self.sca);
+        let cross_term = 2.0 * sca * yz1;
+        let yy2 = ca2 * yy1 - cross_term + sa2 * zz;
+        let zz2 = sa2 * yy1 + cross_term + ca2 * zz;
+        let yz2 = sca * (yy1 - zz) + (ca2 - sa2) * yz1;
+        let xy2 = self.ca * xy1 - self.sa * xz1;
+        let xz2 = self.sa * xy1 + self.ca * xz1;
+        Matrix3::new(xx1, xy2, xz2, xy2, yy2, yz2, xz2, yz2, zz2)
+    }
+}
+
 /// Per-call state of body i (overwritten by each algorithm).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Node {
-    /// Rotation of `J_i` in `J_{i-1}` at the current q.
-    pub r: Matrix3<f64>,
+    /// sin and cos of the total theta of joint i at the current q.
+    pub s: f64,
+    pub c: f64,
     /// Origin of `J_i` in `J_{i-1}` at the current q, m.
     pub p: Vector3<f64>,
     /// Angular velocity (rad/s), angular acceleration (rad/s^2) and origin acceleration
@@ -51,7 +127,8 @@ pub(crate) struct Node {
 
 impl Node {
     const ZERO: Node = Node {
-        r: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+        s: 0.0,
+        c: 1.0,
         p: Vector3::new(0.0, 0.0, 0.0),
         w: Vector3::new(0.0, 0.0, 0.0),
         wd: Vector3::new(0.0, 0.0, 0.0),
@@ -72,10 +149,11 @@ impl Node {
 /// [`crate::forward_dynamics`], ... as often as needed: they allocate nothing.
 ///
 /// At construction each link's mass, COM and inertia (given in frame i by the robot file)
-/// are moved into the joint's motion frame `J_i` (the frame after `pre_i · Motion(q_i)`,
-/// where the joint axis is z), and the constant part of each joint transform
-/// `post_{i-1} · pre_i` is stored as a rotation and a translation, so the hot loops are
-/// 3-vector algebra only, with one `sin_cos` per revolute joint.
+/// are moved into the joint's motion frame `J_i` (joint axis = z; frame i itself for a
+/// modified-DH table), and each joint transform is stored in the canonical form
+/// `RotX(alpha) TransX(a) RotZ(theta) TransZ(d)` with the sines and cosines of the
+/// constant angles, so the hot loops are 3-vector algebra only (a rotation by it costs 12
+/// flops), with one `sin_cos` per revolute joint.
 ///
 /// A workspace belongs to the robot it was built from (or to an identical copy, such as
 /// one from [`Robot::with_gravity`]: gravity is always read from the robot passed to each
@@ -99,23 +177,44 @@ impl DynWorkspace {
     /// Precomputes the per-body constants of `robot` and allocates every buffer.
     pub fn new(robot: &Robot) -> DynWorkspace {
         let n = robot.dof();
-        let placements = robot.placements();
+        let joints = robot.joints();
         let mut bodies = Vec::with_capacity(n);
-        for (i, joint) in robot.joints().iter().enumerate() {
-            let pl = &placements[i];
-            let before = if i == 0 { pl.pre } else { placements[i - 1].post * pl.pre };
-            let rc = *before.rotation.to_rotation_matrix().matrix();
-            let pc = before.translation.vector;
-            // Link data from frame i to J_i: x_J = post * x_i.
-            let post_r = *pl.post.rotation.to_rotation_matrix().matrix();
+        for (i, joint) in joints.iter().enumerate() {
+            let row = &joint.dh;
+            // Canonical (alpha, a) of joint i, and the transform from frame i to J_i.
+            let (alpha, a, to_motion) = match robot.convention() {
+                Convention::Modified => (row.alpha, row.a, Isometry3::identity()),
+                Convention::Standard => {
+                    let (alpha, a) =
+                        if i == 0 { (0.0, 0.0) } else { (joints[i - 1].dh.alpha, joints[i - 1].dh.a) };
+                    // J_i = frame_i (TransX(a_i) RotX(alpha_i))^-1, so x_J = TransX(a_i) RotX(alpha_i) x_i.
+                    let post = Isometry3::from_parts(
+                        Translation3::new(row.a, 0.0, 0.0),
+                        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), row.alpha),
+                    );
+                    (alpha, a, post)
+                }
+            };
+            let r = *to_motion.rotation.to_rotation_matrix().matrix();
             let link = &joint.link;
-            let c = post_r * link.com + pl.post.translation.vector;
-            let ic = post_r * link.inertia * post_r.transpose();
+            let c = r * link.com + to_motion.translation.vector;
+            let ic = r * link.inertia * r.transpose();
             let io = ic + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * link.mass;
+            let (sa, ca) = alpha.sin_cos();
+            let (st, ct) = row.theta.sin_cos();
             bodies.push(Body {
                 revolute: joint.kind == JointKind::Revolute,
-                rc,
-                pc,
+                sa,
+                ca,
+                sa2: sa * sa,
+                ca2: ca * ca,
+                sca: sa * ca,
+                a,
+                theta: row.theta,
+                d: row.d,
+                st,
+                ct,
+                p0: Vector3::new(a, -sa * row.d, ca * row.d),
                 mass: link.mass,
                 h: c * link.mass,
                 io: (io + io.transpose()) * 0.5,
@@ -167,40 +266,33 @@ impl DynWorkspace {
     }
 }
 
-/// The transform of joint i from `J_{i-1}` to `J_i` at joint value `q`: rotation and origin.
-///
-/// Revolute: `R = Rc · Rz(q)`, `p = pc`. Prismatic: `R = Rc`, `p = pc + Rc e_z q`.
+/// Fills `s`, `c`, `p` of every node for joint vector `q` (lengths already checked):
+/// one `sin_cos` per revolute joint.
 #[inline(always)]
-pub(crate) fn joint_frame(b: &Body, q: f64) -> (Matrix3<f64>, Vector3<f64>) {
-    if b.revolute {
-        let (s, c) = q.sin_cos();
-        let c0 = b.rc.column(0);
-        let c1 = b.rc.column(1);
-        let r = Matrix3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, b.rc.column(2).into_owned()]);
-        (r, b.pc)
-    } else {
-        (b.rc, b.pc + b.rc.column(2) * q)
-    }
-}
-
-/// Fills `r`, `p` of every node for joint vector `q` (lengths already checked).
-#[inline]
 pub(crate) fn place(ws: &mut DynWorkspace, q: &[f64]) {
     for ((node, b), &qi) in ws.nodes.iter_mut().zip(ws.bodies.iter()).zip(q) {
-        let (r, p) = joint_frame(b, qi);
-        node.r = r;
-        node.p = p;
+        if b.revolute {
+            let (s, c) = (b.theta + qi).sin_cos();
+            node.s = s;
+            node.c = c;
+            node.p = b.p0;
+        } else {
+            let d = b.d + qi;
+            node.s = b.st;
+            node.c = b.ct;
+            node.p = Vector3::new(b.a, -b.sa * d, b.ca * d);
+        }
     }
 }
 
-/// Fills the world poses `rw`, `pw` from `r`, `p` (call [`place`] first).
+/// Fills the world poses `rw`, `pw` (call [`place`] first).
 #[inline]
 pub(crate) fn place_world(ws: &mut DynWorkspace) {
     let mut rw = Matrix3::identity();
     let mut pw = Vector3::zeros();
-    for node in ws.nodes.iter_mut() {
+    for (node, b) in ws.nodes.iter_mut().zip(&ws.bodies) {
         pw += rw * node.p;
-        rw *= node.r;
+        rw *= b.rot_matrix(node);
         node.rw = rw;
         node.pw = pw;
     }

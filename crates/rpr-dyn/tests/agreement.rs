@@ -142,3 +142,27 @@ fn massless_chain_is_a_named_error_in_forward_dynamics() {
     assert!(matches!(err, DynError::NotPositiveDefinite { index: 0, .. }), "{err}");
     assert!(err.to_string().contains("\"only\""), "{err}");
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The potential energy from the crate's internal frames equals the one from rpr-dh's
+    /// own frames (`Robot::frames_into`), in both conventions: the internal canonical motion
+    /// frames place every link where the robot description does.
+    #[test]
+    fn energies_agree_with_rpr_dh_frames_and_the_mass_matrix(robot in rpr_dh::strategy::robots(1..=7), seed in any::<u64>()) {
+        let (q, qd, _) = state(&robot, seed);
+        let n = robot.dof();
+        let frames = robot.frames(&q).unwrap();
+        let g = robot.gravity();
+        let u: f64 = (0..n).map(|i| -robot.joints()[i].link.mass * g.dot(&(frames[i] * nalgebra::Point3::from(robot.joints()[i].link.com)).coords)).sum();
+        let mut ws = DynWorkspace::new(&robot);
+        let e = energy(&robot, &mut ws, &q, &qd).unwrap();
+        prop_assert!((e.potential - u).abs() < 1e-10 * (1.0 + u.abs()), "{} vs {u}", e.potential);
+        let m = crba_alloc(&robot, &q).unwrap();
+        let v = DVector::from_column_slice(&qd);
+        let t = 0.5 * v.dot(&(&m * &v));
+        prop_assert!((e.kinetic - t).abs() < 1e-10 * (1.0 + t.abs()), "{} vs {t}", e.kinetic);
+        prop_assert!((e.total - (e.kinetic + e.potential)).abs() == 0.0);
+    }
+}
