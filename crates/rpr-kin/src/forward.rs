@@ -6,10 +6,13 @@
 //! `T(0, tool) = T(0, n) · T_tool`. The joint axis of joint i is the z axis of the *axis
 //! frame* `T(0, i-1) · pre_i` (frame i in modified DH, frame i-1 in standard DH).
 //!
-//! The product is evaluated on rotation matrices with the joint motion applied in closed
-//! form (a rotation about z touches two columns: 12 multiplications; a slide along z one
-//! column), and identity `pre`/`post` factors are skipped. One `sin_cos` per revolute joint
-//! is the only transcendental work.
+//! With a workspace, each DH row is applied as its elementary factors in place on the
+//! rotation's columns (RotX: two columns, free for alpha = ±pi/2 or pi; TransX/TransZ: one
+//! column, skipped when zero; RotZ(theta + q): two columns), the joint variable merged into
+//! theta or d. One `sin_cos` per revolute joint is the only transcendental work; the
+//! constant rows are compiled once in [`Workspace::new`]. Without a workspace
+//! ([`frames_into`], [`tool_pose`]) the rows come from rpr-dh's [`Placement`](rpr_dh::Placement)s as
+//! full products, a second, independent implementation the tests hold equal.
 
 use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
 use rpr_dh::{JointKind, Robot};
@@ -19,57 +22,217 @@ use crate::pose::{Pose, from_isometry};
 use crate::trig;
 use crate::workspace::Workspace;
 
-/// A rigid transform as a plain rotation matrix and translation (the hot-path form).
-#[derive(Debug, Clone, Copy)]
+/// A rigid transform as plain arrays (the hot-path form): the rotation's columns x, y, z
+/// (the frame's axes in the base frame) and the origin p.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Rt {
-    pub r: Matrix3<f64>,
-    pub p: Vector3<f64>,
+    pub x: [f64; 3],
+    pub y: [f64; 3],
+    pub z: [f64; 3],
+    pub p: [f64; 3],
+}
+
+#[inline(always)]
+fn lin2(a: [f64; 3], sa: f64, b: [f64; 3], sb: f64) -> [f64; 3] {
+    [a[0] * sa + b[0] * sb, a[1] * sa + b[1] * sb, a[2] * sa + b[2] * sb]
+}
+
+#[inline(always)]
+fn neg(a: [f64; 3]) -> [f64; 3] {
+    [-a[0], -a[1], -a[2]]
 }
 
 impl Rt {
     pub(crate) const IDENTITY: Rt =
-        Rt { r: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0), p: Vector3::new(0.0, 0.0, 0.0) };
+        Rt { x: [1.0, 0.0, 0.0], y: [0.0, 1.0, 0.0], z: [0.0, 0.0, 1.0], p: [0.0; 3] };
 
     #[inline(always)]
     pub(crate) fn from_pose(p: &Pose) -> Rt {
-        Rt { r: *p.rotation.matrix(), p: p.translation.vector }
+        let m = p.rotation.matrix();
+        let c = |j: usize| [m[(0, j)], m[(1, j)], m[(2, j)]];
+        let t = p.translation.vector;
+        Rt { x: c(0), y: c(1), z: c(2), p: [t.x, t.y, t.z] }
     }
 
     #[inline(always)]
     pub(crate) fn to_pose(self) -> Pose {
-        Pose::from_parts(Translation3::from(self.p), Rotation3::from_matrix_unchecked(self.r))
+        let (x, y, z) = (self.x, self.y, self.z);
+        let m = Matrix3::new(x[0], y[0], z[0], x[1], y[1], z[1], x[2], y[2], z[2]);
+        Pose::from_parts(
+            Translation3::new(self.p[0], self.p[1], self.p[2]),
+            Rotation3::from_matrix_unchecked(m),
+        )
+    }
+
+    /// `R v`.
+    #[inline(always)]
+    fn rotate(&self, v: [f64; 3]) -> [f64; 3] {
+        let (x, y, z) = (self.x, self.y, self.z);
+        [
+            x[0] * v[0] + y[0] * v[1] + z[0] * v[2],
+            x[1] * v[0] + y[1] * v[1] + z[1] * v[2],
+            x[2] * v[0] + y[2] * v[1] + z[2] * v[2],
+        ]
     }
 
     #[inline(always)]
     pub(crate) fn mul(&self, o: &Rt) -> Rt {
-        Rt { r: self.r * o.r, p: self.r * o.p + self.p }
+        let q = self.rotate(o.p);
+        Rt {
+            x: self.rotate(o.x),
+            y: self.rotate(o.y),
+            z: self.rotate(o.z),
+            p: [q[0] + self.p[0], q[1] + self.p[1], q[2] + self.p[2]],
+        }
     }
 
     /// `self · Motion(q)`.
     #[inline(always)]
-    pub(crate) fn apply_motion(&mut self, kind: JointKind, q: f64) {
+    fn apply_motion(&mut self, kind: JointKind, q: f64) {
         match kind {
             JointKind::Revolute => {
                 let (s, c) = trig::sin_cos(q);
-                let x = self.r.column(0).into_owned();
-                let y = self.r.column(1).into_owned();
-                self.r.set_column(0, &(x * c + y * s));
-                self.r.set_column(1, &(y * c - x * s));
+                self.rot_z(s, c);
             }
-            JointKind::Prismatic => {
-                let z = self.r.column(2).into_owned();
-                self.p += z * q;
-            }
+            JointKind::Prismatic => self.trans(2, q),
         }
     }
 }
 
-/// The constant factors of one joint, as matrices; `None` is the identity.
-#[derive(Debug, Clone, Copy)]
+/// A twist about x, with the quarter turns (and no turn) recognised so that they cost
+/// column moves instead of multiplications.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Twist {
+    /// alpha = 0.
+    Zero,
+    /// alpha = ±pi/2 (`sa` = ±1, `ca` = 0 exactly: the fl(pi/2) residue of 6e-17 is dropped).
+    Quarter(f64),
+    /// alpha = pi.
+    Half,
+    /// Any other angle, as (sin, cos).
+    General(f64, f64),
+}
+
+impl Twist {
+    fn new(alpha: f64) -> Twist {
+        let (sa, ca) = alpha.sin_cos();
+        if alpha == 0.0 {
+            Twist::Zero
+        } else if ca.abs() < 1e-15 {
+            Twist::Quarter(sa.signum())
+        } else if sa.abs() < 1e-15 && ca < 0.0 {
+            Twist::Half
+        } else {
+            Twist::General(sa, ca)
+        }
+    }
+}
+
+/// One DH row compiled for the forward recursion: elementary factors applied in place,
+/// zero parameters skipped, the joint variable merged into theta or d.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct JointConst {
     pub kind: JointKind,
-    pub pre: Option<Rt>,
-    pub post: Option<Rt>,
+    pub modified: bool,
+    pub twist: Twist,
+    pub a: f64,
+    pub d: f64,
+    pub theta: f64,
+    /// (sin, cos) of the theta offset (used by prismatic joints and the tool).
+    pub st: f64,
+    pub ct: f64,
+}
+
+impl JointConst {
+    fn new(kind: JointKind, modified: bool, row: &rpr_dh::DhRow) -> JointConst {
+        let (st, ct) = row.theta.sin_cos();
+        JointConst {
+            kind,
+            modified,
+            twist: Twist::new(row.alpha),
+            a: row.a,
+            d: row.d,
+            theta: row.theta,
+            st,
+            ct,
+        }
+    }
+}
+
+impl Rt {
+    /// `self · RotX(alpha)`: columns y and z turn.
+    #[inline(always)]
+    fn rot_x(&mut self, tw: Twist) {
+        let (y, z) = (self.y, self.z);
+        match tw {
+            Twist::Zero => {}
+            Twist::Quarter(s) => {
+                if s > 0.0 {
+                    (self.y, self.z) = (z, neg(y));
+                } else {
+                    (self.y, self.z) = (neg(z), y);
+                }
+            }
+            Twist::Half => (self.y, self.z) = (neg(y), neg(z)),
+            Twist::General(sa, ca) => {
+                self.y = lin2(y, ca, z, sa);
+                self.z = lin2(z, ca, y, -sa);
+            }
+        }
+    }
+
+    /// `self · RotZ(theta)` given (sin, cos): columns x and y turn.
+    #[inline(always)]
+    fn rot_z(&mut self, s: f64, c: f64) {
+        let (x, y) = (self.x, self.y);
+        self.x = lin2(x, c, y, s);
+        self.y = lin2(y, c, x, -s);
+    }
+
+    /// `self · Trans(axis k, l)` (k = 0: x, 2: z).
+    #[inline(always)]
+    fn trans(&mut self, k: usize, l: f64) {
+        if l != 0.0 {
+            let col = if k == 0 { self.x } else { self.z };
+            self.p = [self.p[0] + col[0] * l, self.p[1] + col[1] * l, self.p[2] + col[2] * l];
+        }
+    }
+
+    /// `self · T(row)` for a compiled row with joint value `q` (0 for the tool).
+    /// Returns the joint's axis frame (z, origin) before the motion.
+    #[inline(always)]
+    pub(crate) fn apply_row(&mut self, jc: &JointConst, q: f64, is_joint: bool) -> Axis {
+        let (theta_s, theta_c, d) = match (is_joint, jc.kind) {
+            (true, JointKind::Revolute) => {
+                let (s, c) = trig::sin_cos(jc.theta + q);
+                (s, c, jc.d)
+            }
+            (true, JointKind::Prismatic) => (jc.st, jc.ct, jc.d + q),
+            (false, _) => (jc.st, jc.ct, jc.d),
+        };
+        let skip_rz = !is_joint || jc.kind == JointKind::Prismatic;
+        if jc.modified {
+            // RotX(alpha) TransX(a) | RotZ(theta) TransZ(d)
+            self.rot_x(jc.twist);
+            self.trans(0, jc.a);
+            let axis = Axis { z: Vector3::from(self.z), p: Vector3::from(self.p) };
+            if !(skip_rz && jc.theta == 0.0) {
+                self.rot_z(theta_s, theta_c);
+            }
+            self.trans(2, d);
+            axis
+        } else {
+            // | RotZ(theta) TransZ(d) TransX(a) RotX(alpha)
+            let axis = Axis { z: Vector3::from(self.z), p: Vector3::from(self.p) };
+            if !(skip_rz && jc.theta == 0.0) {
+                self.rot_z(theta_s, theta_c);
+            }
+            self.trans(2, d);
+            self.trans(0, jc.a);
+            self.rot_x(jc.twist);
+            axis
+        }
+    }
 }
 
 /// A joint axis in the base frame: unit direction `z` and a point `p` on it (the axis
@@ -86,46 +249,34 @@ fn rt_or_none(p: &nalgebra::Isometry3<f64>) -> Option<Rt> {
     if is_id { None } else { Some(Rt::from_pose(&from_isometry(p))) }
 }
 
-/// The robot's constant factors in hot-path form (done once, in [`Workspace::new`]).
-pub(crate) fn compile(robot: &Robot) -> (Vec<JointConst>, Rt) {
-    let joints = robot
-        .joints()
-        .iter()
-        .zip(robot.placements())
-        .map(|(j, p)| JointConst { kind: j.kind, pre: rt_or_none(&p.pre), post: rt_or_none(&p.post) })
-        .collect();
-    (joints, Rt::from_pose(&from_isometry(robot.tool_transform())))
+/// The robot's rows in hot-path form (done once, in [`Workspace::new`]): the joints, then the tool.
+pub(crate) fn compile(robot: &Robot) -> (Vec<JointConst>, JointConst) {
+    let modified = robot.convention() == rpr_dh::Convention::Modified;
+    let joints = robot.joints().iter().map(|j| JointConst::new(j.kind, modified, &j.dh)).collect();
+    (joints, JointConst::new(JointKind::Revolute, modified, robot.tool()))
 }
 
-/// The forward recursion on compiled constants. `frames` has n + 1 entries; `axes`, when
+/// The forward recursion on compiled rows. `frames` has n + 1 entries; `axes`, when
 /// given, n entries.
 #[inline(always)]
 pub(crate) fn fk_core(
     joints: &[JointConst],
-    tool: &Rt,
+    tool: &JointConst,
     q: &[f64],
-    frames: &mut [Rt],
+    frames: &mut [Pose],
     mut axes: Option<&mut [Axis]>,
 ) {
     let n = joints.len();
     let mut t = Rt::IDENTITY;
     for i in 0..n {
-        let jc = &joints[i];
-        let mut a = match &jc.pre {
-            Some(pre) => t.mul(pre),
-            None => t,
-        };
-        if let Some(ax) = axes.as_deref_mut() {
-            ax[i] = Axis { z: a.r.column(2).into_owned(), p: a.p };
+        let ax = t.apply_row(&joints[i], q[i], true);
+        if let Some(a) = axes.as_deref_mut() {
+            a[i] = ax;
         }
-        a.apply_motion(jc.kind, q[i]);
-        t = match &jc.post {
-            Some(post) => a.mul(post),
-            None => a,
-        };
-        frames[i] = t;
+        frames[i] = t.to_pose();
     }
-    frames[n] = t.mul(tool);
+    t.apply_row(tool, 0.0, false);
+    frames[n] = t.to_pose();
 }
 
 /// Every joint frame and the tool pose, into the workspace: entry i of the returned slice
@@ -148,9 +299,6 @@ pub fn forward_kinematics<'w>(
     ws.check(robot);
     check_vec("q", ws.dof, q)?;
     ws.run_fk(q, false);
-    for (out, rt) in ws.frames.iter_mut().zip(ws.rts.iter()) {
-        *out = rt.to_pose();
-    }
     Ok(&ws.frames)
 }
 
@@ -165,10 +313,7 @@ pub fn forward_kinematics_into(
     ws.check(robot);
     check_vec("q", ws.dof, q)?;
     crate::error::check_len("frames buffer", ws.dof + 1, out.len())?;
-    ws.run_fk(q, false);
-    for (o, rt) in out.iter_mut().zip(ws.rts.iter()) {
-        *o = rt.to_pose();
-    }
+    fk_core(&ws.joints, &ws.tool, q, out, None);
     Ok(())
 }
 
@@ -177,7 +322,7 @@ pub fn tool_pose_ws(robot: &Robot, ws: &mut Workspace, q: &[f64]) -> Result<Pose
     ws.check(robot);
     check_vec("q", ws.dof, q)?;
     ws.run_fk(q, false);
-    Ok(ws.rts[ws.dof].to_pose())
+    Ok(ws.frames[ws.dof])
 }
 
 /// Every joint frame and the tool pose into a caller-owned buffer of `dof() + 1` poses,

@@ -50,7 +50,7 @@ pub fn jacobian<'w>(robot: &Robot, ws: &'w mut Workspace, q: &[f64]) -> Result<&
 /// FK with axes, then the columns of J into `ws.j6`.
 pub(crate) fn fill_jacobian(ws: &mut Workspace, q: &[f64]) {
     ws.run_fk(q, true);
-    let pe = ws.rts[ws.dof].p;
+    let pe = ws.frames[ws.dof].translation.vector;
     for i in 0..ws.dof {
         let ax = ws.axes[i];
         let mut col = ws.j6.column_mut(i);

@@ -79,7 +79,7 @@ pub fn jacobian_and_dot<'w>(
             JointKind::Prismatic => v0 += ax.z * qdi,
         }
     }
-    let pe = ws.rts[n].p;
+    let pe = ws.frames[n].translation.vector;
     let pedot = v0 + w.cross(&pe);
     for i in 0..n {
         let ax = ws.axes[i];

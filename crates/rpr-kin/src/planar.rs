@@ -61,7 +61,7 @@ impl PlanarModel {
         let not_planar = |reason: String| KinError::NotPlanar { robot: robot.name().to_string(), reason };
         let n = robot.dof();
         let (consts, tool) = compile(robot);
-        let mut rts = vec![Rt::IDENTITY; n + 1];
+        let mut rts = vec![crate::Pose::identity(); n + 1];
         let mut axes = vec![Axis::default(); n];
         let q0 = vec![0.0; n];
         fk_core(&consts, &tool, &q0, &mut rts, Some(&mut axes));
@@ -104,14 +104,14 @@ impl PlanarModel {
                     .into(),
             ));
         }
-        let t = &rts[n];
-        let (xx, xy) = (t.r[(0, 0)], t.r[(1, 0)]);
+        let t = Rt::from_pose(&rts[n]);
+        let (xx, xy) = (t.x[0], t.x[1]);
         if (xx * xx + xy * xy).sqrt() < 1e-6 {
             return Err(not_planar(
                 "the tool x axis is parallel to base z, so the tool angle phi is undefined".into(),
             ));
         }
-        Ok(PlanarModel { joints, p0: [t.p.x, t.p.y], phi0: wrap_angle(xy.atan2(xx)), z: t.p.z })
+        Ok(PlanarModel { joints, p0: [t.p[0], t.p[1]], phi0: wrap_angle(xy.atan2(xx)), z: t.p[2] })
     }
 
     /// The planar pose at `q`; with `pc`, also each joint's current centre (revolute) or

@@ -3,7 +3,7 @@
 use nalgebra::{Matrix3xX, Matrix6xX, Vector3};
 use rpr_dh::Robot;
 
-use crate::forward::{Axis, JointConst, Rt, compile, fk_core};
+use crate::forward::{Axis, JointConst, compile, fk_core};
 use crate::ik::rpr::RprArm;
 use crate::planar::PlanarModel;
 use crate::pose::Pose;
@@ -26,12 +26,11 @@ pub struct Workspace {
     pub(crate) dof: usize,
     pub(crate) name: String,
     pub(crate) joints: Vec<JointConst>,
-    pub(crate) tool: Rt,
+    pub(crate) tool: JointConst,
     /// Planar model, or why the arm is not planar.
     pub(crate) planar: Result<PlanarModel, String>,
     /// Recognised RPR structure, or why not.
     pub(crate) rpr: Result<RprArm, String>,
-    pub(crate) rts: Vec<Rt>,
     pub(crate) frames: Vec<Pose>,
     pub(crate) axes: Vec<Axis>,
     pub(crate) zdot: Vec<Vector3<f64>>,
@@ -68,7 +67,6 @@ impl Workspace {
             tool,
             planar,
             rpr,
-            rts: vec![Rt::IDENTITY; n + 1],
             frames: vec![Pose::identity(); n + 1],
             axes: vec![Axis::default(); n],
             zdot: vec![Vector3::zeros(); n],
@@ -134,11 +132,11 @@ impl Workspace {
         let _ = robot;
     }
 
-    /// FK into `rts` (and `axes` when asked).
+    /// FK into `frames` (and `axes` when asked).
     #[inline(always)]
     pub(crate) fn run_fk(&mut self, q: &[f64], with_axes: bool) {
         let axes = if with_axes { Some(self.axes.as_mut_slice()) } else { None };
-        fk_core(&self.joints, &self.tool, q, &mut self.rts, axes);
+        fk_core(&self.joints, &self.tool, q, &mut self.frames, axes);
     }
 
     pub(crate) fn planar_model(&self) -> Result<&PlanarModel, crate::KinError> {

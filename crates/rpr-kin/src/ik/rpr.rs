@@ -19,10 +19,14 @@
 //! ```text
 //! w = p − c1 − R(phi − phi0) r0                 (report's arm: w = (x', y') = (x − l3 cos phi, y − l3 sin phi))
 //! |w|² = |b + q2 u|² = l1² + (q2 + b·u)²        l1 = |b − (b·u) u|, the base axis's distance to the slide line
-//! q2 = −b·u ± sqrt(|w|² − l1²)                   branches "d2+" and "d2−"   (report's arm: d2 = ±sqrt(x'² + y'² − l1²))
-//! s1 q1 = angle from v = b + q2 u to w = atan2(v × w, v · w)   (report's arm: t1 = atan2(y', x') + atan2(d2, l1))
+//! q2 = −b·u ± r,  r = sqrt(|w|² − l1²)           branches "d2+" and "d2−"   (report's arm: d2 = ±sqrt(x'² + y'² − l1²))
+//! s1 q1 = angle(w) − angle(b + q2 u) = atan2(w) − beta0 ∓ sigma atan2(r, l1)
+//!                                                (report's arm: t1 = atan2(y', x') + atan2(d2, l1))
 //! s3 q3 = phi − phi0 − s1 q1                      (report's arm: t3 = phi − t1)
 //! ```
+//!
+//! where e1 is the unit vector from the base axis to the foot of its perpendicular on the
+//! slide line (so b = l1 e1 + (b·u) u), beta0 its angle and sigma = ±1 with u = sigma z × e1.
 //!
 //! Revolute angles are wrapped to (−pi, pi] (or shifted by 2 pi when that alone brings
 //! them within the joint's limits). `|w| < l1` is [`KinError::Unreachable`] with the
@@ -105,9 +109,12 @@ pub struct RprArm {
     s1: f64,
     s3: f64,
     c1: [f64; 2],
-    u: [f64; 2],
-    b: [f64; 2],
+    /// b·u: where the slide line's foot point sits along u.
     bu: f64,
+    /// Angle of e1, the unit vector from the base axis to the slide line's foot point.
+    beta0: f64,
+    /// ±1: u = sigma · perp(e1).
+    sigma: f64,
     r0: [f64; 2],
     phi0: f64,
     l1: f64,
@@ -149,17 +156,22 @@ impl RprArm {
         let bu = b[0] * u[0] + b[1] * u[1];
         let bp = [b[0] - bu * u[0], b[1] - bu * u[1]];
         let r0 = [model.p0[0] - c3[0], model.p0[1] - c3[1]];
+        let h = bp[0].hypot(bp[1]);
+        // e1 ⟂ u with b⊥ = h e1; when the slide line passes through the base axis (h = 0)
+        // any perpendicular does: take -perp(u).
+        let e1 = if h > 1e-12 { [bp[0] / h, bp[1] / h] } else { [u[1], -u[0]] };
+        let sigma = (e1[0] * u[1] - e1[1] * u[0]).signum();
         let lim = |i: usize| robot.joint(i).limits;
         Ok(RprArm {
             s1: j1.s,
             s3: j3.s,
             c1,
-            u,
-            b,
             bu,
+            beta0: e1[1].atan2(e1[0]),
+            sigma,
             r0,
             phi0: model.phi0,
-            l1: bp[0].hypot(bp[1]),
+            l1: h,
             l3: r0[0].hypot(r0[1]),
             limits: [lim(0), lim(1), lim(2)],
         })
@@ -217,24 +229,26 @@ impl RprArm {
                 short: self.l1 - distance,
             });
         };
-        let one = |branch: RprBranch, q2: f64| -> Result<RprSolution, KinError> {
-            let v = [self.b[0] + q2 * self.u[0], self.b[1] + q2 * self.u[1]];
-            let cross = v[0] * w[1] - v[1] * w[0];
-            let dot = v[0] * w[0] + v[1] * w[1];
-            if cross == 0.0 && dot == 0.0 {
-                return Err(KinError::InfiniteSolutions {
-                    pose: target.to_string(),
-                    reason: "the wrist point lies on the base joint's axis, so every theta1 reaches it",
-                });
-            }
-            let th = trig::atan2(cross, dot);
+        if ww == 0.0 {
+            // |b + q2 u| = |w| = 0: only possible with l1 = 0, and then every theta1 works.
+            return Err(KinError::InfiniteSolutions {
+                pose: target.to_string(),
+                reason: "the wrist point lies on the base joint's axis, so every theta1 reaches it",
+            });
+        }
+        // v = b + q2 u = l1 e1 ± r u has angle beta0 ± sigma·gamma, gamma = atan2(r, l1); the
+        // base turns v onto w: s1 q1 = angle(w) − angle(v). Both atan2 run in parallel with
+        // nothing after the sqrt but one of them.
+        let aw = trig::atan2(w[1], w[0]) - self.beta0;
+        let sg = self.sigma * trig::atan2(r, self.l1);
+        let one = |branch: RprBranch, q2: f64, th: f64| -> RprSolution {
             let q1 = fit_angle(self.s1 * th, &self.limits[0]);
             let q3 = fit_angle(self.s3 * (phi - self.phi0 - th), &self.limits[2]);
             let within_limits =
                 self.limits[0].contains(q1) && self.limits[1].contains(q2) && self.limits[2].contains(q3);
-            Ok(RprSolution { q: [q1, q2, q3], branch, within_limits })
+            RprSolution { q: [q1, q2, q3], branch, within_limits }
         };
-        Ok([one(RprBranch::D2Plus, r - self.bu)?, one(RprBranch::D2Minus, -r - self.bu)?])
+        Ok([one(RprBranch::D2Plus, r - self.bu, aw - sg), one(RprBranch::D2Minus, -r - self.bu, aw + sg)])
     }
 }
 

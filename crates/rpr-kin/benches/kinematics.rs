@@ -1,0 +1,100 @@
+//! Kinematics benchmarks on pre-generated random states of the report's arm.
+//!
+//! `cargo bench -p rpr-kin --bench kinematics -- --warm-up-time 1 --measurement-time 3`
+
+use std::f64::consts::PI;
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use rpr_dh::Robot;
+use rpr_kin::*;
+
+const N: usize = 1024;
+
+/// A small deterministic generator (SplitMix64) so every run times the same states.
+struct Rng(u64);
+impl Rng {
+    fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+}
+
+fn states() -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
+    let mut rng = Rng(452);
+    let q = (0..N).map(|_| [rng.range(-PI, PI), rng.range(0.5, 5.5), rng.range(-PI, PI)]).collect();
+    let qd = (0..N).map(|_| [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)]).collect();
+    (q, qd)
+}
+
+fn kinematics(c: &mut Criterion) {
+    let robot = Robot::report_arm();
+    let mut ws = Workspace::new(&robot);
+    let (qs, qds) = states();
+    let targets: Vec<PlanarPose> = qs.iter().map(|q| planar_pose(&robot, &ws, q).unwrap()).collect();
+    let mut g = c.benchmark_group("kinematics");
+
+    let mut i = 0;
+    g.bench_function("fk", |b| {
+        b.iter(|| {
+            i = (i + 1) & (N - 1);
+            black_box(forward_kinematics(&robot, &mut ws, black_box(&qs[i])).unwrap()[3].translation.x)
+        })
+    });
+    let mut frames = [Pose::identity(); 4];
+    g.bench_function("fk_into_buffer", |b| {
+        b.iter(|| {
+            i = (i + 1) & (N - 1);
+            frames_into(&robot, black_box(&qs[i]), &mut frames).unwrap();
+            black_box(frames[3].translation.x)
+        })
+    });
+    g.bench_function("planar_pose", |b| {
+        b.iter(|| {
+            i = (i + 1) & (N - 1);
+            black_box(planar_pose(&robot, &ws, black_box(&qs[i])).unwrap())
+        })
+    });
+    g.bench_function("jacobian", |b| {
+        b.iter(|| {
+            i = (i + 1) & (N - 1);
+            black_box(jacobian(&robot, &mut ws, black_box(&qs[i])).unwrap()[(0, 0)])
+        })
+    });
+    g.bench_function("planar_jacobian", |b| {
+        b.iter(|| {
+            i = (i + 1) & (N - 1);
+            black_box(planar_jacobian(&robot, &mut ws, black_box(&qs[i])).unwrap()[(0, 0)])
+        })
+    });
+    g.bench_function("jacobian_dot", |b| {
+        b.iter(|| {
+            i = (i + 1) & (N - 1);
+            black_box(jacobian_dot(&robot, &mut ws, black_box(&qs[i]), black_box(&qds[i])).unwrap()[(0, 0)])
+        })
+    });
+    g.bench_function("planar_jacobian_dot", |b| {
+        b.iter(|| {
+            i = (i + 1) & (N - 1);
+            black_box(
+                planar_jacobian_dot(&robot, &mut ws, black_box(&qs[i]), black_box(&qds[i])).unwrap()[(0, 0)],
+            )
+        })
+    });
+    g.bench_function("ik_closed_form", |b| {
+        b.iter(|| {
+            i = (i + 1) & (N - 1);
+            black_box(ik_closed_form(&robot, &ws, black_box(targets[i])).unwrap())
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, kinematics);
+criterion_main!(benches);
