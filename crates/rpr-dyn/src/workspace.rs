@@ -116,10 +116,6 @@ pub(crate) struct Node {
     /// Force (N) and moment about the origin (N m) on body i, in `J_i`.
     pub f: Vector3<f64>,
     pub n: Vector3<f64>,
-    /// Composite inertia of bodies i..n in `J_i`: mass, first moment, inertia about the origin.
-    pub cm: f64,
-    pub ch: Vector3<f64>,
-    pub ci: Matrix3<f64>,
     /// Pose of `J_i` in the base frame.
     pub rw: Matrix3<f64>,
     pub pw: Vector3<f64>,
@@ -135,9 +131,6 @@ impl Node {
         a: Vector3::new(0.0, 0.0, 0.0),
         f: Vector3::new(0.0, 0.0, 0.0),
         n: Vector3::new(0.0, 0.0, 0.0),
-        cm: 0.0,
-        ch: Vector3::new(0.0, 0.0, 0.0),
-        ci: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
         rw: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
         pw: Vector3::new(0.0, 0.0, 0.0),
     };
