@@ -23,15 +23,48 @@
 //! | the RPR arm in closed form (tau, M, C, V, G) | [`RprClosedForm`] | `closed_form.rs` |
 //! | simulation: RK4, Dormand–Prince 5(4), joint limits | [`simulate`] | `simulate.rs`, `rk4.rs`, `dopri5.rs` |
 //!
-//! Units: SI throughout (rad, m, s, kg, N, N m).
+//! Units: SI throughout (rad, m, s, kg, N, N m). Gravity is the robot file's gravity
+//! *acceleration* (`Robot::gravity`, e.g. (0, −9.81, 0) m/s^2), entering the recursions as
+//! a base acceleration `−g`. Link mass, COM and inertia are those of the robot file
+//! (inertia about the COM, in frame i).
+//!
+//! # Example: the report's arm
 //!
 //! ```
-//! use rpr_dyn::{DynWorkspace, rnea};
+//! use nalgebra::{DVector, Vector3};
+//! use rpr_dyn::*;
 //! let robot = rpr_dh::Robot::report_arm();
 //! let mut ws = DynWorkspace::new(&robot);
-//! let tau = rnea(&robot, &mut ws, &[0.3, 2.0, -0.2], &[0.1, 0.2, 0.3], &[1.0, 0.0, -1.0]).unwrap();
-//! assert_eq!(tau.len(), 3);
+//! let (q, qd, qdd) = ([0.3, 2.0, -0.2], [0.1, 0.2, 0.3], [1.0, 0.0, -1.0]);
+//!
+//! // Inverse dynamics by RNEA (allocation-free; the slice borrows the workspace).
+//! let tau = rnea(&robot, &mut ws, &q, &qd, &qdd)?.to_vec();
+//!
+//! // The same torque from its parts: M qdd + C qd + G.
+//! let m = crba(&robot, &mut ws, &q)?.clone();
+//! let c = coriolis_matrix(&robot, &mut ws, &q, &qd)?.clone();
+//! let g = DVector::from_column_slice(gravity(&robot, &mut ws, &q)?);
+//! let parts = &m * DVector::from_column_slice(&qdd) + &c * DVector::from_column_slice(&qd) + g;
+//! assert!((0..3).all(|i| (parts[i] - tau[i]).abs() < 1e-12));
+//!
+//! // And from the independent closed form of PHYSICS.md, built from the same robot file.
+//! let cf = RprClosedForm::from_robot(&robot)?;
+//! let t = cf.tau(&Vector3::from(q), &Vector3::from(qd), &Vector3::from(qdd));
+//! assert!((0..3).all(|i| (t[i] - tau[i]).abs() < 1e-12));
+//!
+//! // Forward dynamics undoes it.
+//! let back = forward_dynamics(&robot, &mut ws, &q, &qd, &tau)?;
+//! assert!((0..3).all(|i| (back[i] - qdd[i]).abs() < 1e-10));
+//! # Ok::<(), rpr_dyn::DynError>(())
 //! ```
+//!
+//! # Frames
+//!
+//! Internally each body is handled in its joint's motion frame, where the joint axis is z
+//! and the transform from the previous one has Craig's form
+//! `RotX(alpha) TransX(a) RotZ(theta) TransZ(d)` in either DH convention (see
+//! [`DynWorkspace`]); the tests check that it places every link where `rpr_dh`'s
+//! `Robot::frames` does (potential energy on random robots of both conventions).
 #![deny(missing_docs)]
 // Joint-indexed numerics read more clearly with index loops over several arrays.
 #![allow(clippy::needless_range_loop)]

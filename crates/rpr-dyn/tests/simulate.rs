@@ -35,6 +35,7 @@ fn rk4_conserves_energy_with_zero_torque() {
     let moved = (sim.samples.last().unwrap().q[0] - 0.4).abs();
     assert!(moved > 0.1, "moved {moved}");
     let drift = energy_drift(&sim);
+    eprintln!("RK4 dt = 1e-3, 2 s, tau = 0: relative energy drift {drift:e}");
     assert!(drift < 1e-9, "relative energy drift {drift}");
 }
 
