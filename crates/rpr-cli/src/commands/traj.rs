@@ -1,10 +1,201 @@
-//! `rpr traj SCENARIO`: streamed trajectory samples with torques.
+//! `rpr traj SCENARIO`: trajectory samples with torques, streamed.
+//!
+//! Each sample is written as soon as it is computed (rpr-traj's [`rpr_traj::Sampler`]
+//! reuses its buffers), so memory stays flat for any number of samples. Columns:
+//! `t,x,y,phi,q1..qN,qd1..qdN,qdd1..qddN,tau1..tauN`. At a via point where the
+//! acceleration jumps, the time appears twice (the values just before and just after).
+//! A limits summary goes to stderr: peak |tau| and |qd| per joint against the effort and
+//! velocity limits.
+
+use std::io::Write;
 
 use crate::Ctx;
 use crate::cli::TrajArgs;
 use crate::error::{CliError, Result};
+use crate::output::Format;
+use crate::report::motions::{self, traj_err};
+
+/// The CSV header for `n` joints.
+///
+/// ```
+/// assert_eq!(
+///     rpr_cli::commands::traj::header(3).join(","),
+///     "t,x,y,phi,q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3,tau1,tau2,tau3"
+/// );
+/// ```
+pub fn header(n: usize) -> Vec<String> {
+    let mut h: Vec<String> = ["t", "x", "y", "phi"].iter().map(|s| s.to_string()).collect();
+    for p in ["q", "qd", "qdd", "tau"] {
+        h.extend((1..=n).map(|i| format!("{p}{i}")));
+    }
+    h
+}
+
+/// Running peaks of |qd| and |tau| per joint (constant memory).
+#[derive(Debug, Clone)]
+pub struct Peaks {
+    /// (peak |qd| signed, time) per joint.
+    pub qd: Vec<(f64, f64)>,
+    /// (peak |tau| signed, time) per joint.
+    pub tau: Vec<(f64, f64)>,
+    /// Samples seen.
+    pub samples: u64,
+}
+
+impl Peaks {
+    /// No samples yet.
+    pub fn new(n: usize) -> Peaks {
+        Peaks { qd: vec![(0.0, 0.0); n], tau: vec![(0.0, 0.0); n], samples: 0 }
+    }
+
+    /// Adds one sample.
+    pub fn add(&mut self, t: f64, qd: &[f64], tau: &[f64]) {
+        for (p, &v) in self.qd.iter_mut().zip(qd) {
+            if v.abs() > p.0.abs() {
+                *p = (v, t);
+            }
+        }
+        for (p, &v) in self.tau.iter_mut().zip(tau) {
+            if v.abs() > p.0.abs() {
+                *p = (v, t);
+            }
+        }
+        self.samples += 1;
+    }
+
+    /// The summary: one line per joint and quantity, with the verdict.
+    pub fn summary(&self, robot: &rpr_dh::Robot) -> String {
+        let mut s = format!("rpr traj: {} samples; limits:\n", self.samples);
+        let mut ok = true;
+        for (j, joint) in robot.joints().iter().enumerate() {
+            let (tu, vu) = (super::unit_of(joint.kind, "tau"), super::unit_of(joint.kind, "qd"));
+            let (tau, tt) = self.tau[j];
+            let (qd, tq) = self.qd[j];
+            let t_ok = tau.abs() <= joint.limits.effort;
+            let v_ok = qd.abs() <= joint.limits.velocity;
+            ok &= t_ok && v_ok;
+            s.push_str(&format!(
+                "  joint {} ({}): peak |tau| {:.6} {tu} at t = {tt} s (effort limit {} {tu}: {}); peak |qd| {:.6} {vu} at t = {tq} s (velocity limit {} {vu}: {})\n",
+                j + 1,
+                joint.name,
+                tau.abs(),
+                joint.limits.effort,
+                if t_ok { "ok" } else { "EXCEEDED" },
+                qd.abs(),
+                joint.limits.velocity,
+                if v_ok { "ok" } else { "EXCEEDED" },
+            ));
+        }
+        s.push_str(if ok {
+            "  verdict: within the velocity and effort limits\n"
+        } else {
+            "  verdict: LIMITS EXCEEDED\n"
+        });
+        s
+    }
+}
+
+/// Shortest round-trip text of a double (Rust's `Debug`: `0.5`, `2.0`, `2.6645e-16`).
+fn push_num(buf: &mut String, x: f64) {
+    use std::fmt::Write as _;
+    if x.is_finite() {
+        let x = if x == 0.0 { 0.0 } else { x }; // no "-0.0"
+        let _ = write!(buf, "{x:?}");
+    } else if x.is_nan() {
+        buf.push_str("NaN");
+    } else {
+        buf.push_str(if x > 0.0 { "inf" } else { "-inf" });
+    }
+}
+
+fn push_json_num(buf: &mut String, x: f64) {
+    if x.is_finite() {
+        push_num(buf, x);
+    } else {
+        buf.push_str("null");
+    }
+}
 
 /// Runs `rpr traj`.
-pub fn run(_ctx: &mut Ctx<'_>, _a: &TrajArgs) -> Result<()> {
-    Err(CliError::NotAvailable { command: "traj", needs: "the rpr-traj scenario loader" })
+pub fn run(ctx: &mut Ctx<'_>, a: &TrajArgs) -> Result<()> {
+    let mut loaded = motions::load_file(&a.scenario, &ctx.robot, ctx.robot_given)?;
+    if let Some(dt) = a.dt {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(CliError::BadArgument(format!(
+                "--dt {dt}: the sampling step must be positive and finite (s)"
+            )));
+        }
+        loaded.traj.dt = dt;
+    }
+    let robot = &loaded.robot;
+    let n = robot.dof();
+    let mut sampler = rpr_traj::Sampler::new(robot, &loaded.traj).map_err(traj_err)?;
+    let head = header(n);
+    let mut peaks = Peaks::new(n);
+    let mut buf = String::with_capacity(64 * head.len());
+    let out = &mut *ctx.out;
+    let w = |out: &mut dyn Write, s: &str| out.write_all(s.as_bytes()).map_err(CliError::output);
+    match ctx.format {
+        Format::Csv => w(out, &format!("{}\n", head.join(",")))?,
+        Format::Json => w(
+            out,
+            &format!(
+                "{{\"columns\": [{}],\n\"rows\": [\n",
+                head.iter().map(|h| format!("\"{h}\"")).collect::<Vec<_>>().join(", ")
+            ),
+        )?,
+        Format::Table => {
+            w(out, &format!("{}\n", head.iter().map(|h| format!("{h:>11}")).collect::<String>()))?
+        }
+    }
+    let mut first = true;
+    while let Some(s) = sampler.next_sample() {
+        let s = s.map_err(traj_err)?;
+        peaks.add(s.t, &s.qd, &s.tau);
+        buf.clear();
+        let values = std::iter::once(s.t)
+            .chain(s.pose.iter().copied())
+            .chain(s.q.iter().copied())
+            .chain(s.qd.iter().copied())
+            .chain(s.qdd.iter().copied())
+            .chain(s.tau.iter().copied());
+        match ctx.format {
+            Format::Csv => {
+                for (k, v) in values.enumerate() {
+                    if k > 0 {
+                        buf.push(',');
+                    }
+                    push_num(&mut buf, v);
+                }
+                buf.push('\n');
+            }
+            Format::Json => {
+                buf.push_str(if first { "[" } else { ",\n[" });
+                for (k, v) in values.enumerate() {
+                    if k > 0 {
+                        buf.push_str(", ");
+                    }
+                    push_json_num(&mut buf, v);
+                }
+                buf.push(']');
+            }
+            Format::Table => {
+                for v in values {
+                    buf.push_str(&format!("{:>11}", crate::output::fmt_num((v * 1e6).round() / 1e6)));
+                }
+                buf.push('\n');
+            }
+        }
+        first = false;
+        w(out, &buf)?;
+    }
+    if ctx.format == Format::Json {
+        w(out, "\n]}\n")?;
+    }
+    out.flush().map_err(CliError::output)?;
+    let mut summary = peaks.summary(robot);
+    for e in sampler.limit_report().excesses() {
+        summary.push_str(&format!("  warning: {e}\n"));
+    }
+    ctx.err.write_all(summary.as_bytes()).map_err(CliError::output)
 }

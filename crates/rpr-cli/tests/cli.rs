@@ -1,0 +1,302 @@
+//! The `rpr` binary end to end: each command's JSON on the report's arm against
+//! PHYSICS.md, the streamed trajectory, the report directory, and bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn rpr(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rpr")).args(args).current_dir(root()).output().expect("run rpr")
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn json(args: &[&str]) -> Value {
+    let mut a = args.to_vec();
+    a.extend(["--format", "json"]);
+    let out = rpr(&a);
+    assert!(out.status.success(), "rpr {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stdout)))
+}
+
+fn nums(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+fn close(a: &[f64], b: &[f64], tol: f64) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol)
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn fk_at_home_matches_physics() {
+    let v = json(&["fk", "--q", "0,2,0"]);
+    assert!(close(&nums(&v["position"]), &[1.6, -2.0, 0.0], 1e-12), "{v}");
+    assert!(v["phi"].as_f64().unwrap().abs() < 1e-12);
+    assert_eq!(v["T"].as_array().unwrap().len(), 4);
+    assert_eq!(v["frames"].as_array().unwrap().len(), 3);
+    assert!(close(&nums(&v["rpy"]), &[0.0, 0.0, 0.0], 1e-12));
+    for key in ["q", "position", "phi", "rpy", "T", "frames"] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+}
+
+#[test]
+fn negative_values_work_with_and_without_equals() {
+    let a = json(&["fk", "--q", "-0.5,1,2"]);
+    let b = json(&["fk", "--q=-0.5,1,2"]);
+    assert_eq!(a, b);
+    assert_eq!(nums(&a["q"]), vec![-0.5, 1.0, 2.0]);
+    assert!((a["phi"].as_f64().unwrap() - 1.5).abs() < 1e-12);
+}
+
+#[test]
+fn ik_both_branches_match_physics() {
+    let v = json(&["ik", "--pose", "1.5,2.0,pi/2", "--all"]);
+    let s = v["solutions"].as_array().unwrap();
+    assert_eq!(s.len(), 2);
+    let plus = s.iter().find(|x| x["branch"] == "d2+").unwrap();
+    let minus = s.iter().find(|x| x["branch"] == "d2-").unwrap();
+    assert!(close(&nums(&plus["q"]), &[1.8159855, 1.7464249, -0.2451891], 1e-7), "{plus}");
+    assert!(close(&nums(&minus["q"]), &[-0.4665036, -1.7464249, 2.0372999], 1e-7), "{minus}");
+    assert_eq!(plus["within_limits"], true);
+    assert_eq!(minus["within_limits"], false); // d2 < 0 is below the slide's lower limit
+    assert!(plus["residual"].as_f64().unwrap() < 1e-12);
+    // Without --all: the first solution within the limits.
+    let one = json(&["ik", "--pose", "1.5,2.0,90deg"]);
+    assert_eq!(one["solutions"].as_array().unwrap().len(), 1);
+    assert_eq!(one["solutions"][0]["branch"], "d2+");
+}
+
+#[test]
+fn jacobian_det_is_minus_d2() {
+    let v = json(&["jacobian", "--q", "0.3,1.7,-0.4"]);
+    assert!((v["det"].as_f64().unwrap() + 1.7).abs() < 1e-12);
+    assert_eq!(v["J"].as_array().unwrap().len(), 3);
+    assert_eq!(v["J6"].as_array().unwrap().len(), 6);
+    assert_eq!(v["singular"], false);
+    assert!(v["manipulability"].as_f64().unwrap() > 0.0);
+    assert_eq!(json(&["jacobian", "--q", "0.3,0,-0.4"])["singular"], true);
+}
+
+#[test]
+fn dynamics_equals_the_library_and_physics() {
+    let (q, qd, qdd) = ([0.3, 2.0, -0.2], [0.1, 0.2, 0.3], [1.0, 0.5, -1.0]);
+    let v = json(&["dynamics", "--q", "0.3,2,-0.2", "--qd", "0.1,0.2,0.3", "--qdd", "1,0.5,-1"]);
+    let robot = rpr_dh::Robot::report_arm();
+    let tau = rpr_dyn::rnea_alloc(&robot, &q, &qd, &qdd).unwrap();
+    assert!(close(&nums(&v["tau"]), &tau, 1e-12), "{v}");
+    let m = rpr_dyn::crba_alloc(&robot, &q).unwrap();
+    for i in 0..3 {
+        assert!(close(&nums(&v["M"][i]), &[m[(i, 0)], m[(i, 1)], m[(i, 2)]], 1e-12));
+    }
+    // PHYSICS.md closed forms: M22 = m2 + m3, M23 = -m3 l3 c3 / 2, G2 = -(m2 + m3) g c1.
+    assert!((v["M"][1][1].as_f64().unwrap() - 2.0).abs() < 1e-12);
+    assert!((v["M"][1][2].as_f64().unwrap() + 0.4 * (-0.2f64).cos()).abs() < 1e-12);
+    assert!((v["G"][1].as_f64().unwrap() + 2.0 * 9.81 * 0.3f64.cos()).abs() < 1e-10);
+    // V = C qd.
+    let c: Vec<Vec<f64>> = v["C"].as_array().unwrap().iter().map(nums).collect();
+    let vv = nums(&v["V"]);
+    for i in 0..3 {
+        let cq: f64 = (0..3).map(|j| c[i][j] * qd[j]).sum();
+        assert!((cq - vv[i]).abs() < 1e-12);
+    }
+    // tau = M qdd + V + G.
+    let g = nums(&v["G"]);
+    for i in 0..3 {
+        let mq: f64 = (0..3).map(|j| m[(i, j)] * qdd[j]).sum();
+        assert!((mq + vv[i] + g[i] - tau[i]).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn forward_inverts_dynamics() {
+    let d = json(&["dynamics", "--q", "0.3,2,-0.2", "--qd", "0.1,0.2,0.3", "--qdd", "1,0.5,-1"]);
+    let tau: Vec<String> = nums(&d["tau"]).iter().map(|x| format!("{x:?}")).collect();
+    let f = json(&["forward", "--q", "0.3,2,-0.2", "--qd", "0.1,0.2,0.3", "--tau", &tau.join(",")]);
+    assert!(close(&nums(&f["qdd"]), &[1.0, 0.5, -1.0], 1e-9), "{f}");
+}
+
+#[test]
+fn traj_pick_place_csv_has_physics_torques() {
+    let out = rpr(&["traj", "configs/scenarios/pick-place.toml", "--format", "csv"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8(out.stdout.clone()).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), "t,x,y,phi,q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3,tau1,tau2,tau3");
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert!(rows.iter().all(|r| r.len() == 16));
+    let at =
+        |t: f64| rows.iter().find(|r| (r[0] - t).abs() < 1e-9).unwrap_or_else(|| panic!("no row at {t}"));
+    for (t, tau) in [
+        (0.0, [11.499579, 16.403652, -2.4]),
+        (0.5, [38.533552, 3.711456, 0.0]),
+        (1.5, [48.086243, 4.761068, 0.0]),
+        (2.0, [32.573074, 4.405353, 0.0]),
+    ] {
+        assert!(close(&at(t)[13..16], &tau, 1e-6), "t = {t}: {:?}", &at(t)[13..16]);
+    }
+    // The via point at t = 1 appears twice: tau jumps from 1.0- to 1.0+.
+    let ones: Vec<&Vec<f64>> = rows.iter().filter(|r| (r[0] - 1.0).abs() < 1e-12).collect();
+    assert_eq!(ones.len(), 2);
+    assert!(close(&ones[0][13..16], &[65.319066, -8.829891, 2.4], 1e-6));
+    assert!(close(&ones[1][13..16], &[63.682857, 3.952011, 0.0], 1e-6));
+    let err = stderr(&out);
+    assert!(err.contains("peak |tau|") && err.contains("effort limit"), "{err}");
+}
+
+#[test]
+fn traj_json_is_arrays() {
+    let v = json(&["traj", "configs/scenarios/ik-circle.toml"]);
+    assert_eq!(v["columns"].as_array().unwrap().len(), 16);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 101);
+    assert!(rows.iter().all(|r| r.as_array().unwrap().len() == 16));
+}
+
+#[test]
+fn report_writes_every_figure_and_a_consistent_page() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("out");
+    // A foreign file in the directory must survive re-runs.
+    std::fs::create_dir_all(&out_dir).unwrap();
+    std::fs::write(out_dir.join("notes.txt"), "mine").unwrap();
+    let out = rpr(&["report", "--out", out_dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let files: Vec<String> = std::fs::read_dir(&out_dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    for f in ["index.html", "summary.md", ".rpr-manifest", "notes.txt"] {
+        assert!(files.iter().any(|x| x == f), "missing {f} in {files:?}");
+    }
+    // Every figure of the seed report, 1 to 26.
+    for n in 1..=26 {
+        let prefix = format!("fig{n:02}-");
+        assert!(
+            files.iter().any(|f| f.starts_with(&prefix) && f.ends_with(".svg")),
+            "no figure {n}: {files:?}"
+        );
+    }
+    for anim in ["anim-fk-sweep.svg", "anim-ik-circle.svg", "anim-pick-place.svg"] {
+        assert!(files.iter().any(|f| f == anim), "missing {anim}");
+    }
+    // Every SVG parses as XML and holds its data series.
+    for f in files.iter().filter(|f| f.ends_with(".svg")) {
+        let text = std::fs::read_to_string(out_dir.join(f)).unwrap();
+        let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert_eq!(doc.root_element().tag_name().name(), "svg", "{f}");
+        let series: Vec<_> = doc.descendants().filter(|n| n.attribute("class") == Some("series")).collect();
+        assert!(!series.is_empty(), "{f} has no data series");
+        for s in &series {
+            let n: usize = s.attribute("data-points").unwrap().parse().unwrap();
+            let pts = s.attribute("points").unwrap().split_whitespace().count();
+            assert!(n >= 1 && pts == n, "{f}: series {:?} has {pts} of {n} points", s.attribute("data-name"));
+        }
+        assert!(doc.descendants().any(|n| n.has_tag_name("title")), "{f} has no title");
+        if f.starts_with("anim-") {
+            assert!(doc.descendants().any(|n| n.has_tag_name("animate")), "{f} is not animated");
+        }
+    }
+    // Torque figures draw the effort limits.
+    let t1 = files.iter().find(|f| f.starts_with("fig24-")).unwrap();
+    let text = std::fs::read_to_string(out_dir.join(t1)).unwrap();
+    assert!(text.contains(r#"class="limit" data-value="150""#), "{t1}");
+    // The page references only files that exist.
+    let html = std::fs::read_to_string(out_dir.join("index.html")).unwrap();
+    let doc = roxmltree::Document::parse(html.trim_start_matches("<!DOCTYPE html>\n")).unwrap();
+    let mut refs = 0;
+    for n in doc.descendants() {
+        for attr in ["src", "href"] {
+            if let Some(r) = n.attribute(attr) {
+                assert!(out_dir.join(r).is_file(), "index.html references missing {r}");
+                refs += 1;
+            }
+        }
+    }
+    assert!(refs >= 29, "{refs}");
+    // The summary has the key numbers and the report's errors.
+    let md = std::fs::read_to_string(out_dir.join("summary.md")).unwrap();
+    for needle in
+        ["1.8159855", "-0.4665036", "11.499579", "16.403652", "Where the ME-452 report errs", "M23", "G2"]
+    {
+        assert!(md.contains(needle), "summary.md lacks {needle}");
+    }
+    // A re-run replaces rpr's files and leaves others alone; a stale rpr file is removed.
+    std::fs::write(out_dir.join("fig99-old.svg"), "<svg/>").unwrap();
+    let manifest = out_dir.join(".rpr-manifest");
+    let mut m = std::fs::read_to_string(&manifest).unwrap();
+    m.push_str("fig99-old.svg\n");
+    std::fs::write(&manifest, m).unwrap();
+    let again = rpr(&["report", "--out", out_dir.to_str().unwrap()]);
+    assert!(again.status.success(), "{}", stderr(&again));
+    assert!(!out_dir.join("fig99-old.svg").exists());
+    assert_eq!(std::fs::read_to_string(out_dir.join("notes.txt")).unwrap(), "mine");
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_problem() {
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--robot", "no/such/robot.toml", "fk", "--q", "0,2,0"], "no/such/robot.toml"),
+        (vec!["traj", "no/such/scenario.toml"], "no/such/scenario.toml"),
+        (vec!["fk", "--q", "1,2"], "--q has 2 values but 3"),
+        (vec!["fk", "--q", "1,x,3"], "\"x\""),
+        (vec!["ik", "--pose", "0.1,0.1,0"], "unreachable"),
+        (vec!["dynamics", "--q", "0,2,0", "--qd", "1,2,3,4"], "--qd has 4 values"),
+    ];
+    for (args, needle) in cases {
+        let out = rpr(&args);
+        assert_eq!(out.status.code(), Some(2), "rpr {args:?}: {}", stderr(&out));
+        let err = stderr(&out);
+        assert!(err.contains(needle), "rpr {args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "one sentence: {err}");
+    }
+}
+
+#[test]
+fn decreasing_waypoint_times_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("bad.toml");
+    std::fs::write(
+        &p,
+        "name = \"bad\"\ndt = 0.01\n[motion]\nspace = \"joint\"\nprofile = \"cubic\"\n\
+         [[motion.waypoint]]\nt = 1.0\nat = [0.0, 2.0, 0.0]\n[[motion.waypoint]]\nt = 0.5\nat = [0.1, 2.0, 0.0]\n",
+    )
+    .unwrap();
+    let o = dir.path().join("o");
+    for args in
+        [vec!["traj", p.to_str().unwrap()], vec!["report", p.to_str().unwrap(), "--out", o.to_str().unwrap()]]
+    {
+        let out = rpr(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        let err = stderr(&out);
+        assert!(err.contains("bad.toml") && err.contains("waypoint"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn help_and_garbage_never_panic() {
+    let out = rpr(&["--help"]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("rpr report"));
+    for args in [
+        vec!["fk"],
+        vec!["fk", "--q", ""],
+        vec!["fk", "--q", ",,,"],
+        vec!["fk", "--q", "1e999,0,0"],
+        vec!["ik", "--pose", "nan,1,1"],
+        vec!["jacobian", "--q", "((((,1,1"],
+        vec!["nonsense"],
+    ] {
+        let out = rpr(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(!stderr(&out).contains("panicked"), "{args:?}");
+    }
+}
