@@ -38,7 +38,7 @@
 //! Modules are named after their algorithm: [`forward_kinematics`] (`forward.rs`),
 //! the planar model ([`planar_pose`], `planar.rs`), Jacobians (`jacobian.rs`), Jdot
 //! (`jdot.rs`), singularities (`singularity.rs`), resolved rates (`resolved_rate.rs`),
-//! inverse kinematics ([`ik`]: `ik/rpr.rs`).
+//! inverse kinematics ([`ik`]: `ik/rpr.rs`, `ik/numeric.rs`, one entry point [`solve_ik`]).
 #![deny(missing_docs)]
 
 mod error;
@@ -57,7 +57,9 @@ pub use error::KinError;
 pub use forward::{
     forward_kinematics, forward_kinematics_into, frames, frames_into, tool_pose, tool_pose_ws,
 };
+pub use ik::numeric::{IkTarget, NumericIkOptions, NumericIkReport, NumericSolution, ik_numeric};
 pub use ik::rpr::{RprArm, RprBranch, RprSolution, ik_closed_form};
+pub use ik::{Branch, IkMethod, IkResult, IkSolution, solve_ik};
 pub use jacobian::{jacobian, planar_jacobian};
 pub use jdot::{jacobian_and_dot, jacobian_dot, planar_jacobian_and_dot, planar_jacobian_dot};
 pub use planar::planar_pose;

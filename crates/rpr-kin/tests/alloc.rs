@@ -1,0 +1,83 @@
+//! The hot paths allocate nothing once the workspace exists: a counting global allocator
+//! counts the allocations made by this thread while they run.
+#![allow(unsafe_code)]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::f64::consts::FRAC_PI_2;
+
+use rpr_dh::Robot;
+use rpr_kin::*;
+
+struct Counting;
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+// SAFETY: defers to the system allocator; only bumps a thread-local counter.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.with(|c| c.get()) {
+            COUNT.with(|c| c.set(c.get() + 1));
+        }
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if COUNTING.with(|c| c.get()) {
+            COUNT.with(|c| c.set(c.get() + 1));
+        }
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    COUNT.with(|c| c.set(0));
+    COUNTING.with(|c| c.set(true));
+    let r = f();
+    COUNTING.with(|c| c.set(false));
+    (COUNT.with(|c| c.get()), r)
+}
+
+#[test]
+fn hot_paths_allocate_nothing() {
+    let robot = Robot::report_arm();
+    let mut ws = Workspace::new(&robot);
+    let mut buf = [Pose::identity(); 4];
+    let q = [0.4, 2.1, -0.3];
+    let qd = [0.5, -0.2, 1.0];
+    let target = PlanarPose::new(1.5, 2.0, FRAC_PI_2);
+    // the counter works
+    let (n, v) = allocations(|| vec![1.0; 3]);
+    assert_eq!((n, v.len()), (1, 3));
+
+    let (n, _) = allocations(|| {
+        for _ in 0..10 {
+            forward_kinematics(&robot, &mut ws, &q).unwrap();
+            forward_kinematics_into(&robot, &mut ws, &q, &mut buf).unwrap();
+            frames_into(&robot, &q, &mut buf).unwrap();
+            tool_pose(&robot, &q).unwrap();
+            tool_pose_ws(&robot, &mut ws, &q).unwrap();
+            planar_pose(&robot, &ws, &q).unwrap();
+            jacobian(&robot, &mut ws, &q).unwrap();
+            jacobian_dot(&robot, &mut ws, &q, &qd).unwrap();
+            jacobian_and_dot(&robot, &mut ws, &q, &qd).unwrap();
+            planar_jacobian(&robot, &mut ws, &q).unwrap();
+            planar_jacobian_dot(&robot, &mut ws, &q, &qd).unwrap();
+            planar_jacobian_and_dot(&robot, &mut ws, &q, &qd).unwrap();
+            ik_closed_form(&robot, &ws, target).unwrap();
+            planar_joint_rates(&robot, &mut ws, &q, [0.1, 0.2, 0.3], [0.0, 0.1, 0.0]).unwrap();
+        }
+    });
+    assert_eq!(n, 0, "the hot paths allocated {n} times");
+}
