@@ -105,3 +105,89 @@ fn torque_at_the_start_of_pick_and_place_matches_physics_md() {
         assert!((tau[i] - want[i]).abs() < 2e-4, "tau{} = {} vs {}", i + 1, tau[i], want[i]);
     }
 }
+
+/// The report's pick-and-place motion (PHYSICS.md): task position, velocity and
+/// acceleration at time t, phi held at pi/2. `right` picks segment B at t = 1.
+fn task(t: f64, right: bool) -> ([f64; 2], [f64; 2], [f64; 2]) {
+    if t < 1.0 || (t == 1.0 && !right) {
+        ([1.5 + 3.0 * t * t - 2.0 * t * t * t, 2.0], [6.0 * t - 6.0 * t * t, 0.0], [6.0 - 12.0 * t, 0.0])
+    } else {
+        (
+            [2.5, 4.5 - 6.0 * t + 4.5 * t * t - t * t * t],
+            [0.0, -6.0 + 9.0 * t - 3.0 * t * t],
+            [0.0, 9.0 - 6.0 * t],
+        )
+    }
+}
+
+#[test]
+fn torques_along_pick_and_place_match_the_physics_md_table() {
+    // q by PHYSICS.md's IK (branch d2 > 0), qd = J^-1 xdot, qdd = J^-1 (xddot - Jdot qd),
+    // with J and Jdot of the planar (x, y, phi) map written out here.
+    let phi = std::f64::consts::FRAC_PI_2;
+    let rows: [(f64, bool, [f64; 3]); 6] = [
+        (0.0, false, [11.499579, 16.403652, -2.4]),
+        (0.5, false, [38.533552, 3.711456, 0.0]),
+        (1.0, false, [65.319066, -8.829891, 2.4]),
+        (1.0, true, [63.682857, 3.952011, 0.0]),
+        (1.5, true, [48.086243, 4.761068, 0.0]),
+        (2.0, true, [32.573074, 4.405353, 0.0]),
+    ];
+    let robot = Robot::report_arm();
+    let mut ws = DynWorkspace::new(&robot);
+    for (t, right, want) in rows {
+        let (x, xd, xdd) = task(t, right);
+        let (xp, yp) = (x[0] - L3 * phi.cos(), x[1] - L3 * phi.sin());
+        let d2 = (xp * xp + yp * yp - L1 * L1).sqrt();
+        let t1 = yp.atan2(xp) + d2.atan2(L1);
+        let q = [t1, d2, phi - t1];
+        let (s1, c1) = t1.sin_cos();
+        let (s13, c13) = phi.sin_cos();
+        let j = Matrix3::new(
+            -L3 * s13 - L1 * s1 + d2 * c1,
+            s1,
+            -L3 * s13,
+            L3 * c13 + L1 * c1 + d2 * s1,
+            -c1,
+            L3 * c13,
+            1.0,
+            0.0,
+            1.0,
+        );
+        let lu = j.lu();
+        let qd = lu.solve(&Vector3::new(xd[0], xd[1], 0.0)).unwrap();
+        let (w1, v2, w13) = (qd.x, qd.y, qd.x + qd.z);
+        let jd = Matrix3::new(
+            -L3 * c13 * w13 - L1 * c1 * w1 + v2 * c1 - d2 * s1 * w1,
+            c1 * w1,
+            -L3 * c13 * w13,
+            -L3 * s13 * w13 - L1 * s1 * w1 + v2 * s1 + d2 * c1 * w1,
+            s1 * w1,
+            -L3 * s13 * w13,
+            0.0,
+            0.0,
+            0.0,
+        );
+        let qdd = lu.solve(&(Vector3::new(xdd[0], xdd[1], 0.0) - jd * qd)).unwrap();
+        let tau = rnea(&robot, &mut ws, &q, qd.as_slice(), qdd.as_slice()).unwrap();
+        for i in 0..3 {
+            assert!(
+                (tau[i] - want[i]).abs() < 2e-6,
+                "t = {t} ({}): tau{} = {} vs {}",
+                if right { "+" } else { "-" },
+                i + 1,
+                tau[i],
+                want[i]
+            );
+        }
+        // The table's q (6 decimals) is the IK solution.
+        let row_q = match (t, right) {
+            (0.0, _) => TABLE[0],
+            (0.5, _) => TABLE[1],
+            (1.0, _) => TABLE[2],
+            (1.5, _) => TABLE[3],
+            _ => TABLE[4],
+        };
+        assert!((0..3).all(|i| (q[i] - row_q[i]).abs() < 1e-6), "{q:?} vs {row_q:?}");
+    }
+}
