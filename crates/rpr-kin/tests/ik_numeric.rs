@@ -81,8 +81,8 @@ fn numeric_matches_closed_form_on_the_report_arm() {
     assert_eq!(report.solutions.len(), 1, "{report:?}");
     let s = &report.solutions[0];
     let want = [1.8159855, 1.7464249, -0.2451891];
-    for k in 0..3 {
-        assert!((s.q[k] - want[k]).abs() < 1e-7, "{:?}", s.q);
+    for (got, want) in s.q.iter().zip(want) {
+        assert!((got - want).abs() < 1e-7, "{:?}", s.q);
     }
     assert!(s.converged && s.iterations > 0 && s.within_limits);
 }
