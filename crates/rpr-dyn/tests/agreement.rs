@@ -166,3 +166,33 @@ proptest! {
         prop_assert!((e.total - (e.kinetic + e.potential)).abs() == 0.0);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The Coriolis matrix is the Christoffel one, `C_ij = Σ_k ½ (∂k M_ij + ∂j M_ik − ∂i M_jk) qd_k`
+    /// (dM/dq_k by central differences of the CRBA here, in the test only).
+    #[test]
+    fn coriolis_is_the_christoffel_matrix(robot in rpr_dh::strategy::robots(1..=7), seed in any::<u64>()) {
+        let (q, qd, _) = state(&robot, seed);
+        let n = robot.dof();
+        let h = 1e-6;
+        let dm: Vec<DMatrix<f64>> = (0..n)
+            .map(|k| {
+                let mut qp = q.clone();
+                let mut qm = q.clone();
+                qp[k] += h;
+                qm[k] -= h;
+                (crba_alloc(&robot, &qp).unwrap() - crba_alloc(&robot, &qm).unwrap()) / (2.0 * h)
+            })
+            .collect();
+        let c = coriolis_matrix_alloc(&robot, &q, &qd).unwrap();
+        let scale = 1.0 + c.abs().max();
+        for i in 0..n {
+            for j in 0..n {
+                let want: f64 = (0..n).map(|k| 0.5 * (dm[k][(i, j)] + dm[j][(i, k)] - dm[i][(j, k)]) * qd[k]).sum();
+                prop_assert!((c[(i, j)] - want).abs() < 1e-6 * scale, "C[{i},{j}] = {} vs {want}", c[(i, j)]);
+            }
+        }
+    }
+}
