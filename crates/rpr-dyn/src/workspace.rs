@@ -151,8 +151,9 @@ impl Node {
 /// A workspace belongs to the robot it was built from (or to an identical copy, such as
 /// one from [`Robot::with_gravity`]: gravity is always read from the robot passed to each
 /// call). Using it with a robot of another size is an error
-/// ([`DynError::WorkspaceMismatch`]); using it with a different robot of the same size
-/// gives that other robot's kinematics but the first one's inertia, so don't.
+/// ([`DynError::WorkspaceMismatch`]); with a different robot of the same size it computes
+/// the dynamics of the robot it was built from (DH rows and inertia are read once, at
+/// construction), under the other robot's gravity, so don't.
 #[derive(Debug, Clone)]
 pub struct DynWorkspace {
     pub(crate) bodies: Vec<Body>,
