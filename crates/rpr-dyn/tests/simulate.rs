@@ -176,3 +176,25 @@ fn bad_options_and_inputs_are_errors() {
     let e = simulate(&robot, &q0, &[0.0; 3], nan, &Integrator::Rk4 { dt: 1e-3 }, &opts).unwrap_err();
     assert!(matches!(e, DynError::NonFinite { what: "tau", .. }), "{e}");
 }
+
+mod random {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(16))]
+
+        /// Free motion conserves energy on random robots of both conventions (exercises forward
+        /// dynamics and energy everywhere, not only on the report's arm).
+        #[test]
+        fn free_motion_conserves_energy(robot in rpr_dh::strategy::robots(1..=5), v in proptest::collection::vec(-1.0f64..1.0, 5)) {
+            let joints = robot.joints().iter().cloned().map(|j| j.with_limits(Limits::UNBOUNDED)).collect();
+            let robot = Robot::new(robot.name(), robot.convention(), robot.gravity(), joints, *robot.tool()).unwrap();
+            let n = robot.dof();
+            let opts = SimOptions { t_end: 0.3, limits: LimitPolicy::Stop, record_every: 1 };
+            let sim = simulate(&robot, &vec![0.2; n], &v[..n], zero, &Integrator::dormand_prince(1e-10, 1e-12), &opts).unwrap();
+            let drift = energy_drift(&sim);
+            prop_assert!(drift < 1e-6, "relative drift {drift} over {} steps", sim.steps);
+        }
+    }
+}
