@@ -24,7 +24,8 @@ fn plan_and_sample(c: &mut Criterion) {
     group.bench_function("plan_and_sample", |b| {
         b.iter(|| {
             let plan = Plan::through(black_box(&waypoints), Profile::Cubic, &Via::Stop).unwrap();
-            let traj = Trajectory::new(Motion::Plan(plan), Space::Task, dt).with_branch(Branch::Rpr(RprBranch::D2Plus));
+            let traj = Trajectory::new(Motion::Plan(plan), Space::Task, dt)
+                .with_branch(Branch::Rpr(RprBranch::D2Plus));
             let mut sampler = Sampler::new(&robot, &traj).unwrap();
             assert_eq!(sampler.len(), 100_002);
             let mut sum = 0.0;

@@ -5,7 +5,7 @@
 //!
 //! | profile | `Via::Stop` | `Via::Continuous` |
 //! |---|---|---|
-//! | cubic | rest-to-rest cubic per segment: C1, the acceleration jumps at via points (the report) | the C2 clamped cubic spline ([`crate::spline`](self) via the Thomas algorithm) with the given end velocities |
+//! | cubic | rest-to-rest cubic per segment: C1, the acceleration jumps at via points (the report) | the C2 clamped cubic spline (`spline.rs`, the Thomas algorithm) with the given end velocities |
 //! | quintic | rest-to-rest quintic per segment (v = a = 0 at every waypoint): C2 | quintic segments through the spline's knot velocities and accelerations, with the given end velocities and zero end accelerations: C2 |
 //! | trapezoid | a [`Trapezoid::from_duration`] per segment, at rest at every waypoint | not supported (a blended LSPB does not pass through its via points) |
 //! | linear | piecewise linear interpolation: C0, the velocity jumps at waypoints | not supported (piecewise linear cannot be C1) |
