@@ -300,3 +300,22 @@ fn help_and_garbage_never_panic() {
         assert!(!stderr(&out).contains("panicked"), "{args:?}");
     }
 }
+
+#[test]
+fn simulate_tracks_the_plan() {
+    for (ctl, tol) in [("ff", 5e-3), ("ct", 1e-4)] {
+        let v = json(&["simulate", "configs/scenarios/pick-place.toml", "--controller", ctl]);
+        let max = nums(&v["tracking_error"]["max"]);
+        assert_eq!(max.len(), 3);
+        assert!(max.iter().all(|e| *e < tol), "{ctl}: {max:?}");
+        let cols: Vec<&str> = v["columns"].as_array().unwrap().iter().map(|c| c.as_str().unwrap()).collect();
+        assert_eq!(&cols[..4], &["t", "q1", "q2", "q3"]);
+        let rows = v["rows"].as_array().unwrap();
+        assert!(rows.len() >= 200, "{}", rows.len());
+    }
+    let out = rpr(&["simulate", "configs/scenarios/ik-circle.toml", "--format", "csv"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stderr(&out).contains("tracking error"));
+    let bad = rpr(&["simulate", "configs/scenarios/ik-circle.toml", "--kp=-1"]);
+    assert_eq!(bad.status.code(), Some(2), "{}", stderr(&bad));
+}

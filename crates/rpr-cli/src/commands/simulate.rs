@@ -1,13 +1,195 @@
-//! `rpr simulate SCENARIO`: forward-dynamics simulation of a scenario.
+//! `rpr simulate SCENARIO`: forward-dynamics simulation of a scenario (rpr-dyn's
+//! integrators) under the planned torques or a computed-torque controller.
+//!
+//! - `--controller ff` (default): `tau(t) = tau_ref(t)`, the inverse-dynamics torques
+//!   of the planned motion, applied open loop. Integration error and any mismatch show
+//!   up as tracking error.
+//! - `--controller ct`: computed torque,
+//!   `tau = M(q) (qdd_ref + Kd (qd_ref - qd) + Kp (q_ref - q)) + C(q, qd) qd + G(q)`,
+//!   evaluated as one RNEA call `RNEA(q, qd, qdd_ref + Kd e_dot + Kp e)`.
+//!
+//! The run starts on the reference (q, qd at the motion's start) and integrates with
+//! RK4 at `--step` seconds. Output: the simulated states (t, q, qd, tracking error
+//! e = q_ref - q, total energy), one row per scenario sample step; the tracking error
+//! summary (max and RMS |e| per joint, and at the end) goes to stderr and into the JSON.
 
+use std::cell::RefCell;
+use std::io::Write;
+
+use serde_json::json;
+
+use super::dynamics::dyn_err;
 use crate::Ctx;
-use crate::cli::SimulateArgs;
+use crate::cli::{Controller, SimulateArgs};
 use crate::error::{CliError, Result};
+use crate::output::{Format, vec_json};
+use crate::report::motions::{self, traj_err};
+
+/// The result of a tracking simulation.
+#[derive(Debug, Clone)]
+pub struct Tracking {
+    /// The recorded simulated states (with energies).
+    pub samples: Vec<rpr_dyn::SimSample>,
+    /// The reference q at each recorded time.
+    pub q_ref: Vec<Vec<f64>>,
+    /// Max |e| per joint.
+    pub max_error: Vec<f64>,
+    /// RMS of e per joint.
+    pub rms_error: Vec<f64>,
+    /// e at the end.
+    pub final_error: Vec<f64>,
+    /// Integration steps taken.
+    pub steps: usize,
+}
+
+/// Simulates `traj` on `robot` with the chosen controller (RK4 at `step` s).
+pub fn track(
+    robot: &rpr_dh::Robot,
+    traj: &rpr_traj::Trajectory,
+    controller: Controller,
+    kp: f64,
+    kd: f64,
+    step: f64,
+) -> Result<Tracking> {
+    for (name, v) in [("--kp", kp), ("--kd", kd)] {
+        if !v.is_finite() || v < 0.0 {
+            return Err(CliError::BadArgument(format!("{name} {v}: a gain must be finite and >= 0")));
+        }
+    }
+    if !(step.is_finite() && step > 0.0) {
+        return Err(CliError::BadArgument(format!(
+            "--step {step}: the integration step must be positive (s)"
+        )));
+    }
+    let n = robot.dof();
+    let (t0, t1) = (traj.motion.start(), traj.motion.end());
+    let eval = RefCell::new(rpr_traj::JointEvaluator::new(robot, traj).map_err(traj_err)?);
+    let failure: RefCell<Option<CliError>> = RefCell::new(None);
+    let (q0, qd0) = {
+        let mut e = eval.borrow_mut();
+        let s = e.eval(t0, None).map_err(traj_err)?;
+        (s.q.clone(), s.qd.clone())
+    };
+    let mut ws = rpr_dyn::DynWorkspace::new(robot);
+    let mut acc = vec![0.0; n];
+    let torque = |t: f64, q: &[f64], qd: &[f64], out: &mut [f64]| {
+        let tr = (t0 + t).clamp(t0, t1);
+        let mut e = eval.borrow_mut();
+        let s = match e.eval(tr, None) {
+            Ok(s) => s,
+            Err(err) => {
+                failure.borrow_mut().get_or_insert(traj_err(err));
+                out.iter_mut().for_each(|x| *x = f64::NAN);
+                return;
+            }
+        };
+        match controller {
+            Controller::Ff => out.copy_from_slice(&s.tau),
+            Controller::Ct => {
+                for i in 0..n {
+                    acc[i] = s.qdd[i] + kd * (s.qd[i] - qd[i]) + kp * (s.q[i] - q[i]);
+                }
+                match rpr_dyn::rnea(robot, &mut ws, q, qd, &acc) {
+                    Ok(tau) => out.copy_from_slice(tau),
+                    Err(err) => {
+                        failure.borrow_mut().get_or_insert(dyn_err(err));
+                        out.iter_mut().for_each(|x| *x = f64::NAN);
+                    }
+                }
+            }
+        }
+    };
+    let record_every = ((traj.dt / step).round() as usize).max(1);
+    let options = rpr_dyn::SimOptions { t_end: t1 - t0, limits: rpr_dyn::LimitPolicy::Stop, record_every };
+    let sim = rpr_dyn::simulate(robot, &q0, &qd0, torque, &rpr_dyn::Integrator::Rk4 { dt: step }, &options);
+    if let Some(e) = failure.into_inner() {
+        return Err(e);
+    }
+    let sim = sim.map_err(|e| CliError::Library(format!("the simulation failed: {e}")))?;
+    let mut ev = eval.into_inner();
+    ev.reset();
+    let mut q_ref = Vec::with_capacity(sim.samples.len());
+    let (mut max_error, mut sq) = (vec![0.0f64; n], vec![0.0f64; n]);
+    let mut final_error = vec![0.0; n];
+    for s in &sim.samples {
+        let r = ev.eval((t0 + s.t).clamp(t0, t1), None).map_err(traj_err)?;
+        for i in 0..n {
+            let e = r.q[i] - s.q[i];
+            max_error[i] = max_error[i].max(e.abs());
+            sq[i] += e * e;
+            final_error[i] = e;
+        }
+        q_ref.push(r.q.clone());
+    }
+    let m = sim.samples.len().max(1) as f64;
+    let rms_error = sq.iter().map(|s| (s / m).sqrt()).collect();
+    Ok(Tracking { samples: sim.samples, q_ref, max_error, rms_error, final_error, steps: sim.steps })
+}
 
 /// Runs `rpr simulate`.
-pub fn run(_ctx: &mut Ctx<'_>, _a: &SimulateArgs) -> Result<()> {
-    Err(CliError::NotAvailable {
-        command: "simulate",
-        needs: "the rpr-dyn simulation and rpr-traj scenarios",
-    })
+pub fn run(ctx: &mut Ctx<'_>, a: &SimulateArgs) -> Result<()> {
+    let loaded = motions::load_file(&a.scenario, &ctx.robot, ctx.robot_given)?;
+    let robot = &loaded.robot;
+    let n = robot.dof();
+    let tr = track(robot, &loaded.traj, a.controller, a.kp, a.kd, a.step)?;
+    let t0 = loaded.traj.motion.start();
+    let mut head = vec!["t".to_string()];
+    for p in ["q", "qd", "e"] {
+        head.extend((1..=n).map(|i| format!("{p}{i}")));
+    }
+    head.extend(["kinetic", "potential", "total"].map(String::from));
+    let row = |k: usize| -> Vec<f64> {
+        let s = &tr.samples[k];
+        let mut r = vec![t0 + s.t];
+        r.extend(&s.q);
+        r.extend(&s.qd);
+        r.extend((0..n).map(|i| tr.q_ref[k][i] - s.q[i]));
+        r.extend([s.energy.kinetic, s.energy.potential, s.energy.total]);
+        r
+    };
+    let out = &mut *ctx.out;
+    let w = |out: &mut dyn Write, s: String| out.write_all(s.as_bytes()).map_err(CliError::output);
+    match ctx.format {
+        Format::Json => {
+            let rows: Vec<serde_json::Value> = (0..tr.samples.len()).map(|k| vec_json(&row(k))).collect();
+            let v = json!({
+                "controller": match a.controller { Controller::Ff => "ff", Controller::Ct => "ct" },
+                "tracking_error": { "max": vec_json(&tr.max_error), "rms": vec_json(&tr.rms_error), "final": vec_json(&tr.final_error) },
+                "steps": tr.steps,
+                "columns": head,
+                "rows": rows,
+            });
+            w(out, format!("{}\n", serde_json::to_string(&v).unwrap_or_default()))?;
+        }
+        Format::Csv => {
+            w(out, format!("{}\n", head.join(",")))?;
+            for k in 0..tr.samples.len() {
+                let r: Vec<String> = row(k).iter().map(|x| format!("{x:?}")).collect();
+                w(out, format!("{}\n", r.join(",")))?;
+            }
+        }
+        Format::Table => {
+            w(out, format!("{}\n", head.iter().map(|h| format!("{h:>11}")).collect::<String>()))?;
+            for k in 0..tr.samples.len() {
+                let r: String =
+                    row(k).iter().map(|x| format!("{:>11}", crate::output::fmt_num(*x))).collect();
+                w(out, format!("{r}\n"))?;
+            }
+        }
+    }
+    out.flush().map_err(CliError::output)?;
+    let mut s =
+        format!("rpr simulate: {} RK4 steps of {} s; tracking error e = q_ref - q:\n", tr.steps, a.step);
+    for (j, joint) in robot.joints().iter().enumerate() {
+        let u = super::unit_of(joint.kind, "q");
+        s.push_str(&format!(
+            "  joint {} ({}): max |e| {:.3e} {u}, rms {:.3e} {u}, final {:.3e} {u}\n",
+            j + 1,
+            joint.name,
+            tr.max_error[j],
+            tr.rms_error[j],
+            tr.final_error[j]
+        ));
+    }
+    ctx.err.write_all(s.as_bytes()).map_err(CliError::output)
 }

@@ -243,22 +243,29 @@ pub fn errata(robot: &rpr_dh::Robot, pick: Option<&MotionData>) -> Result<Vec<Er
         truth: format!("{} {unit}", f(tru)),
         difference: format!("{} {unit}", f((rep - tru).abs())),
     };
+    let spurious = 4.0 * p.m[1] * p.l1 * s1 * c1 * qs[1];
+    let missing = p.m[2] * p.l1 * p.l3 * c3;
+    out.push(Erratum {
+        number: "4".into(),
+        what:
+            "M11 contains +4 m2 l1 s1 c1 d2: a base joint about a fixed axis cannot make M depend on theta1"
+                .into(),
+        state: state.clone(),
+        report: format!("term = {} kg m^2", f(spurious)),
+        truth: "0 (M does not depend on theta1)".into(),
+        difference: format!("{} kg m^2", f(spurious.abs())),
+    });
+    out.push(Erratum {
+        number: "5".into(),
+        what: "M11 lacks + m3 l1 l3 c3".into(),
+        state: state.clone(),
+        report: "term missing (0)".into(),
+        truth: format!("term = {} kg m^2", f(missing)),
+        difference: format!("{} kg m^2", f(missing.abs())),
+    });
     out.push(entry(
-        "4",
-        &format!(
-            "M11 contains +4 m2 l1 s1 c1 d2 (= {} kg m^2 here): a base joint about a fixed axis cannot make M depend on theta1",
-            f(4.0 * p.m[1] * p.l1 * s1 * c1 * qs[1])
-        ),
-        m_rep[0][0],
-        m_true[(0, 0)],
-        "kg m^2",
-    ));
-    out.push(entry(
-        "5",
-        &format!(
-            "M11 lacks + m3 l1 l3 c3 (= {} kg m^2 here); the report's M11 against the true one",
-            f(p.m[2] * p.l1 * p.l3 * c3)
-        ),
+        "4-5",
+        "M11 as printed against the true M11 (both errors together)",
         m_rep[0][0],
         m_true[(0, 0)],
         "kg m^2",
@@ -363,10 +370,14 @@ mod tests {
         // The report's G2 vanishes for equal masses.
         assert_eq!(report_gravity(&p, &[0.3, 2.0, 0.1])[1], 0.0);
         let e = errata(&robot, None).unwrap();
-        assert_eq!(e.len(), 12);
+        assert_eq!(e.len(), 13);
         // Error 3: Table 3 reaches (1.7975, 1.4776), as the report's own T04 says.
         assert!(e[2].report.contains("1.797") && e[2].report.contains("1.477"), "{:?}", e[2]);
         // Error 8: M23 true value is -m3 l3 c3 / 2, not 0.
-        assert!(e[7].truth.starts_with('-'), "{:?}", e[7]);
+        let m23 = e.iter().find(|x| x.number == "8").unwrap();
+        assert!(m23.truth.starts_with('-') && m23.report.starts_with("0.000000"), "{m23:?}");
+        // Error 9: G2 = -(m2 + m3) g c1, the report's is 0.
+        let g2 = e.iter().find(|x| x.number == "9").unwrap();
+        assert!(g2.report.starts_with("0.000000"), "{g2:?}");
     }
 }

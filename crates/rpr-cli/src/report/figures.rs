@@ -101,7 +101,15 @@ pub fn path_figure(
     snapshots: usize,
 ) -> Result<Figure> {
     let mut p = xy_plot(title);
-    for (k, i) in d.snapshot_indices(snapshots).into_iter().enumerate() {
+    // A closed path (the circle) ends where it starts: draw that pose once.
+    let mut idx = d.snapshot_indices(snapshots);
+    if idx.len() > 2 {
+        let (a, b) = (d.pose[idx[0]], d.pose[idx[idx.len() - 1]]);
+        if (a[0] - b[0]).hypot(a[1] - b[1]) < 1e-9 {
+            idx.pop();
+        }
+    }
+    for (k, i) in idx.into_iter().enumerate() {
         let color = SNAP_COLORS[k % SNAP_COLORS.len()];
         add_arm(
             &mut p,
@@ -297,9 +305,10 @@ pub fn ik_figure(robot: &Robot, target: [f64; 3]) -> Result<Figure> {
     for (s, c) in sols.iter().zip(colors) {
         add_arm(&mut p, robot, &s.q, &ArmStyle { color: c.into(), ..ArmStyle::default() })?;
         let g = arm::geometry(robot, &s.q)?;
-        let mid = g.chain[g.chain.len() / 2];
+        // Label each branch at its prismatic sleeve (the wrist point is shared by both).
+        let at = g.joints.get(1).map(|j| j.0).unwrap_or(g.chain[g.chain.len() / 2]);
         p.shapes.push(label(
-            (mid.x, mid.y),
+            (at.x, at.y),
             format!("{}: q = ({:.4}, {:.4}, {:.4})", s.branch.name(), s.q[0], s.q[1], s.q[2]),
             c,
         ));
@@ -325,5 +334,49 @@ pub fn ik_figure(robot: &Robot, target: [f64; 3]) -> Result<Figure> {
         Some(4),
         &p,
         "Both closed-form branches reach the target exactly; the report's Table 3 (orange, thin) misses it by 0.30 m in x and 0.52 m in y.",
+    ))
+}
+
+/// An energy plot of a simulation: the arm released at `q0` at rest with tau = 0 (RK4,
+/// 1 ms), kinetic, potential and total energy against time. Joint limits stop the run
+/// early (the figure then ends there); the caption gives the total-energy drift.
+pub fn energy_figure(robot: &Robot, q0: &[f64], t_end: f64) -> Result<Figure> {
+    let n = robot.dof();
+    let qd0 = vec![0.0; n];
+    let mut options = rpr_dyn::SimOptions { t_end, limits: rpr_dyn::LimitPolicy::Stop, record_every: 10 };
+    let integrator = rpr_dyn::Integrator::Rk4 { dt: 1e-3 };
+    let free = |_t: f64, _q: &[f64], _qd: &[f64], out: &mut [f64]| out.iter_mut().for_each(|x| *x = 0.0);
+    // Shorten the run until it stays within the joint limits.
+    let sim = loop {
+        match rpr_dyn::simulate(robot, q0, &qd0, free, &integrator, &options) {
+            Ok(s) => break s,
+            Err(e) if options.t_end > 0.05 => {
+                let _ = e;
+                options.t_end *= 0.5;
+            }
+            Err(e) => return Err(crate::commands::dynamics::dyn_err(e)),
+        }
+    };
+    let pts = |f: &dyn Fn(&rpr_dyn::Energy) -> f64| {
+        sim.samples.iter().map(|s| (s.t, f(&s.energy))).collect::<Vec<_>>()
+    };
+    let e0 = sim.samples.first().map(|s| s.energy.total).unwrap_or(0.0);
+    let drift = sim.samples.iter().map(|s| (s.energy.total - e0).abs()).fold(0.0, f64::max);
+    let p = Plot::new(
+        format!("Energy of a free motion (tau = 0), RK4 at 1 ms, {} s", options.t_end),
+        "t (s)",
+        "energy (J)",
+    )
+    .series(Series::new("kinetic", pts(&|e| e.kinetic)).color("#D55E00"))
+    .series(Series::new("potential", pts(&|e| e.potential)).color("#009E73"))
+    .series(Series::new("total", pts(&|e| e.total)).color("#0072B2"));
+    Ok(Figure::new(
+        "fig28-energy.svg",
+        None,
+        &p,
+        format!(
+            "The arm released at rest from the pick-and-place start pose with no torque: energy moves between kinetic and potential while the total stays constant (largest drift {drift:.2e} J over {} s, {} steps).",
+            options.t_end, sim.steps
+        ),
     ))
 }

@@ -132,6 +132,7 @@ pub fn default_figures(robot: &Robot, data: &[MotionData]) -> Result<Vec<Figure>
             3,
         )?);
         out.extend(figures::joint_figures(robot, d, super::errata::Params::of(robot).is_some(), true));
+        out.push(figures::energy_figure(robot, &start_q, 2.0)?);
     }
     Ok(out)
 }

@@ -137,13 +137,29 @@ pub fn shapes(g: &ArmGeometry, style: &ArmStyle) -> Vec<Shape> {
     out.push(Shape::Joint { at: xy(&g.tool), prismatic: false, r: 3.0, opacity: style.opacity });
     if style.frames {
         let n = g.frames.len();
+        let name = |k: usize| if k + 1 == n { "tool".to_string() } else { k.to_string() };
         for (k, f) in g.frames.iter().enumerate() {
             let r = f.rotation;
             let ax = |v: Vector3<f64>| {
                 let w = r * v;
                 (w.x, w.y)
             };
-            let label = if k + 1 == n { "{tool}".to_string() } else { format!("{{{k}}}") };
+            // Frames that share an origin share one label: "{2,3}".
+            let same = |a: &Isometry3<f64>, b: &Isometry3<f64>| {
+                (a.translation.vector - b.translation.vector).norm() < 1e-9
+            };
+            if k > 0 && same(&g.frames[k - 1], f) {
+                if let Some(Shape::Frame { label, .. }) =
+                    out.iter_mut().rev().find(|s| matches!(s, Shape::Frame { .. }))
+                {
+                    label.clear();
+                }
+            }
+            let mut first = k;
+            while first > 0 && same(&g.frames[first - 1], f) {
+                first -= 1;
+            }
+            let label = format!("{{{}}}", (first..=k).map(name).collect::<Vec<_>>().join(","));
             out.push(Shape::Frame {
                 origin: xy(&f.translation.vector),
                 axes: [ax(Vector3::x()), ax(Vector3::y()), ax(Vector3::z())],

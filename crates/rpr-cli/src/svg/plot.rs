@@ -167,7 +167,7 @@ pub struct Plot {
 
 const MARGIN_L: f64 = 78.0;
 const MARGIN_R: f64 = 24.0;
-const MARGIN_T: f64 = 44.0;
+const MARGIN_T: f64 = 62.0;
 const MARGIN_B: f64 = 56.0;
 
 impl Plot {
@@ -293,7 +293,7 @@ impl Plot {
         let map =
             |p: (f64, f64)| (MARGIN_L + (p.0 - x0) / (x1 - x0) * pw, MARGIN_T + (y1 - p.1) / (y1 - y0) * ph);
         let mut svg = Svg::new(w, h);
-        svg.text((w / 2.0, 26.0), &self.title, 16.0, "middle", 0.0, r#"font-weight="bold""#);
+        svg.text((w / 2.0, 24.0), &self.title, 16.0, "middle", 0.0, r#"font-weight="bold""#);
         // Grid and ticks.
         let step_x = if xt.len() > 1 { xt[1] - xt[0] } else { 1.0 };
         let step_y = if yt.len() > 1 { yt[1] - yt[0] } else { 1.0 };
@@ -362,8 +362,9 @@ impl Plot {
             svg.line((x, MARGIN_T), (x, MARGIN_T + ph), "#777", 1.0, r#"stroke-dasharray="3 3""#);
             svg.text((x + 4.0, MARGIN_T + 14.0), label, 11.0, "start", 0.0, r##"fill="#555""##);
         }
+        let split_x = MARGIN_L + 0.62 * pw;
         for sh in &self.shapes {
-            draw_shape(&mut svg, sh, &map);
+            draw_shape(&mut svg, sh, &map, split_x);
         }
         let colors: Vec<String> = self
             .series
@@ -399,44 +400,35 @@ impl Plot {
             draw_animation(&mut svg, a, &map);
         }
         svg.raw("</g>");
-        // Legend, in the corner with the fewest data points.
+        // Legend: one row between the title and the plot (it never hides data or limit labels);
+        // inside the top-right corner when the row would be too wide.
         let named: Vec<(usize, &Series)> =
             self.series.iter().enumerate().filter(|(_, s)| !s.name.is_empty()).collect();
         if !named.is_empty() {
-            let lw = 26.0 + 7.2 * named.iter().map(|(_, s)| s.name.chars().count()).max().unwrap_or(0) as f64;
-            let lh = 8.0 + 18.0 * named.len() as f64;
-            let corners = [
-                (MARGIN_L + pw - lw - 8.0, MARGIN_T + 8.0),
-                (MARGIN_L + 8.0, MARGIN_T + 8.0),
-                (MARGIN_L + pw - lw - 8.0, MARGIN_T + ph - lh - 8.0),
-                (MARGIN_L + 8.0, MARGIN_T + ph - lh - 8.0),
-            ];
-            let count = |c: &(f64, f64)| {
-                let mut n = 0usize;
-                for s in &self.series {
-                    for &p in &s.points {
-                        let (x, y) = map(p);
-                        if x >= c.0 - 4.0 && x <= c.0 + lw + 4.0 && y >= c.1 - 4.0 && y <= c.1 + lh + 4.0 {
-                            n += 1;
-                        }
-                    }
-                }
-                for hl in &self.hlines {
-                    let (_, y) = map((x0, hl.y));
-                    if y >= c.1 - 10.0 && y <= c.1 + lh + 10.0 {
-                        n += 1000;
-                    }
-                }
-                n
-            };
-            let best = corners.iter().min_by_key(|c| count(c)).copied().unwrap_or(corners[0]);
+            let widths: Vec<f64> =
+                named.iter().map(|(_, s)| 30.0 + 6.6 * s.name.chars().count() as f64).collect();
+            let total: f64 = widths.iter().sum();
             svg.raw(r#"<g class="legend">"#);
-            svg.rect((best.0, best.1, lw, lh), "white", "#999", r#"fill-opacity="0.88""#);
-            for (k, (i, s)) in named.iter().enumerate() {
-                let y = best.1 + 16.0 + 18.0 * k as f64;
-                let dash = if s.dashed { r#"stroke-dasharray="7 4""# } else { "" };
-                svg.line((best.0 + 6.0, y - 4.0), (best.0 + 22.0, y - 4.0), &colors[*i], 2.5, dash);
-                svg.text((best.0 + 26.0, y), &s.name, 12.0, "start", 0.0, "");
+            if total <= pw {
+                let mut x = MARGIN_L + (pw - total) / 2.0;
+                let y = MARGIN_T - 12.0;
+                for ((i, s), w) in named.iter().zip(&widths) {
+                    let dash = if s.dashed { r#"stroke-dasharray="7 4""# } else { "" };
+                    svg.line((x, y - 4.0), (x + 20.0, y - 4.0), &colors[*i], 2.5, dash);
+                    svg.text((x + 24.0, y), &s.name, 12.0, "start", 0.0, "");
+                    x += w;
+                }
+            } else {
+                let lw = widths.iter().copied().fold(0.0, f64::max);
+                let lh = 8.0 + 18.0 * named.len() as f64;
+                let (bx, by) = (MARGIN_L + pw - lw - 8.0, MARGIN_T + 8.0);
+                svg.rect((bx, by, lw, lh), "white", "#999", r#"fill-opacity="0.88""#);
+                for (k, (i, s)) in named.iter().enumerate() {
+                    let y = by + 16.0 + 18.0 * k as f64;
+                    let dash = if s.dashed { r#"stroke-dasharray="7 4""# } else { "" };
+                    svg.line((bx + 6.0, y - 4.0), (bx + 22.0, y - 4.0), &colors[*i], 2.5, dash);
+                    svg.text((bx + 26.0, y), &s.name, 12.0, "start", 0.0, "");
+                }
             }
             svg.raw("</g>");
         }
@@ -444,7 +436,7 @@ impl Plot {
     }
 }
 
-fn draw_shape(svg: &mut Svg, sh: &Shape, map: &dyn Fn((f64, f64)) -> (f64, f64)) {
+fn draw_shape(svg: &mut Svg, sh: &Shape, map: &dyn Fn((f64, f64)) -> (f64, f64), split_x: f64) {
     match sh {
         Shape::Path { points, color, width, opacity, dashed } => {
             let pts: Vec<String> = points
@@ -538,8 +530,10 @@ fn draw_shape(svg: &mut Svg, sh: &Shape, map: &dyn Fn((f64, f64)) -> (f64, f64))
             }
         }
         Shape::Label { at, text, color } => {
+            // Right of the point in the left part of the plot, left of it in the right part.
             let (x, y) = map(*at);
-            svg.text((x + 6.0, y - 6.0), text, 12.0, "start", 0.0, &format!(r#"fill="{color}""#));
+            let (dx, anchor) = if x > split_x { (-8.0, "end") } else { (6.0, "start") };
+            svg.text((x + dx, y - 6.0), text, 12.0, anchor, 0.0, &format!(r#"fill="{color}" class="note""#));
         }
     }
 }
