@@ -64,9 +64,7 @@ pub(crate) fn run<F: FnMut(f64, &[f64], &[f64], &mut [f64])>(
                 }
                 tmp[i] = y[i] + h * acc;
             }
-            let (head, tail) = k.split_at_mut(s);
-            let _ = head;
-            rhs.eval(t + C[s] * h, &tmp, &mut tail[0])?;
+            rhs.eval(t + C[s] * h, &tmp, &mut k[s])?;
         }
         // The 7th stage was evaluated at the 5th-order solution (row 7 of A = weights).
         ynew.copy_from_slice(&tmp);
