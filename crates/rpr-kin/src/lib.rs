@@ -38,9 +38,11 @@
 //! Modules are named after their algorithm: [`forward_kinematics`] (`forward.rs`),
 //! the planar model ([`planar_pose`], `planar.rs`), Jacobians (`jacobian.rs`), Jdot
 //! (`jdot.rs`), singularities (`singularity.rs`), resolved rates (`resolved_rate.rs`),
-//! inverse kinematics ([`ik`]: `ik/rpr.rs`, `ik/numeric.rs`, one entry point [`solve_ik`]).
+//! the reachable and dexterous workspace ([`workspace_analysis`], `reachable.rs`,
+//! `boundary.rs`), inverse kinematics ([`ik`]: `ik/rpr.rs`, `ik/numeric.rs`, one entry point [`solve_ik`]).
 #![deny(missing_docs)]
 
+mod boundary;
 mod error;
 mod forward;
 pub mod ik;
@@ -48,6 +50,7 @@ mod jacobian;
 mod jdot;
 mod planar;
 mod pose;
+mod reachable;
 mod resolved_rate;
 mod singularity;
 mod trig;
@@ -64,6 +67,7 @@ pub use jacobian::{jacobian, planar_jacobian};
 pub use jdot::{jacobian_and_dot, jacobian_dot, planar_jacobian_and_dot, planar_jacobian_dot};
 pub use planar::planar_pose;
 pub use pose::{PlanarPose, Pose, from_isometry, to_isometry, wrap_angle};
+pub use reachable::{DexterityMethod, Region, WorkspaceAnalysis, WorkspaceOptions, workspace_analysis};
 pub use resolved_rate::{JointRates, planar_joint_rates};
 pub use singularity::{
     SINGULAR_TOLERANCE, Singularity, condition_number, manipulability, planar_singularity, singularity,

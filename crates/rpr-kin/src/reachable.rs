@@ -1,0 +1,463 @@
+//! The reachable and dexterous workspace of a planar arm's tool point, as plain data
+//! (occupancy grid, area, bounding box, boundary polylines) for plots.
+//!
+//! **Reachable workspace**: the set of tool points (x, y) over the joint-limit box. The box
+//! is sampled on a grid whose joint steps are chosen so that neighbouring samples move
+//! the tool point by at most 0.7 cell (from each joint's largest lever arm, measured on a
+//! coarse pre-pass), so the swept region has no sampling holes; every cell hit by a
+//! sample is occupied. Positions come from the planar product of exponentials with the
+//! joint factors tabulated once (no trigonometry in the loop), prefixes reused across the
+//! odometer, so a sample costs about ten flops. Unbounded revolute joints sweep
+//! [−pi, pi]; an unbounded prismatic joint is an error (the workspace is unbounded).
+//!
+//! **Resolution**: `resolution` cells along the longer side of the bounding box (default
+//! 128, h = 0.107 m for the report's arm; the cell size h is reported). The sweep costs
+//! about (resolution)^dof samples: the default takes about 0.1 s for the report's arm. The area is the occupied cell count times h²; it
+//! over-estimates the true area by at most the perimeter times h (boundary cells), and the
+//! boundary (the outline of the occupied cells, see `boundary.rs`) is within one cell of
+//! the true one.
+//!
+//! **Dexterous workspace** for a set of tool angles phi_k: the points reachable at every
+//! phi_k within the joint limits. For a recognised RPR arm each cell centre is tested
+//! exactly with the closed-form inverse (some branch within limits at every phi_k). For
+//! other planar arms, the joint sampling of the reachable pass also records each sample's
+//! tool angle, and a cell counts as reachable at phi_k when a sample in it has an angle
+//! within `angle_tolerance` of phi_k (default 0.05 rad); this is an approximation, and the
+//! result says which method was used.
+//!
+
+use std::f64::consts::PI;
+
+use rpr_dh::{JointKind, Robot};
+
+use crate::boundary::{signed_area, trace};
+use crate::error::KinError;
+use crate::planar::PlanarModel;
+use crate::pose::{PlanarPose, wrap_angle};
+use crate::workspace::Workspace;
+
+/// Options of the workspace computations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorkspaceOptions {
+    /// Cells along the longer side of the bounding box (default 128). The sweep's cost grows
+    /// as resolution^dof.
+    pub resolution: usize,
+    /// Most joint samples of the sweep (default 20 million); past it the joint steps grow
+    /// (and the region may get sampling holes).
+    pub max_samples: usize,
+    /// Dexterous workspace without a closed form: angle tolerance, rad (default 0.05).
+    pub angle_tolerance: f64,
+}
+
+impl Default for WorkspaceOptions {
+    fn default() -> Self {
+        WorkspaceOptions { resolution: 128, max_samples: 20_000_000, angle_tolerance: 0.05 }
+    }
+}
+
+/// How a dexterous region was decided.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DexterityMethod {
+    /// Exact test of each cell centre with the closed-form inverse.
+    ClosedForm,
+    /// Sampled joint grid with an angle tolerance.
+    Sampled,
+}
+
+/// A region of the base x-y plane on a square grid (cell size `cell`, m).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Region {
+    /// Lower-left corner of the grid (x, y), m.
+    pub origin: [f64; 2],
+    /// Cell size, m.
+    pub cell: f64,
+    /// Cells along x.
+    pub nx: usize,
+    /// Cells along y.
+    pub ny: usize,
+    /// Occupancy, row-major: cell (ix, iy) is `occupied[iy * nx + ix]`.
+    pub occupied: Vec<bool>,
+    /// Occupied area, m².
+    pub area: f64,
+    /// Bounding box of the occupied cells: [x_min, y_min, x_max, y_max], m (zeros when empty).
+    pub bounds: [f64; 4],
+    /// Closed boundary polylines (last vertex joins the first), m: outer outlines
+    /// counter-clockwise, holes clockwise, largest first.
+    pub boundary: Vec<Vec<[f64; 2]>>,
+    /// Joint samples evaluated (reachable sweep) or cell tests made (dexterous, closed form).
+    pub samples: usize,
+}
+
+impl Region {
+    /// Centre of cell (ix, iy), m.
+    pub fn cell_centre(&self, ix: usize, iy: usize) -> [f64; 2] {
+        [self.origin[0] + (ix as f64 + 0.5) * self.cell, self.origin[1] + (iy as f64 + 0.5) * self.cell]
+    }
+
+    /// Centres of the occupied cells, m (for scatter plots).
+    pub fn points(&self) -> Vec<[f64; 2]> {
+        let mut v = Vec::new();
+        for iy in 0..self.ny {
+            for ix in 0..self.nx {
+                if self.occupied[iy * self.nx + ix] {
+                    v.push(self.cell_centre(ix, iy));
+                }
+            }
+        }
+        v
+    }
+
+    /// True when the point (x, y) lies in an occupied cell.
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        let fx = (x - self.origin[0]) / self.cell;
+        let fy = (y - self.origin[1]) / self.cell;
+        if !(fx >= 0.0 && fy >= 0.0) {
+            return false;
+        }
+        let (ix, iy) = (fx as usize, fy as usize);
+        ix < self.nx && iy < self.ny && self.occupied[iy * self.nx + ix]
+    }
+
+    fn finish(
+        origin: [f64; 2],
+        cell: f64,
+        nx: usize,
+        ny: usize,
+        occupied: Vec<bool>,
+        samples: usize,
+    ) -> Region {
+        let count = occupied.iter().filter(|&&b| b).count();
+        let (mut lo, mut hi) = ([usize::MAX; 2], [0usize; 2]);
+        for iy in 0..ny {
+            for ix in 0..nx {
+                if occupied[iy * nx + ix] {
+                    lo = [lo[0].min(ix), lo[1].min(iy)];
+                    hi = [hi[0].max(ix + 1), hi[1].max(iy + 1)];
+                }
+            }
+        }
+        let bounds = if count == 0 {
+            [0.0; 4]
+        } else {
+            [
+                origin[0] + lo[0] as f64 * cell,
+                origin[1] + lo[1] as f64 * cell,
+                origin[0] + hi[0] as f64 * cell,
+                origin[1] + hi[1] as f64 * cell,
+            ]
+        };
+        let mut boundary: Vec<Vec<[f64; 2]>> = trace(&occupied, nx, ny)
+            .into_iter()
+            .map(|l| {
+                l.into_iter()
+                    .map(|(i, j)| [origin[0] + i as f64 * cell, origin[1] + j as f64 * cell])
+                    .collect()
+            })
+            .collect();
+        boundary.sort_by(|a, b| signed_area(b).abs().total_cmp(&signed_area(a).abs()));
+        Region { origin, cell, nx, ny, occupied, area: count as f64 * cell * cell, bounds, boundary, samples }
+    }
+}
+
+/// The reachable and (optionally) dexterous workspace.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorkspaceAnalysis {
+    /// Every tool point reachable within the joint limits.
+    pub reachable: Region,
+    /// Points reachable at every requested tool angle (`None` when none were asked).
+    pub dexterous: Option<Region>,
+    /// The tool angles of the dexterous workspace, rad.
+    pub phis: Vec<f64>,
+    /// How the dexterous workspace was decided.
+    pub dexterity_method: Option<DexterityMethod>,
+}
+
+/// 2-D rigid transform (rotation c, s; translation t).
+#[derive(Debug, Clone, Copy)]
+struct G2 {
+    c: f64,
+    s: f64,
+    t: [f64; 2],
+}
+
+impl G2 {
+    const ID: G2 = G2 { c: 1.0, s: 0.0, t: [0.0, 0.0] };
+    #[inline(always)]
+    fn then(&self, o: &G2) -> G2 {
+        G2 {
+            c: self.c * o.c - self.s * o.s,
+            s: self.s * o.c + self.c * o.s,
+            t: [self.c * o.t[0] - self.s * o.t[1] + self.t[0], self.s * o.t[0] + self.c * o.t[1] + self.t[1]],
+        }
+    }
+    #[inline(always)]
+    fn apply(&self, p: [f64; 2]) -> [f64; 2] {
+        [self.c * p[0] - self.s * p[1] + self.t[0], self.s * p[0] + self.c * p[1] + self.t[1]]
+    }
+}
+
+/// The factor of joint j at value q: rotation by s q about v, or translation q u.
+fn factor(j: &crate::planar::PlanarJoint, q: f64) -> G2 {
+    match j.kind {
+        JointKind::Revolute => {
+            let (s, c) = (j.s * q).sin_cos();
+            let v = j.v;
+            G2 { c, s, t: [v[0] - (c * v[0] - s * v[1]), v[1] - (s * v[0] + c * v[1])] }
+        }
+        JointKind::Prismatic => G2 { c: 1.0, s: 0.0, t: [q * j.v[0], q * j.v[1]] },
+    }
+}
+
+/// Sweeps the joint grid `values` (one list per joint), calling `f(point, phi)` for each sample.
+fn sweep(model: &PlanarModel, values: &[Vec<f64>], mut f: impl FnMut([f64; 2], f64)) -> usize {
+    let n = values.len();
+    let tables: Vec<Vec<G2>> =
+        values.iter().zip(&model.joints).map(|(vs, j)| vs.iter().map(|&q| factor(j, q)).collect()).collect();
+    let phis: Vec<Vec<f64>> =
+        values.iter().zip(&model.joints).map(|(vs, j)| vs.iter().map(|&q| j.s * q).collect()).collect();
+    let mut idx = vec![0usize; n];
+    let mut prefix = vec![G2::ID; n + 1];
+    let mut phi_prefix = vec![model.phi0; n + 1];
+    for k in 0..n {
+        prefix[k + 1] = prefix[k].then(&tables[k][0]);
+        phi_prefix[k + 1] = phi_prefix[k] + phis[k][0];
+    }
+    let mut count = 0;
+    let last = n - 1;
+    loop {
+        // innermost joint: run through its table
+        let base = prefix[last];
+        let pbase = phi_prefix[last];
+        for (g, dphi) in tables[last].iter().zip(&phis[last]) {
+            f(base.then(g).apply(model.p0), pbase + dphi);
+        }
+        count += tables[last].len();
+        // odometer over the outer joints
+        let mut k = last;
+        loop {
+            if k == 0 {
+                return count;
+            }
+            k -= 1;
+            idx[k] += 1;
+            if idx[k] < tables[k].len() {
+                break;
+            }
+            idx[k] = 0;
+        }
+        for m in k..last {
+            prefix[m + 1] = prefix[m].then(&tables[m][idx[m]]);
+            phi_prefix[m + 1] = phi_prefix[m] + phis[m][idx[m]];
+        }
+    }
+}
+
+fn joint_range(robot: &Robot, i: usize) -> Result<(f64, f64), KinError> {
+    let j = robot.joint(i);
+    match j.kind {
+        JointKind::Revolute => {
+            let lo = if j.limits.lower.is_finite() { j.limits.lower } else { -PI };
+            let hi = if j.limits.upper.is_finite() { j.limits.upper } else { PI };
+            Ok((lo.max(hi - 2.0 * PI), hi))
+        }
+        JointKind::Prismatic => {
+            if j.limits.lower.is_finite() && j.limits.upper.is_finite() {
+                Ok((j.limits.lower, j.limits.upper))
+            } else {
+                Err(KinError::BadOption {
+                    name: "joint limits",
+                    value: if j.limits.lower.is_finite() { j.limits.upper } else { j.limits.lower },
+                    rule: "a prismatic joint needs finite limits for a bounded workspace",
+                })
+            }
+        }
+    }
+}
+
+fn linspace(lo: f64, hi: f64, m: usize) -> Vec<f64> {
+    if m <= 1 || hi <= lo {
+        return vec![0.5 * (lo + hi)];
+    }
+    (0..m).map(|k| lo + (hi - lo) * k as f64 / (m - 1) as f64).collect()
+}
+
+/// The reachable workspace of a planar arm's tool point, and the dexterous workspace for
+/// the tool angles `phis` (empty: none). See the module docs for the method and resolution.
+///
+/// Errors: [`KinError::NotPlanar`]; [`KinError::BadOption`] for a zero resolution, a bad
+/// angle tolerance, non-finite phis or an unbounded prismatic joint.
+///
+/// ```
+/// use rpr_kin::{WorkspaceOptions, workspace_analysis};
+/// let robot = rpr_dh::Robot::report_arm();
+/// let opts = WorkspaceOptions { resolution: 64, ..Default::default() };
+/// let ws = workspace_analysis(&robot, &[0.0, std::f64::consts::FRAC_PI_2], &opts).unwrap();
+/// // The arm reaches a disc of radius l3 + sqrt(l1^2 + 6^2) = 6.853 m.
+/// let r = 0.8 + (0.64f64 + 36.0).sqrt();
+/// assert!((ws.reachable.area / (std::f64::consts::PI * r * r) - 1.0).abs() < 0.06);
+/// assert!(ws.dexterous.unwrap().area < ws.reachable.area);
+/// ```
+pub fn workspace_analysis(
+    robot: &Robot,
+    phis: &[f64],
+    opts: &WorkspaceOptions,
+) -> Result<WorkspaceAnalysis, KinError> {
+    if opts.resolution == 0 || opts.resolution > 8192 {
+        return Err(KinError::BadOption {
+            name: "resolution",
+            value: opts.resolution as f64,
+            rule: "must be 1..=8192",
+        });
+    }
+    if opts.angle_tolerance.is_nan() || opts.angle_tolerance <= 0.0 {
+        return Err(KinError::BadOption {
+            name: "angle_tolerance",
+            value: opts.angle_tolerance,
+            rule: "must be > 0",
+        });
+    }
+    if phis.len() > 64 {
+        return Err(KinError::BadOption {
+            name: "phis",
+            value: phis.len() as f64,
+            rule: "at most 64 tool angles",
+        });
+    }
+    if let Some(&bad) = phis.iter().find(|p| !p.is_finite()) {
+        return Err(KinError::BadOption { name: "phis", value: bad, rule: "tool angles must be finite" });
+    }
+    let ws = Workspace::new(robot);
+    let model = ws.planar_model()?.clone();
+    let n = robot.dof();
+    let ranges: Vec<(f64, f64)> = (0..n).map(|i| joint_range(robot, i)).collect::<Result<_, _>>()?;
+
+    // Coarse pass: bounding box and each revolute joint's largest lever arm.
+    let coarse = ((20_000f64).powf(1.0 / n as f64).floor() as usize).max(2);
+    let cvals: Vec<Vec<f64>> = ranges.iter().map(|&(lo, hi)| linspace(lo, hi, coarse)).collect();
+    let mut bb = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    let mut lever = vec![0.0f64; n];
+    {
+        let mut pc = vec![[0.0; 2]; n];
+        let mut q = vec![0.0; n];
+        let mut idx = vec![0usize; n];
+        loop {
+            for i in 0..n {
+                q[i] = cvals[i][idx[i]];
+            }
+            let p = model.eval(&q, Some(&mut pc));
+            bb = [bb[0].min(p.x), bb[1].min(p.y), bb[2].max(p.x), bb[3].max(p.y)];
+            for i in 0..n {
+                if model.joints[i].kind == JointKind::Revolute {
+                    lever[i] = lever[i].max((p.x - pc[i][0]).hypot(p.y - pc[i][1]));
+                }
+            }
+            let mut k = n;
+            loop {
+                if k == 0 {
+                    break;
+                }
+                k -= 1;
+                idx[k] += 1;
+                if idx[k] < cvals[k].len() {
+                    break;
+                }
+                idx[k] = 0;
+            }
+            if idx.iter().all(|&v| v == 0) {
+                break;
+            }
+        }
+    }
+    // Margins: half a coarse step of every joint, levers padded by 10% plus that margin.
+    let margin: f64 = (0..n)
+        .map(|i| {
+            let step = (ranges[i].1 - ranges[i].0) / (coarse - 1) as f64;
+            match model.joints[i].kind {
+                JointKind::Revolute => 0.5 * step * lever[i] * 1.1,
+                JointKind::Prismatic => 0.5 * step,
+            }
+        })
+        .sum();
+    let lever: Vec<f64> = lever.iter().map(|l| l * 1.1 + margin).collect();
+    let (x0, y0) = (bb[0] - margin, bb[1] - margin);
+    let span = (bb[2] - bb[0]).max(bb[3] - bb[1]) + 2.0 * margin;
+    let span = if span > 0.0 { span } else { 1e-3 };
+    let cell = span / opts.resolution as f64;
+    let nx = (((bb[2] + margin - x0) / cell).ceil() as usize).clamp(1, opts.resolution + 1);
+    let ny = (((bb[3] + margin - y0) / cell).ceil() as usize).clamp(1, opts.resolution + 1);
+
+    // Fine joint steps: at most 0.7 cell of tool motion per step.
+    let mut counts: Vec<usize> = (0..n)
+        .map(|i| {
+            let len = ranges[i].1 - ranges[i].0;
+            let per = match model.joints[i].kind {
+                JointKind::Revolute => lever[i],
+                JointKind::Prismatic => 1.0,
+            };
+            ((len * per / (0.7 * cell)).ceil() as usize + 1).max(2)
+        })
+        .collect();
+    while counts.iter().map(|&c| c as f64).product::<f64>() > opts.max_samples as f64 {
+        for c in counts.iter_mut() {
+            *c = (*c * 9 / 10).max(2);
+        }
+    }
+    let values: Vec<Vec<f64>> =
+        ranges.iter().zip(&counts).map(|(&(lo, hi), &m)| linspace(lo, hi, m)).collect();
+
+    let mut occ = vec![false; nx * ny];
+    let use_closed = ws.rpr_arm().is_some();
+    let nphi = phis.len();
+    let mut dex_hits = if !use_closed && nphi > 0 { vec![0u64; nx * ny] } else { Vec::new() };
+    let wrapped: Vec<f64> = phis.iter().map(|&p| wrap_angle(p)).collect();
+    let inv = 1.0 / cell;
+    let cell_of = |p: [f64; 2]| -> Option<usize> {
+        let fx = (p[0] - x0) * inv;
+        let fy = (p[1] - y0) * inv;
+        if fx >= 0.0 && fy >= 0.0 && (fx as usize) < nx && (fy as usize) < ny {
+            Some(fy as usize * nx + fx as usize)
+        } else {
+            None
+        }
+    };
+    let samples = sweep(&model, &values, |p, phi| {
+        if let Some(c) = cell_of(p) {
+            occ[c] = true;
+            if !dex_hits.is_empty() {
+                let ph = wrap_angle(phi);
+                for (k, &t) in wrapped.iter().enumerate() {
+                    if wrap_angle(ph - t).abs() <= opts.angle_tolerance {
+                        dex_hits[c] |= 1 << k;
+                    }
+                }
+            }
+        }
+    });
+    let reachable = Region::finish([x0, y0], cell, nx, ny, occ, samples);
+
+    let (dexterous, method) = if nphi == 0 {
+        (None, None)
+    } else if let Some(arm) = ws.rpr_arm() {
+        let mut dex = vec![false; nx * ny];
+        let mut tests = 0;
+        for iy in 0..ny {
+            for ix in 0..nx {
+                if !reachable.occupied[iy * nx + ix] {
+                    continue;
+                }
+                let c = reachable.cell_centre(ix, iy);
+                dex[iy * nx + ix] = phis.iter().all(|&phi| {
+                    tests += 1;
+                    arm.solve(PlanarPose::new(c[0], c[1], phi))
+                        .is_ok_and(|s| s.iter().any(|b| b.within_limits))
+                });
+            }
+        }
+        (Some(Region::finish([x0, y0], cell, nx, ny, dex, tests)), Some(DexterityMethod::ClosedForm))
+    } else {
+        let full: u64 = if nphi >= 64 { u64::MAX } else { (1u64 << nphi) - 1 };
+        let dex: Vec<bool> = dex_hits.iter().map(|&h| h & full == full).collect();
+        (Some(Region::finish([x0, y0], cell, nx, ny, dex, samples)), Some(DexterityMethod::Sampled))
+    };
+    Ok(WorkspaceAnalysis { reachable, dexterous, phis: phis.to_vec(), dexterity_method: method })
+}
