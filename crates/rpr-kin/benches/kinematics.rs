@@ -93,6 +93,23 @@ fn kinematics(c: &mut Criterion) {
             black_box(ik_closed_form(&robot, &ws, black_box(targets[i])).unwrap())
         })
     });
+    let opts = NumericIkOptions { attempts: 1, max_solutions: 1, ..Default::default() };
+    g.bench_function("ik_numeric", |b| {
+        b.iter(|| {
+            i = (i + 1) & (N - 1);
+            let r = ik_numeric(&robot, &mut ws, &IkTarget::Planar(black_box(targets[i])), &opts).unwrap();
+            black_box(r.best.residual)
+        })
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("workspace");
+    g.sample_size(10);
+    g.bench_function("reachable_default", |b| {
+        b.iter(|| {
+            black_box(workspace_analysis(&robot, &[], &WorkspaceOptions::default()).unwrap().reachable.area)
+        })
+    });
     g.finish();
 }
 

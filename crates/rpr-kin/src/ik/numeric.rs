@@ -9,8 +9,9 @@
 //!
 //! **Step** (the damped least-squares form of Levenberg–Marquardt; Wampler 1986,
 //! Nakamura & Hanafusa 1986): `dq = Jᵀ (J Jᵀ + λ I)⁻¹ e`, then `q ← Π(q + dq)` with Π the
-//! projection on the joint limits (clamping). A step is accepted when it lowers |e|, and λ
-//! shrinks (÷3); otherwise λ grows (×4) and the step is retried. λ is relative to the mean
+//! projection on the joint limits (clamping; a revolute joint whose range spans a full turn
+//! is wrapped instead). A step is accepted when it lowers |e|, and λ
+//! shrinks (÷10); otherwise λ grows (×4) and the step is retried. λ is relative to the mean
 //! diagonal of `J Jᵀ`, so it is unit-free. A start ends when |e| ≤ `tolerance` (converged),
 //! after `max_iterations` accepted steps, or when λ exceeds 1e10 (stuck at a local minimum
 //! or against a limit).
@@ -244,9 +245,15 @@ fn fill_task_jacobian(ws: &mut Workspace, target: &IkTarget, q: &[f64]) -> Resul
     }
 }
 
+/// Projection on the limits: clamping, except that a revolute joint whose range spans a
+/// full turn is wrapped into [lower, lower + 2 pi) (it can reach every angle).
 fn project(robot: &Robot, q: &mut [f64]) {
     for (qi, j) in q.iter_mut().zip(robot.joints()) {
-        *qi = qi.clamp(j.limits.lower, j.limits.upper);
+        let (lo, hi) = (j.limits.lower, j.limits.upper);
+        if j.kind == JointKind::Revolute && hi - lo >= TAU && lo.is_finite() && !(lo..=hi).contains(qi) {
+            *qi = lo + (*qi - lo).rem_euclid(TAU);
+        }
+        *qi = qi.clamp(lo, hi);
     }
 }
 
@@ -313,7 +320,7 @@ fn run_from(
                 q.copy_from_slice(trial);
                 e = e_trial;
                 cost = c;
-                mu = (mu / 3.0).max(1e-12);
+                mu = (mu / 10.0).max(1e-12);
                 accepted = true;
                 break;
             }
