@@ -70,7 +70,9 @@ pub enum Command {
     )]
     Simulate(SimulateArgs),
     /// The reachable workspace: area, bounds, and an SVG figure.
-    #[command(after_help = "Example:\n  rpr workspace --out workspace.svg")]
+    #[command(
+        after_help = "Example:\n  rpr workspace --out workspace.svg\n  rpr workspace --phi 0,pi/2 --resolution 256 --format json\n\nJSON keys: reachable and dexterous {area, bounds, cell, cells, samples, boundary_loops}, phis."
+    )]
     Workspace(WorkspaceArgs),
     /// The whole ME-452 case study: every figure as SVG, animations, index.html and summary.md.
     #[command(
@@ -193,9 +195,12 @@ pub struct WorkspaceArgs {
     /// Write the workspace figure (SVG) to this file.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// Samples per joint of the grid.
-    #[arg(long, default_value_t = 60)]
-    pub samples: usize,
+    /// Grid cells along the longer side of the bounding box.
+    #[arg(long, default_value_t = 128)]
+    pub resolution: usize,
+    /// Tool angles of the dexterous workspace (rad, comma-separated); default k pi/4.
+    #[arg(long, value_name = "PHIS", allow_hyphen_values = true)]
+    pub phi: Option<String>,
 }
 
 /// Arguments of `rpr report`.

@@ -319,3 +319,19 @@ fn simulate_tracks_the_plan() {
     let bad = rpr(&["simulate", "configs/scenarios/ik-circle.toml", "--kp=-1"]);
     assert_eq!(bad.status.code(), Some(2), "{}", stderr(&bad));
 }
+
+#[test]
+fn workspace_numbers_and_svg() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("ws.svg");
+    let v = json(&["workspace", "--resolution", "48", "--phi", "0,pi/2", "--out", svg.to_str().unwrap()]);
+    // The arm reaches a disc of radius l3 + sqrt(l1^2 + 6^2) = 6.853 m (d2 up to 6 m).
+    let r = 0.8 + (0.64f64 + 36.0).sqrt();
+    let area = v["reachable"]["area"].as_f64().unwrap();
+    assert!((area / (std::f64::consts::PI * r * r) - 1.0).abs() < 0.1, "{area}");
+    assert!(v["dexterous"]["area"].as_f64().unwrap() < area);
+    assert_eq!(v["reachable"]["bounds"].as_array().unwrap().len(), 4);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    roxmltree::Document::parse(&text).unwrap();
+    assert!(text.contains(r#"class="area""#) && text.contains(r#"class="series""#));
+}

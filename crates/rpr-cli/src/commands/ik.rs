@@ -34,65 +34,99 @@ fn solution_json(q: &[f64], branch: &str, within_limits: bool, residual: f64) ->
     json!({ "q": vec_json(q), "branch": branch, "within_limits": within_limits, "residual": num(residual) })
 }
 
-/// The JSON of `rpr ik --pose x,y,phi` on a planar RPR arm: every closed-form branch.
+/// The JSON of `rpr ik --pose x,y,phi` on a planar arm (closed form for RPR arms).
 pub fn planar_ik_json(robot: &rpr_dh::Robot, target: [f64; 3], all: bool) -> Result<(Value, bool)> {
-    let ws = rpr_kin::Workspace::new(robot);
-    let pose = rpr_kin::PlanarPose::new(target[0], target[1], target[2]);
-    let sols = rpr_kin::ik_closed_form(robot, &ws, pose).map_err(kin_err)?;
-    let mut out = Vec::new();
-    for s in sols.iter() {
-        let reached = rpr_kin::planar_pose(robot, &ws, &s.q).map_err(kin_err)?;
-        let residual = reached.max_error(&pose);
-        out.push((solution_json(&s.q, s.branch.name(), s.within_limits, residual), s.within_limits));
-    }
+    let t = rpr_kin::IkTarget::Planar(rpr_kin::PlanarPose::new(target[0], target[1], target[2]));
+    ik_json(robot, &t, vec_json(&target), all, None)
+}
+
+/// The JSON of `rpr ik` for any target, through rpr-kin's `solve_ik` (the closed form
+/// when the robot is an RPR arm and the target planar, the numeric solver otherwise).
+/// Returns the JSON and whether any solution is within the limits.
+pub fn ik_json(
+    robot: &rpr_dh::Robot,
+    target: &rpr_kin::IkTarget,
+    target_json: Value,
+    all: bool,
+    seed: Option<Vec<f64>>,
+) -> Result<(Value, bool)> {
+    let mut ws = rpr_kin::Workspace::new(robot);
+    let options = rpr_kin::NumericIkOptions { initial: seed, ..rpr_kin::NumericIkOptions::default() };
+    let result = rpr_kin::solve_ik(robot, &mut ws, target, &options).map_err(|e| match e {
+        rpr_kin::KinError::NotConverged { .. } => CliError::Unreachable {
+            pose: target_json.to_string(),
+            reason: format!("no joint vector reaches the target {target_json}: {e}"),
+        },
+        other => kin_err(other),
+    })?;
+    let mut out: Vec<(Value, bool)> = result
+        .solutions
+        .iter()
+        .map(|s| (solution_json(&s.q, &s.branch.to_string(), s.within_limits, s.residual), s.within_limits))
+        .collect();
     let any_within = out.iter().any(|(_, w)| *w);
-    let chosen: Vec<Value> = if all {
+    let chosen: Vec<Value> = if all || out.is_empty() {
         out.into_iter().map(|(v, _)| v).collect()
     } else {
         // The first solution within the limits; the first one when none is.
         let pick = out.iter().position(|(_, w)| *w).unwrap_or(0);
         vec![out.swap_remove(pick).0]
     };
-    Ok((json!({ "target": vec_json(&target), "solutions": chosen }), any_within))
+    Ok((json!({ "target": target_json, "method": result.method.name(), "solutions": chosen }), any_within))
 }
 
 /// Runs `rpr ik`.
 pub fn run(ctx: &mut Ctx<'_>, a: &IkArgs) -> Result<()> {
     let robot = &ctx.robot;
     let planar = robot.is_planar();
-    let (v, any_within) = match (&a.target.pose, &a.target.position) {
+    let seed = match &a.seed {
+        Some(s) => Some(super::joint_vector(robot, "seed", s)?),
+        None => None,
+    };
+    let (target, tj) = match (&a.target.pose, &a.target.position) {
         (Some(p), _) => {
-            let n = if planar { 3 } else { 6 };
-            let what = if planar {
-                "x, y (m) and phi (rad) of the planar arm's tool"
-            } else {
-                "x, y, z (m) and roll, pitch, yaw (rad) of the tool"
-            };
-            let pose = parse_vector("pose", p, Some(n), what)?;
-            if !planar {
-                return Err(CliError::NotAvailable {
-                    command: "ik --pose x,y,z,roll,pitch,yaw",
-                    needs: "a numeric inverse kinematics in rpr-kin",
-                });
+            let v = parse_vector("pose", p, None, "")?;
+            match (v.len(), planar) {
+                (3, true) => {
+                    (rpr_kin::IkTarget::Planar(rpr_kin::PlanarPose::new(v[0], v[1], v[2])), vec_json(&v))
+                }
+                (6, _) => {
+                    // URDF rpy: R = Rz(yaw) Ry(pitch) Rx(roll).
+                    let iso = nalgebra::Isometry3::from_parts(
+                        nalgebra::Translation3::new(v[0], v[1], v[2]),
+                        nalgebra::UnitQuaternion::from_euler_angles(v[3], v[4], v[5]),
+                    );
+                    (rpr_kin::IkTarget::Pose(rpr_kin::from_isometry(&iso)), vec_json(&v))
+                }
+                (got, _) => {
+                    return Err(CliError::WrongLength {
+                        flag: "pose".into(),
+                        expected: if planar { 3 } else { 6 },
+                        got,
+                        what: if planar {
+                            "x, y (m) and phi (rad) of the planar arm's tool, or x, y, z, roll, pitch, yaw"
+                                .into()
+                        } else {
+                            "x, y, z (m) and roll, pitch, yaw (rad) of the tool".into()
+                        },
+                    });
+                }
             }
-            planar_ik_json(robot, [pose[0], pose[1], pose[2]], a.all)?
         }
         (None, Some(p)) => {
-            let _ = parse_vector("position", p, Some(3), "x, y, z of the tool (m)")?;
-            return Err(CliError::NotAvailable {
-                command: "ik --position",
-                needs: "a numeric (position-only) inverse kinematics in rpr-kin",
-            });
+            let v = parse_vector("position", p, Some(3), "x, y, z of the tool (m)")?;
+            (rpr_kin::IkTarget::Position(nalgebra::Vector3::new(v[0], v[1], v[2])), vec_json(&v))
         }
         (None, None) => return Err(CliError::BadArgument("give --pose or --position".into())),
     };
+    let (v, any_within) = ik_json(robot, &target, tj, a.all, seed)?;
     if !any_within {
         ctx.err
             .write_all(b"rpr: warning: no solution is within the joint position limits\n")
             .map_err(CliError::output)?;
     }
     let qu = super::units_list(robot, "q");
-    emit(&v, ctx.format, &[("q", &qu), ("target", "m, m, rad"), ("residual", "m or rad")], ctx.out)
+    emit(&v, ctx.format, &[("q", &qu), ("target", "m, rad"), ("residual", "m and rad")], ctx.out)
 }
 
 #[cfg(test)]
@@ -110,6 +144,14 @@ mod tests {
         assert!((s[0]["q"][0].as_f64().unwrap() - 1.8159855).abs() < 1e-7);
         assert!((s[1]["q"][1].as_f64().unwrap() + 1.7464249).abs() < 1e-7);
         assert!(s[0]["residual"].as_f64().unwrap() < 1e-12);
+    }
+
+    #[test]
+    fn position_only_is_numeric() {
+        let t = rpr_kin::IkTarget::Position(nalgebra::Vector3::new(1.5, 2.0, 0.0));
+        let (v, _) = ik_json(&rpr_dh::Robot::report_arm(), &t, Value::Null, true, None).unwrap();
+        assert_eq!(v["method"], "numeric");
+        assert!(!v["solutions"].as_array().unwrap().is_empty());
     }
 
     #[test]

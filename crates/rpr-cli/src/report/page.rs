@@ -134,6 +134,18 @@ pub fn default_figures(robot: &Robot, data: &[MotionData]) -> Result<Vec<Figure>
         out.extend(figures::joint_figures(robot, d, super::errata::Params::of(robot).is_some(), true));
         out.push(figures::energy_figure(robot, &start_q, 2.0)?);
     }
+    if robot.is_planar() {
+        let (_, mut plot) =
+            crate::commands::workspace::workspace(robot, &crate::commands::workspace::default_phis(), 128)?;
+        plot.title = format!("Workspace: {}", plot.title.trim_start_matches("Workspace of "));
+        out.push(Figure {
+            file: "fig27-workspace.svg".into(),
+            number: None,
+            title: plot.title.clone(),
+            caption: "Reachable workspace of the tool point over the joint limits (blue) and the dexterous workspace reachable at all eight tool angles k pi/4 (orange), from rpr-kin's occupancy grid.".into(),
+            svg: plot.to_svg(),
+        });
+    }
     Ok(out)
 }
 

@@ -103,6 +103,15 @@ pub enum Shape {
         /// Label, e.g. "{1}".
         label: String,
     },
+    /// A filled region bounded by closed loops (holes by the even-odd rule).
+    Area {
+        /// The loops, in data units.
+        loops: Vec<Vec<(f64, f64)>>,
+        /// Fill colour.
+        fill: String,
+        /// Fill opacity 0..1.
+        opacity: f64,
+    },
     /// A text note.
     Label {
         /// Anchor point.
@@ -224,6 +233,7 @@ impl Plot {
                 Shape::Path { points, .. } => points.iter().copied().for_each(&mut add),
                 Shape::Joint { at, .. } | Shape::Com { at, .. } | Shape::Label { at, .. } => add(*at),
                 Shape::Frame { origin, .. } => add(*origin),
+                Shape::Area { loops, .. } => loops.iter().flatten().copied().for_each(&mut add),
             }
         }
         if let Some(a) = &self.animation {
@@ -406,7 +416,7 @@ impl Plot {
             self.series.iter().enumerate().filter(|(_, s)| !s.name.is_empty()).collect();
         if !named.is_empty() {
             let widths: Vec<f64> =
-                named.iter().map(|(_, s)| 30.0 + 6.6 * s.name.chars().count() as f64).collect();
+                named.iter().map(|(_, s)| 40.0 + 6.9 * s.name.chars().count() as f64).collect();
             let total: f64 = widths.iter().sum();
             svg.raw(r#"<g class="legend">"#);
             if total <= pw {
@@ -528,6 +538,21 @@ fn draw_shape(svg: &mut Svg, sh: &Shape, map: &dyn Fn((f64, f64)) -> (f64, f64),
                     r##"fill="#333" class="frame-label""##,
                 );
             }
+        }
+        Shape::Area { loops, fill, opacity } => {
+            let mut d = String::new();
+            for l in loops.iter().filter(|l| l.len() > 2) {
+                for (k, &p) in l.iter().enumerate() {
+                    let (x, y) = map(p);
+                    d.push_str(&format!("{}{},{} ", if k == 0 { "M" } else { "L" }, px(x), px(y)));
+                }
+                d.push_str("Z ");
+            }
+            svg.raw(&format!(
+                r#"<path class="area" d="{}" fill="{fill}" fill-opacity="{}" fill-rule="evenodd" stroke="none"/>"#,
+                d.trim(),
+                px(*opacity)
+            ));
         }
         Shape::Label { at, text, color } => {
             // Right of the point in the left part of the plot, left of it in the right part.
