@@ -1,25 +1,26 @@
 //! Sine/cosine and arctangent for the hot paths, accurate to a few ulp and several times
 //! cheaper than two libm calls.
 //!
-//! * [`sin_cos`]: Cody–Waite reduction `r = x − k pi/2` with pi/2 split in three parts
-//!   (the first two exact in products with |k| < 2^20), then the Taylor series of sin and
+//! * [`sin_cos`]: Cody–Waite reduction `r = x − k pi/2` with pi/2 split in two parts
+//!   (the first exact in products with |k| < 2^28), then the Taylor series of sin and
 //!   cos on |r| ≤ pi/4 to degree 17/18 (truncation < 1e-19) and the quadrant k mod 4.
 //!   For |x| ≥ 2^19 (and NaN/inf) it defers to the standard library.
-//! * [`atan2`]: reduction to t = min/max ∈ [0, 1], then `atan t = atan τ + atan u` with
-//!   τ = k/16 the nearest table point and `u = (t − τ)/(1 + t τ)`, |u| ≤ 1/32, where the
-//!   Taylor series to u^11 is exact to < 3e-21; the table holds atan(k/16) as rounded by
-//!   libm (checked by a test). Zeros, NaN and infinities defer to the standard library.
+//! * [`atan2`]: reduction to t = min/max ∈ [0, 1] (one division), then the degree-10
+//!   Taylor polynomial of atan about the nearest τ = k/16 (|t − τ| ≤ 1/32, truncation
+//!   < 3e-18), then the octant. Zeros, NaN and infinities defer to the standard library.
 //!
 //! Both are tested against the standard library over random and edge arguments
 //! (maximum differences of a few 1e-16).
 
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4, PI};
 
-/// pi/2 = P1 + P2 + P3: P1 has 25 significant bits, P2 the next 28 (so k·P1 and k·P2 are
-/// exact for |k| < 2^20) and P3 = pi/2 − fl(pi/2).
+/// pi/2 = P1 + P2 + P3: P1 has 25 significant bits (so k·P1 is exact for |k| < 2^28), P2
+/// holds the rest of fl(pi/2) and P3 = pi/2 − fl(pi/2); P23 = fl(P2 + P3) carries pi/2 − P1
+/// to ~1e-26, so `r = (x − k P1) − k P23` errs by < 1e-20 for |k| < 2^19.
 const P1: f64 = f64::from_bits(FRAC_PI_2.to_bits() & !((1u64 << 28) - 1));
 const P2: f64 = FRAC_PI_2 - P1;
 const P3: f64 = 6.123_233_995_736_766e-17;
+const P23: f64 = P2 + P3;
 /// Adding then subtracting 1.5·2^52 rounds to the nearest integer.
 pub(crate) const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 const REDUCE_LIMIT: f64 = 524_288.0; // 2^19
@@ -50,7 +51,7 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     let kt = x * FRAC_2_PI + ROUND_MAGIC;
     let quadrant = kt.to_bits();
     let k = kt - ROUND_MAGIC;
-    let r = ((x - k * P1) - k * P2) - k * P3;
+    let r = (x - k * P1) - k * P23;
     let z = r * r;
     // Estrin's scheme: shorter dependency chains than Horner's.
     let z2 = z * z;
@@ -69,25 +70,30 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     (f64::from_bits(sb ^ sin_sign), f64::from_bits(cb ^ cos_sign))
 }
 
-/// atan(k/16), k = 0..=16.
-const ATAN_TABLE: [f64; 17] = [
-    0.0,
-    0.062_418_809_995_957_35,
-    0.124_354_994_546_761_44,
-    0.185_347_949_995_694_76,
-    0.244_978_663_126_864_14,
-    0.302_884_868_374_971_4,
-    0.358_770_670_270_572_25,
-    0.412_410_441_597_387_3,
-    0.463_647_609_000_806_1,
-    0.512_389_460_310_737_7,
-    0.558_599_315_343_562_4,
-    0.602_287_346_134_964_2,
-    0.643_501_108_793_284_4,
-    0.682_316_554_874_748_1,
-    0.718_829_999_621_624_5,
-    0.753_151_280_962_194_4,
-    FRAC_PI_4,
+/// Taylor coefficients of atan about tau_k = k/16 (k = 0..=16), degree 0..=10:
+/// `atan(tau + d) = atan(tau) + sum_{m>=0} c_m d^(m+1) / (m+1)` with `c_m` the Taylor
+/// coefficients of `1/(1 + t^2)` (`c_0 = 1/A`, `c_1 = -B c_0/A`, `c_m = -(B c_{m-1} + c_{m-2})/A`,
+/// A = 1 + tau², B = 2 tau), computed in exact rational arithmetic and rounded once; entry 0
+/// is libm's atan(k/16). For |d| <= 1/32 the truncation is below 3e-18.
+#[rustfmt::skip]
+const ATAN_POLY: [[f64; 11]; 17] = [
+    [0.0, 1.0, 0.0, -0.3333333333333333, 0.0, 0.2, 0.0, -0.14285714285714285, 0.0, 0.1111111111111111, 0.0],
+    [0.06241880999595735, 0.9961089494163424, -0.06201456494420809, -0.3255965744411859, 0.06129253735193423, 0.18849239252123207, -0.060260921564058226, -0.1276821375691372, 0.0589307268180351, 0.0923995350015032, -0.05731563992364545],
+    [0.12435499454676144, 0.9846153846153847, -0.12118343195266272, -0.30326930663025337, 0.11564771541612688, 0.1563884710350047, -0.10799203289571502, -0.08720236389717112, 0.09853001036238027, 0.045221910597517935, -0.08762972374089427],
+    [0.18534794999569476, 0.9660377358490566, -0.17498042007831968, -0.268816880153863, 0.1575558835513323, 0.11015087145241903, -0.13472304594573925, -0.03417393045517549, 0.10844315086723275, -0.009243042553610172, -0.0807945600791598],
+    [0.24497866312686414, 0.9411764705882353, -0.22145328719723184, -0.2257955085148246, 0.18390584403922366, 0.05827291058184028, -0.1382440239390581, 0.016587229433004756, 0.09075398124927435, -0.05010473527091563, -0.04711158035530112],
+    [0.3028848683749714, 0.9110320284697508, -0.2593685490305341, -0.17820434590567655, 0.19424802770316565, 0.00892683268721251, -0.12221319485042208, 0.05383747901208601, 0.056682157827718856, -0.0668366644559661, -0.007060591606611042],
+    [0.35877067027057225, 0.8767123287671232, -0.2882341902796022, -0.12985893504225607, 0.1903892568557327, -0.0318406076388699, -0.09383083087154977, 0.07282245349402094, 0.019799134727198756, -0.061228808067832124, 0.022347517952024266],
+    [0.4124104415973873, 0.839344262295082, -0.308218220908358, -0.08392389965092525, 0.17557753251680414, -0.06089436996927601, -0.06097797755826137, 0.07489423672083212, -0.009742618708514466, -0.042532495256128684, 0.03465521100045674],
+    [0.4636476090008061, 0.8, -0.32, -0.042666666666666665, 0.1536, -0.077824, -0.030037333333333333, 0.06506788571428572, -0.02752512, -0.020913265777777777, 0.03267362816],
+    [0.5123894603107377, 0.7596439169139466, -0.3245956202837042, -0.0074201438640521455, 0.12804448210964214, -0.08415939044671554, -0.004910003678043107, 0.04926176605657244, -0.034039300712379754, -0.0032477863277464063, 0.023184198819131283],
+    [0.5585993153435624, 0.7191011235955056, -0.32319151622269915, 0.02130401005812549, 0.10184143725436903, -0.08242613450013075, 0.012919561541074584, 0.032383585072754476, -0.03243808886589206, 0.007805906069384411, 0.012346122617280852],
+    [0.6022873461349642, 0.6790450928381963, -0.3170077886989988, 0.04362328866270283, 0.07708341842577798, -0.07535073678326322, 0.02373292496487472, 0.017553999832043015, -0.02642799347884667, 0.012662676668850912, 0.003715960466248884],
+    [0.6435011087932844, 0.64, -0.3072, 0.060074666666666665, 0.05505024, -0.06534725632, 0.028789702656, 0.006183218989348572, -0.0190129612259328, 0.013146524571431367, -0.0016239610820391076],
+    [0.6823165548747481, 0.6023529411764705, -0.294798615916955, 0.07142752588370989, 0.03635019943918296, -0.05427909258611277, 0.029677611118976946, -0.0015455727202494489, -0.012083559681582997, 0.01123758246666542, -0.004076794947603142],
+    [0.7188299996216245, 0.5663716814159292, -0.28067977132116845, 0.07853829252307452, 0.021102089472027703, -0.04342139512902428, 0.027896528565508123, -0.00613352813493513, -0.006530509857705727, 0.00845541537557057, -0.004583573142858232],
+    [0.7531512809621944, 0.5322245322245323, -0.2655590181577708, 0.08225029603740795, 0.009109038982802065, -0.033537456217758534, 0.024657740472706573, -0.008341653876645086, -0.002558818175818557, 0.005722824103047182, -0.004050341060517135],
+    [FRAC_PI_4, 0.5, -0.25, 0.08333333333333333, 0.0, -0.025, 0.020833333333333332, -0.008928571428571428, 0.0, 0.003472222222222222, -0.003125],
 ];
 
 /// `atan2(y, x)` in [−pi, pi] (as the standard library's).
@@ -104,17 +110,25 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     let kt = t * 16.0 + ROUND_MAGIC;
     let k = (kt.to_bits() & 31) as usize;
     let tau = (kt - ROUND_MAGIC) * (1.0 / 16.0);
-    let u = (t - tau) / (1.0 + t * tau);
-    let z = u * u;
-    let z2 = z * z;
-    let p = (-1.0 / 3.0 + z * (1.0 / 5.0)) + z2 * ((-1.0 / 7.0 + z * (1.0 / 9.0)) + z2 * (-1.0 / 11.0));
-    let a = ATAN_TABLE[k.min(16)] + (u + u * z * p);
-    // Branch-free octant fix-up: a -> pi/2 - a when |y| > |x|, a -> pi - a when x < 0.
-    let sw = (ay > ax) as u8 as f64;
-    let a = sw * FRAC_PI_2 + (1.0 - 2.0 * sw) * a;
-    let neg = x.is_sign_negative() as u8 as f64;
-    let a = neg * PI + (1.0 - 2.0 * neg) * a;
-    a.copysign(y)
+    // |d| <= 1/32, exact (Sterbenz)
+    let d = t - tau;
+    let c = &ATAN_POLY[k.min(16)];
+    // Estrin's scheme for the degree-10 polynomial in d.
+    let d2 = d * d;
+    let d4 = d2 * d2;
+    let d8 = d4 * d4;
+    let a = (c[0] + c[1] * d)
+        + d2 * (c[2] + c[3] * d)
+        + d4 * ((c[4] + c[5] * d) + d2 * (c[6] + c[7] * d))
+        + d8 * ((c[8] + c[9] * d) + d2 * c[10]);
+    // Branch-free octant fix-up in one multiply-add, its constants computed off the
+    // critical path: (swap, x < 0) -> a, pi/2 - a, pi - a, pi/2 + a.
+    let sw = (ay > ax) as u8;
+    let ng = x.is_sign_negative() as u8;
+    let (swf, ngf) = (sw as f64, ng as f64);
+    let off = swf * FRAC_PI_2 + (1.0 - swf) * ngf * PI;
+    let sgn = 1.0 - 2.0 * (sw ^ ng) as f64;
+    (off + sgn * a).copysign(y)
 }
 
 #[cfg(test)]
@@ -128,8 +142,8 @@ mod tests {
 
     #[test]
     fn table_is_libm_atan() {
-        for (k, &v) in ATAN_TABLE.iter().enumerate() {
-            assert_eq!(v, (k as f64 / 16.0).atan(), "k = {k}");
+        for (k, c) in ATAN_POLY.iter().enumerate() {
+            assert_eq!(c[0], (k as f64 / 16.0).atan(), "k = {k}");
         }
     }
 

@@ -203,10 +203,10 @@ impl RprArm {
     /// ```
     pub fn solve(&self, target: PlanarPose) -> Result<[RprSolution; 2], KinError> {
         let PlanarPose { x, y, phi } = target;
-        for (index, value) in [x, y, phi].into_iter().enumerate() {
-            if !value.is_finite() {
-                return Err(KinError::NotFinite { what: "target pose", index, value });
-            }
+        if !(x.is_finite() && y.is_finite() && phi.is_finite()) {
+            let (index, value) =
+                [x, y, phi].into_iter().enumerate().find(|(_, v)| !v.is_finite()).unwrap_or((0, x));
+            return Err(KinError::NotFinite { what: "target pose", index, value });
         }
         let (sp, cp) = trig::sin_cos(phi - self.phi0);
         let r0 = self.r0;
