@@ -69,6 +69,7 @@
 // Joint-indexed numerics read more clearly with index loops over several arrays.
 #![allow(clippy::needless_range_loop)]
 
+pub mod batch;
 mod closed_form;
 mod coriolis;
 mod crba;

@@ -1,0 +1,41 @@
+//! Torques for many states at once: the RPR closed form vectorised over a
+//! structure-of-arrays batch ([`RprBatch`]), the generic RNEA over a batch
+//! ([`rnea_batch`]), both also split across cores with rayon ([`RprBatch::tau_par`],
+//! [`rnea_batch_par`]), and the vectorisable sine–cosine pair behind the first
+//! ([`sin_cos`]).
+//!
+//! # Layout
+//!
+//! Structure of arrays: one slice per joint quantity, indexed by state. The closed form
+//! takes three slices per quantity (`q = [theta1s, d2s, theta3s]`); the generic RNEA one
+//! joint-major slice per quantity (`q[j * n + i]` = joint `j` of state `i`, so
+//! `&q[j * n..(j + 1) * n]` is joint `j`'s slice). Outputs are the caller's buffers in
+//! the same layout; the serial functions allocate nothing.
+//!
+//! # Agreement
+//!
+//! [`RprBatch::tau`] reproduces [`crate::RprClosedForm::tau`] and [`rnea_batch`]
+//! reproduces [`crate::rnea`] to ~1e-15 relative (the tests hold them to 1e-12); the
+//! parallel variants reproduce the serial ones bit for bit, whatever the thread count.
+//!
+//! ```
+//! use rpr_dyn::batch::RprBatch;
+//! let robot = rpr_dh::Robot::report_arm();
+//! let batch = RprBatch::from_robot(&robot).unwrap();
+//! let n = 10_000;
+//! let t1: Vec<f64> = (0..n).map(|i| i as f64 * 1e-3).collect();
+//! let (d2, t3, zero) = (vec![2.0; n], vec![0.0; n], vec![0.0; n]);
+//! let (mut o1, mut o2, mut o3) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+//! // Holding torques G(q) along a sweep of theta1, on all cores.
+//! batch.tau_par([&t1, &d2, &t3], [&zero; 3], [&zero; 3], [&mut o1, &mut o2, &mut o3]).unwrap();
+//! // G2 = -(m2 + m3) g cos(theta1)
+//! assert!((o2[0] + 2.0 * 9.81).abs() < 1e-12);
+//! ```
+
+mod closed_form;
+mod rnea;
+mod sincos;
+
+pub use closed_form::{PAR_CHUNK, RprBatch};
+pub use rnea::{BatchWorkspace, RNEA_PAR_CHUNK, rnea_batch, rnea_batch_par};
+pub use sincos::{SINCOS_LIMIT, sin_cos, sin_cos_fused};
