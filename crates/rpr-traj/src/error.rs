@@ -181,6 +181,18 @@ pub enum TrajError {
         /// Whether it is planar.
         planar: bool,
     },
+    /// A closed-form IK branch named for a robot that has no closed form.
+    #[error(
+        "branch {branch:?} names a closed-form RPR branch, but robot {robot:?} has no closed-form IK ({reason}); use branch = \"nearest\""
+    )]
+    BranchNotApplicable {
+        /// The branch.
+        branch: &'static str,
+        /// The robot's name.
+        robot: String,
+        /// Why the robot has no closed form.
+        reason: String,
+    },
     /// The path leaves the workspace (no IK solution) at a sample.
     #[error("at t = {t} s the pose (x, y, phi) = ({:.6}, {:.6}, {:.6}) is unreachable: {reason}", pose[0], pose[1], pose[2])]
     Unreachable {

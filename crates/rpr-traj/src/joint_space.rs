@@ -1,7 +1,6 @@
 //! From the reference motion to joint space, exactly, one sample at a time.
 //!
-//! **Task-space motions** (poses x, y, phi; a planar arm with 3 joints whose closed-form
-//! inverse kinematics rpr-kin knows, such as the report's RPR arm):
+//! **Task-space motions** (poses x, y, phi; a planar arm with 3 joints):
 //!
 //! ```text
 //! q    = IK(x)                       (the scenario's branch, or the solution nearest the last sample)
@@ -9,7 +8,11 @@
 //! qdd  = J(q)⁻¹ (xddot − Jdot(q, qd) qd)
 //! ```
 //!
-//! with the planar Jacobian J and its exact time derivative Jdot from rpr-kin (never by
+//! IK is rpr-kin's closed form on RPR arms (such as the report's; allocation-free, every
+//! branch) and its numeric solver on other planar arms (Levenberg–Marquardt from the previous
+//! sample, so the solution is followed continuously; with restarts at the first sample;
+//! this path allocates inside rpr-kin). J is the planar Jacobian and Jdot its exact time
+//! derivative, from rpr-kin (never by
 //! fitting polynomials to sampled angles, as the report did). Revolute angles are unwrapped
 //! to stay within pi of the previous sample, so the joint path is continuous.
 //!
@@ -29,7 +32,7 @@
 use nalgebra::{Matrix3, Vector3};
 use rpr_dh::{JointKind, Robot};
 use rpr_dyn::DynWorkspace;
-use rpr_kin::{KinError, PlanarPose, RprBranch, Workspace};
+use rpr_kin::{IkTarget, KinError, NumericIkOptions, PlanarPose, RprBranch, Workspace};
 
 use crate::error::TrajError;
 use crate::law::{Derivatives, Side};
@@ -167,6 +170,11 @@ pub struct JointEvaluator<'a> {
     planar: bool,
     revolute: Vec<bool>,
     limits: LimitReport,
+    /// Closed-form IK (a recognised RPR arm) or the numeric solver.
+    closed_form: bool,
+    /// Numeric IK: restarts for the first sample, one start from the previous sample after.
+    first_opts: NumericIkOptions,
+    track_opts: NumericIkOptions,
 }
 
 fn kin(t: f64) -> impl Fn(KinError) -> TrajError {
@@ -204,10 +212,21 @@ impl<'a> JointEvaluator<'a> {
             }
             _ => {}
         }
+        let kin = Workspace::new(robot);
+        let closed_form = kin.rpr_arm().is_some();
+        if let (Space::Task, Branch::Rpr(b), false) = (traj.space, traj.branch, closed_form) {
+            return Err(TrajError::BranchNotApplicable {
+                branch: b.name(),
+                robot: robot.name().to_string(),
+                reason: kin.rpr_rejection().unwrap_or("it is not an RPR arm").to_string(),
+            });
+        }
+        let track_opts =
+            NumericIkOptions { attempts: 1, initial: Some(vec![0.0; n]), ..NumericIkOptions::default() };
         Ok(JointEvaluator {
             robot,
             traj,
-            kin: Workspace::new(robot),
+            kin,
             dynws: DynWorkspace::new(robot),
             reference: Derivatives::zeros(dim),
             sample: Sample::zeros(n),
@@ -217,6 +236,9 @@ impl<'a> JointEvaluator<'a> {
             planar,
             revolute: robot.joints().iter().map(|j| j.kind == JointKind::Revolute).collect(),
             limits: LimitReport::new(robot),
+            closed_form,
+            first_opts: NumericIkOptions::default(),
+            track_opts,
         })
     }
 
@@ -266,35 +288,15 @@ impl<'a> JointEvaluator<'a> {
     }
 
     fn task_to_joint(&mut self, t: f64) -> Result<(), TrajError> {
-        let r = &self.reference;
-        let pose = [r.pos[0], r.pos[1], r.pos[2]];
+        let pose = [self.reference.pos[0], self.reference.pos[1], self.reference.pos[2]];
         let target = PlanarPose::new(pose[0], pose[1], pose[2]);
-        let sols = rpr_kin::ik_closed_form(self.robot, &self.kin, target).map_err(|e| match e {
-            KinError::Unreachable { .. } | KinError::InfiniteSolutions { .. } => {
-                TrajError::Unreachable { t, pose, reason: e.to_string() }
-            }
-            other => TrajError::Kinematics { t, source: other },
-        })?;
+        if self.closed_form {
+            self.closed_form_ik(t, pose, target)?;
+        } else {
+            self.numeric_ik(t, pose, target)?;
+        }
+        let r = &self.reference;
         let s = &mut self.sample;
-        let pick = match (self.traj.branch, self.have_prev) {
-            (Branch::Rpr(b), _) => sols.iter().position(|x| x.branch == b).unwrap_or(0),
-            (Branch::Nearest, false) => sols.iter().position(|x| x.within_limits).unwrap_or(0),
-            (Branch::Nearest, true) => {
-                let dist = |q: &[f64; 3]| {
-                    (0..3)
-                        .map(|i| {
-                            let mut d = q[i] - self.prev_q[i];
-                            if self.revolute[i] {
-                                d = rpr_kin::wrap_angle(d);
-                            }
-                            d * d
-                        })
-                        .sum::<f64>()
-                };
-                if dist(&sols[0].q) <= dist(&sols[1].q) { 0 } else { 1 }
-            }
-        };
-        s.q.copy_from_slice(&sols[pick].q);
         if self.have_prev {
             // Unwrap revolute angles to within pi of the previous sample: a continuous path.
             for i in 0..3 {
@@ -327,6 +329,80 @@ impl<'a> JointEvaluator<'a> {
         s.pose_vel = [r.vel[0], r.vel[1], r.vel[2]];
         s.pose_acc = [r.acc[0], r.acc[1], r.acc[2]];
         Ok(())
+    }
+
+    /// The closed-form RPR solution on the scenario's branch (or the nearest), into `sample.q`.
+    fn closed_form_ik(&mut self, t: f64, pose: [f64; 3], target: PlanarPose) -> Result<(), TrajError> {
+        let sols = rpr_kin::ik_closed_form(self.robot, &self.kin, target).map_err(|e| match e {
+            KinError::Unreachable { .. } | KinError::InfiniteSolutions { .. } => {
+                TrajError::Unreachable { t, pose, reason: e.to_string() }
+            }
+            other => TrajError::Kinematics { t, source: other },
+        })?;
+        let pick = match (self.traj.branch, self.have_prev) {
+            (Branch::Rpr(b), _) => sols.iter().position(|x| x.branch == b).unwrap_or(0),
+            (Branch::Nearest, false) => sols.iter().position(|x| x.within_limits).unwrap_or(0),
+            (Branch::Nearest, true) => {
+                if self.distance(&sols[0].q) <= self.distance(&sols[1].q) {
+                    0
+                } else {
+                    1
+                }
+            }
+        };
+        self.sample.q.copy_from_slice(&sols[pick].q);
+        Ok(())
+    }
+
+    /// Numeric IK (rpr-kin's Levenberg-Marquardt) into `sample.q`: from the previous sample
+    /// when there is one (so the branch is followed continuously), else with restarts, taking
+    /// the first solution within the limits. Allocates inside rpr-kin.
+    fn numeric_ik(&mut self, t: f64, pose: [f64; 3], target: PlanarPose) -> Result<(), TrajError> {
+        let goal = IkTarget::Planar(target);
+        let kin_err = |source| TrajError::Kinematics { t, source };
+        if self.have_prev {
+            if let Some(init) = self.track_opts.initial.as_mut() {
+                init.copy_from_slice(&self.prev_q);
+            }
+            let r =
+                rpr_kin::ik_numeric(self.robot, &mut self.kin, &goal, &self.track_opts).map_err(kin_err)?;
+            if let Some(sol) = r.solutions.first() {
+                self.sample.q.copy_from_slice(&sol.q);
+                return Ok(());
+            }
+        }
+        let r = rpr_kin::ik_numeric(self.robot, &mut self.kin, &goal, &self.first_opts).map_err(kin_err)?;
+        let best = if self.have_prev {
+            r.solutions.iter().min_by(|a, b| self.distance(&a.q).total_cmp(&self.distance(&b.q)))
+        } else {
+            r.solutions.iter().find(|s| s.within_limits).or(r.solutions.first())
+        };
+        match best {
+            Some(sol) => {
+                self.sample.q.copy_from_slice(&sol.q);
+                Ok(())
+            }
+            None => Err(TrajError::Unreachable {
+                t,
+                pose,
+                reason: format!(
+                    "numeric IK found no solution in {} starts (best residual {:.3e}, tolerance {:.1e})",
+                    r.attempts, r.best.residual, self.first_opts.tolerance
+                ),
+            }),
+        }
+    }
+
+    /// Squared joint-space distance to the previous sample (revolute differences wrapped).
+    fn distance(&self, q: &[f64]) -> f64 {
+        q.iter()
+            .zip(&self.prev_q)
+            .zip(&self.revolute)
+            .map(|((a, b), &rev)| {
+                let d = if rev { rpr_kin::wrap_angle(a - b) } else { a - b };
+                d * d
+            })
+            .sum()
     }
 
     fn joint_to_task(&mut self, t: f64) -> Result<(), TrajError> {

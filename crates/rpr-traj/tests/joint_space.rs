@@ -266,3 +266,55 @@ fn task_space_needs_a_planar_three_joint_arm() {
     let (traj, _) = through_the_hole(1e-3);
     assert!(matches!(JointEvaluator::new(&robot, &traj), Err(TrajError::NotPlanar3 { dof: 2, .. })));
 }
+
+#[test]
+fn planar_3r_arm_follows_a_circle_by_numeric_ik() {
+    // configs/planar-3r-standard.toml has no closed form: rpr-kin's numeric IK, seeded with
+    // the previous sample, follows the solution continuously.
+    let file =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../configs/planar-3r-standard.toml");
+    let robot = Robot::from_toml_file(file).unwrap();
+    let ws = Workspace::new(&robot);
+    let q0 = [0.3, 0.8, -0.6];
+    let x0 = planar_pose(&robot, &ws, &q0).unwrap();
+    let circle = Path::circle([x0.x - 0.1, x0.y], 0.1, 1.0, x0.phi).unwrap();
+    let traj = Trajectory::new(
+        Motion::Path(PathMotion::new(circle, 0.0, 2.0, Profile::Quintic).unwrap()),
+        Space::Task,
+        0.01,
+    );
+    let mut ev = JointEvaluator::new(&robot, &traj).unwrap();
+    let h = 1e-3;
+    let mut prev: Option<Vec<f64>> = None;
+    for k in 0..=200 {
+        let t = k as f64 * 0.01;
+        let s = ev.eval(t, None).unwrap().clone();
+        let x = traj.motion.eval(t, Side::Right).unwrap();
+        let fk = planar_pose(&robot, &ws, &s.q).unwrap();
+        assert!(
+            (fk.x - x.pos[0]).abs() < 1e-9
+                && (fk.y - x.pos[1]).abs() < 1e-9
+                && (fk.phi - x.pos[2]).abs() < 1e-9
+        );
+        if let Some(p) = &prev {
+            let step: f64 = s.q.iter().zip(p).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            assert!(step < 0.05, "the joint path jumps by {step} at t = {t}");
+        }
+        prev = Some(s.q.clone());
+        if k % 20 == 10 {
+            let m = ev.eval(t - h, None).unwrap().clone();
+            let p = ev.eval(t + h, None).unwrap().clone();
+            ev.eval(t, None).unwrap();
+            for i in 0..3 {
+                let fd_v = (p.q[i] - m.q[i]) / (2.0 * h);
+                let fd_a = (p.qd[i] - m.qd[i]) / (2.0 * h);
+                assert!((s.qd[i] - fd_v).abs() < 1e-5 * (1.0 + fd_v.abs()), "qd{i} {} vs {fd_v}", s.qd[i]);
+                assert!((s.qdd[i] - fd_a).abs() < 1e-4 * (1.0 + fd_a.abs()), "qdd{i} {} vs {fd_a}", s.qdd[i]);
+            }
+        }
+    }
+    // A closed-form branch name makes no sense for this arm.
+    let named = traj.clone().with_branch(Branch::Rpr(RprBranch::D2Plus));
+    let e = JointEvaluator::new(&robot, &named).unwrap_err();
+    assert!(matches!(e, TrajError::BranchNotApplicable { .. }) && e.to_string().contains("nearest"), "{e}");
+}
