@@ -91,6 +91,9 @@
 //!                                  # (0, 0.5], default 1/3
 //! # start_velocity = [0, 0, 0]     # continuous only: velocity at the first / last waypoint,
 //! # end_velocity = [0, 0, 0]       # default zero
+//! # max_velocity = [1, 1, 1]       # trapezoid only, both or neither: per-axis limits; each segment
+//! # max_acceleration = [2, 2, 2]   # is then the fastest synchronised trapezoid within them, and
+//!                                  # only the first waypoint has a `t` (optional, default 0)
 //!
 //! [[motion.waypoint]]              # at least two; times strictly increasing
 //! t = 0.0                          # s

@@ -7,7 +7,7 @@
 //! |---|---|---|
 //! | cubic | rest-to-rest cubic per segment: C1, the acceleration jumps at via points (the report) | the C2 clamped cubic spline (`spline.rs`, the Thomas algorithm) with the given end velocities |
 //! | quintic | rest-to-rest quintic per segment (v = a = 0 at every waypoint): C2 | quintic segments through the spline's knot velocities and accelerations, with the given end velocities and zero end accelerations: C2 |
-//! | trapezoid | a [`Trapezoid::from_duration`] per segment, at rest at every waypoint | not supported (a blended LSPB does not pass through its via points) |
+//! | trapezoid | a [`Trapezoid::from_duration`] per segment, at rest at every waypoint (or, timed by velocity and acceleration limits, [`Plan::trapezoid_with_limits`]) | not supported (a blended LSPB does not pass through its via points) |
 //! | linear | piecewise linear interpolation: C0, the velocity jumps at waypoints | not supported (piecewise linear cannot be C1) |
 //!
 //! The same plans serve joint space (waypoints are q) and task space (waypoints are
@@ -264,6 +264,41 @@ impl Plan {
         // The waypoint times themselves (not sums of durations) so boundaries are exact.
         let starts = waypoints[..n].iter().map(|w| w.t).collect();
         Ok(Plan { starts, segments, end: waypoints[n].t })
+    }
+
+    /// The fastest rest-to-rest plan through `points` starting at `start` (s): a
+    /// [`Trapezoid::from_limits`] per segment (synchronised across axes, within `vmax` and
+    /// `amax` per axis), stopping at every point. The waypoint times follow from the limits.
+    ///
+    /// ```
+    /// use rpr_traj::Plan;
+    /// let plan = Plan::trapezoid_with_limits(0.0, &[vec![0.0], vec![2.0], vec![1.0]], &[1.0], &[2.0]).unwrap();
+    /// // 2 m at 1 m/s, 2 m/s^2: 2.5 s; then 1 m: 1.5 s.
+    /// assert_eq!(plan.segment_starts(), &[0.0, 2.5]);
+    /// assert!((plan.end() - 4.0).abs() < 1e-12);
+    /// ```
+    ///
+    /// # Errors
+    /// Fewer than two points, points of different lengths, two equal consecutive points (no
+    /// displacement to time), non-positive limits.
+    pub fn trapezoid_with_limits(
+        start: f64,
+        points: &[Vec<f64>],
+        vmax: &[f64],
+        amax: &[f64],
+    ) -> Result<Plan, TrajError> {
+        if points.len() < 2 {
+            return Err(TrajError::TooFewWaypoints { got: points.len() });
+        }
+        let dim = points[0].len();
+        for (k, p) in points.iter().enumerate() {
+            check_vec(&format!("waypoint {k}"), p, dim)?;
+        }
+        let segments = points
+            .windows(2)
+            .map(|w| Trapezoid::from_limits(&w[0], &w[1], vmax, amax).map(Segment::from))
+            .collect::<Result<Vec<_>, _>>()?;
+        Plan::from_segments(start, segments)
     }
 
     /// Number of axes.

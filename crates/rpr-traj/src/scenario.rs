@@ -50,6 +50,8 @@ struct RawMotion {
     profile: Spanned<String>,
     via: Option<Spanned<String>>,
     blend: Option<SNum>,
+    max_velocity: Option<Spanned<Vec<SNum>>>,
+    max_acceleration: Option<Spanned<Vec<SNum>>>,
     start_velocity: Option<Spanned<Vec<SNum>>>,
     end_velocity: Option<Spanned<Vec<SNum>>>,
     #[serde(default, rename = "waypoint")]
@@ -62,7 +64,7 @@ struct RawMotion {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawWaypoint {
-    t: SNum,
+    t: Option<SNum>,
     at: Spanned<Vec<SNum>>,
 }
 
@@ -407,6 +409,8 @@ impl Scenario {
                     ("motion.via", m.via.as_ref().map(|v| v.span())),
                     ("motion.start_velocity", m.start_velocity.as_ref().map(|v| v.span())),
                     ("motion.end_velocity", m.end_velocity.as_ref().map(|v| v.span())),
+                    ("motion.max_velocity", m.max_velocity.as_ref().map(|v| v.span())),
+                    ("motion.max_acceleration", m.max_acceleration.as_ref().map(|v| v.span())),
                 ] {
                     if let Some(span) = v {
                         return Err(rd.err(
@@ -455,12 +459,49 @@ impl Scenario {
                         "needs at least 2 waypoints",
                     ));
                 }
+                let limited = m.max_velocity.is_some() || m.max_acceleration.is_some();
+                if limited {
+                    if !matches!(profile, Profile::Trapezoid { .. }) {
+                        let span = m.max_velocity.as_ref().or(m.max_acceleration.as_ref()).map(|v| v.span());
+                        return Err(rd.err(
+                            "motion.max_velocity",
+                            span,
+                            "given",
+                            format!("applies to profile \"trapezoid\" only, not {profile_name:?}"),
+                        ));
+                    }
+                    if let Some(b) = &m.blend {
+                        return Err(rd.err(
+                            "motion.blend",
+                            Some(b.span()),
+                            "given",
+                            "does not apply when the timing comes from max_velocity and max_acceleration",
+                        ));
+                    }
+                }
                 let mut wps: Vec<Waypoint> = Vec::with_capacity(m.waypoints.len());
                 for (k, sw) in m.waypoints.iter().enumerate() {
                     let w = sw.get_ref();
                     let field = format!("motion.waypoint[{}]", k + 1);
-                    let t = rd.num(&format!("{field}.t"), &w.t, NumKind::Plain)?;
-                    if let Some(prev) = wps.last() {
+                    let t = match (&w.t, limited, k) {
+                        (Some(t), false, _) | (Some(t), true, 0) => {
+                            rd.num(&format!("{field}.t"), t, NumKind::Plain)?
+                        }
+                        (None, true, 0) => 0.0,
+                        (None, true, _) => f64::NAN, // timed by the limits
+                        (Some(t), true, _) => {
+                            return Err(rd.err(&format!("{field}.t"), Some(t.span()), "given", "must be left out: with max_velocity and max_acceleration only the first waypoint has a time (the rest follow from the limits)"));
+                        }
+                        (None, false, _) => {
+                            return Err(rd.err(
+                                &format!("{field}.t"),
+                                Some(sw.span()),
+                                "missing",
+                                "is required (s)",
+                            ));
+                        }
+                    };
+                    if let (Some(prev), false) = (wps.last(), limited) {
                         if t <= prev.t {
                             let rule = if t == prev.t {
                                 format!(
@@ -473,51 +514,104 @@ impl Scenario {
                                     prev.t
                                 )
                             };
-                            return Err(rd.err(&format!("{field}.t"), Some(w.t.span()), t, rule));
+                            let span = w.t.as_ref().map(|t| t.span());
+                            return Err(rd.err(&format!("{field}.t"), span, t, rule));
                         }
                     }
                     let at = rd.vec(&format!("{field}.at"), &w.at, &kinds, &axes)?;
+                    if limited && k > 0 && wps[k - 1].at == at {
+                        return Err(rd.err(&format!("{field}.at"), Some(w.at.span()), "the previous waypoint's position", "must differ from the previous waypoint's: with limits, a segment needs a displacement to be timed"));
+                    }
                     wps.push(Waypoint { t, at });
                 }
-                let via_name = match &m.via {
-                    None => "stop",
-                    Some(v) => rd.choice("motion.via", v, &["stop", "continuous"])?,
-                };
-                let via = if via_name == "stop" {
-                    for (field, v) in [
-                        ("motion.start_velocity", &m.start_velocity),
-                        ("motion.end_velocity", &m.end_velocity),
-                    ] {
-                        if let Some(v) = v {
+                if limited {
+                    let plain = vec![NumKind::Plain; kinds.len()];
+                    let limit =
+                        |field: &str, v: &Option<Spanned<Vec<SNum>>>| -> Result<Vec<f64>, TrajError> {
+                            let Some(v) = v else {
+                                return Err(rd.err(
+                                    field,
+                                    Some(raw.motion.span()),
+                                    "missing",
+                                    "is required with the other limit (one entry per axis)",
+                                ));
+                            };
+                            let x = rd.vec(field, v, &plain, &axes)?;
+                            if let Some((i, bad)) = x.iter().enumerate().find(|(_, x)| **x <= 0.0) {
+                                return Err(rd.err(
+                                    &format!("{field}[{i}]"),
+                                    Some(v.span()),
+                                    bad,
+                                    "must be positive",
+                                ));
+                            }
+                            Ok(x)
+                        };
+                    let vmax = limit("motion.max_velocity", &m.max_velocity)?;
+                    let amax = limit("motion.max_acceleration", &m.max_acceleration)?;
+                    if let Some(v) = &m.via {
+                        if v.get_ref() != "stop" {
                             return Err(rd.err(
-                                field,
+                                "motion.via",
                                 Some(v.span()),
-                                "given",
-                                "applies to via = \"continuous\" only",
+                                format!("{:?}", v.get_ref()),
+                                "must be \"stop\" for a trapezoid timed by limits",
                             ));
                         }
                     }
-                    Via::Stop
+                    let points: Vec<Vec<f64>> = wps.into_iter().map(|w| w.at).collect();
+                    let start = m.waypoints[0]
+                        .get_ref()
+                        .t
+                        .as_ref()
+                        .map_or(Ok(0.0), |t| rd.num("motion.waypoint[1].t", t, NumKind::Plain))?;
+                    let plan = Plan::trapezoid_with_limits(start, &points, &vmax, &amax).map_err(|e| {
+                        rd.err("motion", Some(raw.motion.span()), "the waypoints", e.to_string())
+                    })?;
+                    Motion::Plan(plan)
                 } else {
-                    let plain = vec![NumKind::Plain; kinds.len()];
-                    let read = |field: &str, v: &Option<Spanned<Vec<SNum>>>| {
-                        v.as_ref().map(|v| rd.vec(field, v, &plain, &axes)).transpose()
+                    let via_name = match &m.via {
+                        None => "stop",
+                        Some(v) => rd.choice("motion.via", v, &["stop", "continuous"])?,
                     };
-                    Via::Continuous {
-                        start_velocity: read("motion.start_velocity", &m.start_velocity)?,
-                        end_velocity: read("motion.end_velocity", &m.end_velocity)?,
-                    }
-                };
-                let plan = Plan::through(&wps, profile, &via).map_err(|e| match e {
-                    TrajError::Unsupported { .. } => rd.err(
-                        "motion.via",
-                        m.via.as_ref().map(|v| v.span()),
-                        format!("{via_name:?}"),
-                        e.to_string(),
-                    ),
-                    other => rd.err("motion", Some(raw.motion.span()), "the waypoints", other.to_string()),
-                })?;
-                Motion::Plan(plan)
+                    let via = if via_name == "stop" {
+                        for (field, v) in [
+                            ("motion.start_velocity", &m.start_velocity),
+                            ("motion.end_velocity", &m.end_velocity),
+                        ] {
+                            if let Some(v) = v {
+                                return Err(rd.err(
+                                    field,
+                                    Some(v.span()),
+                                    "given",
+                                    "applies to via = \"continuous\" only",
+                                ));
+                            }
+                        }
+                        Via::Stop
+                    } else {
+                        let plain = vec![NumKind::Plain; kinds.len()];
+                        let read = |field: &str, v: &Option<Spanned<Vec<SNum>>>| {
+                            v.as_ref().map(|v| rd.vec(field, v, &plain, &axes)).transpose()
+                        };
+                        Via::Continuous {
+                            start_velocity: read("motion.start_velocity", &m.start_velocity)?,
+                            end_velocity: read("motion.end_velocity", &m.end_velocity)?,
+                        }
+                    };
+                    let plan = Plan::through(&wps, profile, &via).map_err(|e| match e {
+                        TrajError::Unsupported { .. } => rd.err(
+                            "motion.via",
+                            m.via.as_ref().map(|v| v.span()),
+                            format!("{via_name:?}"),
+                            e.to_string(),
+                        ),
+                        other => {
+                            rd.err("motion", Some(raw.motion.span()), "the waypoints", other.to_string())
+                        }
+                    })?;
+                    Motion::Plan(plan)
+                }
             }
         };
         // The sample count: an error now rather than an out-of-memory later.

@@ -192,3 +192,42 @@ fn continuous_and_arc_scenarios() {
     let n = Sampler::new(&s.robot, &s.trajectory).unwrap().len();
     assert_eq!(n, 201 + 2, "the blend points t = 1.5 and 2.5 are on the grid and sampled twice (a jump)");
 }
+
+#[test]
+fn trapezoid_timed_by_limits() {
+    let text = "dt = 0.01\n[motion]\nspace = \"joint\"\nprofile = \"trapezoid\"\nmax_velocity = [1.0, 2.0, 1.0]\nmax_acceleration = [2.0, 4.0, 2.0]\n[[motion.waypoint]]\nt = 0.5\nat = [0, 2, 0]\n[[motion.waypoint]]\nat = [\"pi/2\", 2.5, 0]\n[[motion.waypoint]]\nat = [\"pi/2\", 3.5, \"-pi/4\"]\n";
+    let s = Scenario::from_toml_str(text).unwrap();
+    let rpr_traj::Motion::Plan(plan) = &s.trajectory.motion else { panic!() };
+    // Segment 1: theta1 moves pi/2 at 1 rad/s, 2 rad/s^2 -> pi/2 + 0.5 s (d2's 0.5 m is faster).
+    let t1 = std::f64::consts::FRAC_PI_2 + 0.5;
+    assert!((plan.segment_starts()[1] - (0.5 + t1)).abs() < 1e-12, "{:?}", plan.segment_starts());
+    let report = Sampler::new(&s.robot, &s.trajectory).unwrap().for_each(|x| {
+        assert!(x.qd[0].abs() <= 1.0 + 1e-12 && x.qd[1].abs() <= 2.0 + 1e-12 && x.qd[2].abs() <= 1.0 + 1e-12);
+        assert!(
+            x.qdd[0].abs() <= 2.0 + 1e-12 && x.qdd[1].abs() <= 4.0 + 1e-12 && x.qdd[2].abs() <= 2.0 + 1e-12
+        );
+    });
+    assert!(report.is_ok());
+    for (bad, needle) in [
+        (
+            text.replace(
+                "[[motion.waypoint]]\nat = [\"pi/2\", 2.5",
+                "[[motion.waypoint]]\nt = 2\nat = [\"pi/2\", 2.5",
+            ),
+            "must be left out",
+        ),
+        (
+            text.replace("max_acceleration = [2.0, 4.0, 2.0]\n", ""),
+            "field `motion.max_acceleration`: value missing",
+        ),
+        (text.replace("[2.0, 4.0, 2.0]", "[2.0, 0, 2.0]"), "max_acceleration[1]`: value 0 must be positive"),
+        (text.replace("\"trapezoid\"", "\"cubic\""), "applies to profile \"trapezoid\" only"),
+        (
+            text.replace("at = [\"pi/2\", 3.5, \"-pi/4\"]", "at = [\"pi/2\", 2.5, 0]"),
+            "must differ from the previous waypoint's",
+        ),
+    ] {
+        let e = Scenario::from_toml_str(&bad).unwrap_err().to_string();
+        assert!(e.contains(needle), "{e}");
+    }
+}

@@ -365,6 +365,14 @@ pub enum RetimeError {
         /// Path position.
         s: f64,
     },
+    /// The greedy motion stands still over a stage (both ends at rest inside a piece).
+    #[error("the motion stalls at path position s = {s:.6} (pose ({:.4}, {:.4}, {:.4})): no speed is allowed there", pose[0], pose[1], pose[2])]
+    Stalled {
+        /// Path position.
+        s: f64,
+        /// The pose there.
+        pose: [f64; 3],
+    },
     /// A bad option.
     #[error("option `{name}` is {value}: {rule}")]
     BadOption {
