@@ -7,7 +7,8 @@
 //! revolute and prismatic joints described by an [`rpr_dh::Robot`].
 //!
 //! The robot is immutable; the hot paths take a caller-owned [`Workspace`] built once per
-//! robot and allocate nothing (as Pinocchio's `Model` / `Data`). Units: m, rad, s.
+//! robot and allocate nothing (as Pinocchio's `Model` / `Data`); [`once`] has allocating
+//! twins for one-off calls. Units: m, rad, s.
 //!
 //! ```
 //! use std::f64::consts::FRAC_PI_2;
@@ -48,6 +49,7 @@ mod forward;
 pub mod ik;
 mod jacobian;
 mod jdot;
+pub mod once;
 mod planar;
 mod pose;
 mod reachable;

@@ -255,3 +255,25 @@ fn singular_rates_and_measures() {
     assert!((manipulability(ws.jacobian()) - s6.manipulability).abs() < 1e-12);
     assert!(condition_number(ws.jacobian()) >= 1.0);
 }
+
+#[test]
+fn allocating_twins_agree() {
+    let robot = Robot::report_arm();
+    let mut ws = Workspace::new(&robot);
+    let (q, qd) = ([0.3, 1.5, -0.2], [0.4, -0.1, 0.7]);
+    assert_eq!(once::planar_pose(&robot, &q).unwrap(), planar_pose(&robot, &ws, &q).unwrap());
+    assert_eq!(&once::jacobian(&robot, &q).unwrap(), jacobian(&robot, &mut ws, &q).unwrap());
+    assert_eq!(
+        &once::jacobian_dot(&robot, &q, &qd).unwrap(),
+        jacobian_dot(&robot, &mut ws, &q, &qd).unwrap()
+    );
+    assert_eq!(&once::planar_jacobian(&robot, &q).unwrap(), planar_jacobian(&robot, &mut ws, &q).unwrap());
+    let pj = once::planar_jacobian_dot(&robot, &q, &qd).unwrap();
+    assert_eq!(&pj, planar_jacobian_dot(&robot, &mut ws, &q, &qd).unwrap());
+    assert_eq!(
+        once::forward_kinematics(&robot, &q).unwrap(),
+        forward_kinematics(&robot, &mut ws, &q).unwrap()
+    );
+    let t = PlanarPose::new(1.5, 2.0, 1.0);
+    assert_eq!(once::ik_closed_form(&robot, t).unwrap(), ik_closed_form(&robot, &ws, t).unwrap());
+}
