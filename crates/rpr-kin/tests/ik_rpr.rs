@@ -93,6 +93,17 @@ fn boundary_pose_gives_the_double_root() {
 }
 
 #[test]
+fn standard_dh_rpr_arms_are_recognised() {
+    use proptest::strategy::ValueTree;
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    for _ in 0..16 {
+        let robot = rpr_standard_arms().new_tree(&mut runner).unwrap().current();
+        let ws = Workspace::new(&robot);
+        assert!(ws.is_planar() && ws.rpr_arm().is_some(), "{:?}", ws.rpr_rejection());
+    }
+}
+
+#[test]
 fn other_structures_are_rejected_with_the_reason() {
     use nalgebra::Vector3;
     use rpr_dh::{Convention, DhRow, Joint, JointKind};

@@ -113,7 +113,7 @@ fn robot_and_states() -> impl Strategy<Value = (Robot, Vec<f64>, Vec<f64>)> {
 }
 
 fn planar_and_states() -> impl Strategy<Value = (Robot, Vec<f64>, Vec<f64>)> {
-    prop_oneof![planar_robots(), rpr_arms(), rpr_offset_arms()].prop_flat_map(|r| {
+    prop_oneof![planar_robots(), rpr_arms(), rpr_offset_arms(), rpr_standard_arms()].prop_flat_map(|r| {
         let n = r.dof();
         (Just(r), unit_vec(n), prop::collection::vec(-2.0f64..2.0, n))
     })

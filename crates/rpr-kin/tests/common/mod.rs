@@ -97,3 +97,23 @@ pub fn same_angle(a: f64, b: f64, tol: f64) -> bool {
     let d = (a - b).rem_euclid(2.0 * PI);
     d.min(2.0 * PI - d) < tol
 }
+
+/// Random planar RPR arms in *standard* DH (the axis of joint i is z_{i-1}): joint 1 turns
+/// about base z, joint 1's twist pi/2 lays z_1 (the slide axis) in the plane, joint 2's
+/// twist -pi/2 brings z_2 (joint 3's axis) back up; random lengths and offsets.
+pub fn rpr_standard_arms() -> impl Strategy<Value = Robot> {
+    ((-PI..PI, 0.2f64..2.0, -0.5f64..0.5), (-0.5f64..0.5, -0.5f64..0.5), (-PI..PI, 0.2f64..2.0, -0.5f64..0.5))
+        .prop_map(|((t1, l1, d1), (d2, a2), (t3, l3, d3))| {
+            let lim_r = Limits { lower: -PI, upper: PI, velocity: 3.0, effort: 1.0 };
+            let lim_p = Limits { lower: -6.0, upper: 6.0, velocity: 3.0, effort: 1.0 };
+            let joints = vec![
+                Joint::new("theta1", JointKind::Revolute, DhRow::new(FRAC_PI_2, l1, d1, t1))
+                    .with_limits(lim_r),
+                Joint::new("d2", JointKind::Prismatic, DhRow::new(-FRAC_PI_2, a2, d2, 0.0))
+                    .with_limits(lim_p),
+                Joint::new("theta3", JointKind::Revolute, DhRow::new(0.0, l3, d3, t3)).with_limits(lim_r),
+            ];
+            Robot::new("standard RPR", Convention::Standard, Vector3::zeros(), joints, DhRow::IDENTITY)
+                .expect("valid")
+        })
+}
