@@ -10,9 +10,16 @@
 //! odometer, so a sample costs about ten flops. Unbounded revolute joints sweep
 //! [−pi, pi]; an unbounded prismatic joint is an error (the workspace is unbounded).
 //!
+//! **Symmetry shortcut**: when the first joint is revolute with a full turn of range (the
+//! report's arm), the region is a union of circles about its axis c1. The other joints
+//! are swept once (steps four times finer) and the distances |p − c1| they reach are
+//! recorded in radial bins a quarter cell wide; a cell is occupied when its range of
+//! distances from c1 meets a reached bin. This costs resolution^(dof−1) samples instead of resolution^dof.
+//!
 //! **Resolution**: `resolution` cells along the longer side of the bounding box (default
-//! 128, h = 0.107 m for the report's arm; the cell size h is reported). The sweep costs
-//! about (resolution)^dof samples: the default takes about 0.1 s for the report's arm. The area is the occupied cell count times h²; it
+//! 256, h = 0.054 m for the report's arm; the cell size h is reported). The general sweep
+//! costs about resolution^dof samples (report's arm, without the shortcut: ~0.5 s at 256,
+//! ~0.1 s at 128); with the shortcut the default takes a few milliseconds. The area is the occupied cell count times h²; it
 //! over-estimates the true area by at most the perimeter times h (boundary cells), and the
 //! boundary (the outline of the occupied cells, see `boundary.rs`) is within one cell of
 //! the true one.
@@ -39,19 +46,27 @@ use crate::workspace::Workspace;
 /// Options of the workspace computations.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WorkspaceOptions {
-    /// Cells along the longer side of the bounding box (default 128). The sweep's cost grows
-    /// as resolution^dof.
+    /// Cells along the longer side of the bounding box (default 256). The sweep's cost grows
+    /// as resolution^dof (resolution^(dof-1) with the symmetry shortcut).
     pub resolution: usize,
     /// Most joint samples of the sweep (default 20 million); past it the joint steps grow
     /// (and the region may get sampling holes).
     pub max_samples: usize,
     /// Dexterous workspace without a closed form: angle tolerance, rad (default 0.05).
     pub angle_tolerance: f64,
+    /// Use the rotational symmetry when the first joint is revolute with a full turn of
+    /// range (default true): sweep the other joints once and rotate (see the module docs).
+    pub exploit_symmetry: bool,
 }
 
 impl Default for WorkspaceOptions {
     fn default() -> Self {
-        WorkspaceOptions { resolution: 128, max_samples: 20_000_000, angle_tolerance: 0.05 }
+        WorkspaceOptions {
+            resolution: 256,
+            max_samples: 20_000_000,
+            angle_tolerance: 0.05,
+            exploit_symmetry: true,
+        }
     }
 }
 
@@ -420,6 +435,79 @@ pub fn workspace_analysis(
             None
         }
     };
+    let full_turn =
+        model.joints[0].kind == JointKind::Revolute && ranges[0].1 - ranges[0].0 >= 2.0 * PI - 1e-12;
+    if opts.exploit_symmetry && full_turn && dex_hits.is_empty() {
+        // Sweep joints 2..n at q1 = lower limit, record reached distances from c1.
+        let c1 = model.joints[0].v;
+        // Radial bins a quarter cell wide, swept with steps four times finer so that no
+        // bin between reached ones is skipped.
+        const FINE: f64 = 4.0;
+        let mut sub: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                if i == 0 {
+                    vec![ranges[0].0]
+                } else {
+                    linspace(ranges[i].0, ranges[i].1, (counts[i] - 1) * FINE as usize + 1)
+                }
+            })
+            .collect();
+        if sub.iter().map(|v| v.len() as f64).product::<f64>() > opts.max_samples as f64 {
+            sub = values.clone();
+            sub[0] = vec![ranges[0].0];
+        }
+        let binv = inv * FINE;
+        let rmax = (0..4)
+            .map(|k| {
+                let (cx, cy) = (
+                    x0 + if k & 1 == 0 { 0.0 } else { nx as f64 * cell },
+                    y0 + if k < 2 { 0.0 } else { ny as f64 * cell },
+                );
+                (cx - c1[0]).hypot(cy - c1[1])
+            })
+            .fold(0.0, f64::max);
+        let nb = (rmax * binv).ceil() as usize + 2;
+        let mut bins = vec![false; nb];
+        let samples = sweep(&model, &sub, |p, _| {
+            let b = ((p[0] - c1[0]).hypot(p[1] - c1[1]) * binv) as usize;
+            if b < nb {
+                bins[b] = true;
+            }
+        });
+        // prefix counts of reached bins
+        let mut pre = vec![0u32; nb + 1];
+        for b in 0..nb {
+            pre[b + 1] = pre[b] + bins[b] as u32;
+        }
+        for iy in 0..ny {
+            for ix in 0..nx {
+                let (xa, ya) = (x0 + ix as f64 * cell - c1[0], y0 + iy as f64 * cell - c1[1]);
+                let (xb, yb) = (xa + cell, ya + cell);
+                let nearx = if xa > 0.0 {
+                    xa
+                } else if xb < 0.0 {
+                    xb
+                } else {
+                    0.0
+                };
+                let neary = if ya > 0.0 {
+                    ya
+                } else if yb < 0.0 {
+                    yb
+                } else {
+                    0.0
+                };
+                let farx = xa.abs().max(xb.abs());
+                let fary = ya.abs().max(yb.abs());
+                let lo = ((nearx.hypot(neary) * binv) as usize).min(nb);
+                let hi = ((farx.hypot(fary) * binv) as usize + 1).min(nb);
+                occ[iy * nx + ix] = pre[hi] > pre[lo];
+            }
+        }
+        let reachable = Region::finish([x0, y0], cell, nx, ny, occ, samples);
+        let (dexterous, method) = dexterous_closed_form(&ws, &reachable, phis);
+        return Ok(WorkspaceAnalysis { reachable, dexterous, phis: phis.to_vec(), dexterity_method: method });
+    }
     let samples = sweep(&model, &values, |p, phi| {
         if let Some(c) = cell_of(p) {
             occ[c] = true;
@@ -435,29 +523,44 @@ pub fn workspace_analysis(
     });
     let reachable = Region::finish([x0, y0], cell, nx, ny, occ, samples);
 
-    let (dexterous, method) = if nphi == 0 {
-        (None, None)
-    } else if let Some(arm) = ws.rpr_arm() {
-        let mut dex = vec![false; nx * ny];
-        let mut tests = 0;
-        for iy in 0..ny {
-            for ix in 0..nx {
-                if !reachable.occupied[iy * nx + ix] {
-                    continue;
-                }
-                let c = reachable.cell_centre(ix, iy);
-                dex[iy * nx + ix] = phis.iter().all(|&phi| {
-                    tests += 1;
-                    arm.solve(PlanarPose::new(c[0], c[1], phi))
-                        .is_ok_and(|s| s.iter().any(|b| b.within_limits))
-                });
-            }
-        }
-        (Some(Region::finish([x0, y0], cell, nx, ny, dex, tests)), Some(DexterityMethod::ClosedForm))
+    let (dexterous, method) = if nphi == 0 || ws.rpr_arm().is_some() {
+        dexterous_closed_form(&ws, &reachable, phis)
     } else {
         let full: u64 = if nphi >= 64 { u64::MAX } else { (1u64 << nphi) - 1 };
         let dex: Vec<bool> = dex_hits.iter().map(|&h| h & full == full).collect();
         (Some(Region::finish([x0, y0], cell, nx, ny, dex, samples)), Some(DexterityMethod::Sampled))
     };
     Ok(WorkspaceAnalysis { reachable, dexterous, phis: phis.to_vec(), dexterity_method: method })
+}
+
+/// The dexterous region by exact closed-form tests of each reachable cell's centre
+/// (`None` when no angles were asked or the arm has no closed form).
+fn dexterous_closed_form(
+    ws: &Workspace,
+    reachable: &Region,
+    phis: &[f64],
+) -> (Option<Region>, Option<DexterityMethod>) {
+    let Some(arm) = ws.rpr_arm() else { return (None, None) };
+    if phis.is_empty() {
+        return (None, None);
+    }
+    let (nx, ny) = (reachable.nx, reachable.ny);
+    let mut dex = vec![false; nx * ny];
+    let mut tests = 0;
+    for iy in 0..ny {
+        for ix in 0..nx {
+            if !reachable.occupied[iy * nx + ix] {
+                continue;
+            }
+            let c = reachable.cell_centre(ix, iy);
+            dex[iy * nx + ix] = phis.iter().all(|&phi| {
+                tests += 1;
+                arm.solve(PlanarPose::new(c[0], c[1], phi)).is_ok_and(|s| s.iter().any(|b| b.within_limits))
+            });
+        }
+    }
+    (
+        Some(Region::finish(reachable.origin, reachable.cell, nx, ny, dex, tests)),
+        Some(DexterityMethod::ClosedForm),
+    )
 }

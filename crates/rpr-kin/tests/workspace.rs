@@ -34,6 +34,35 @@ fn report_arm_reaches_a_disc() {
 }
 
 #[test]
+fn symmetry_shortcut_matches_the_full_sweep() {
+    for robot in [Robot::report_arm(), two_r(1.0, 0.5)] {
+        let fast = workspace_analysis(&robot, &[], &opts(64)).unwrap().reachable;
+        let slow = workspace_analysis(&robot, &[], &WorkspaceOptions { exploit_symmetry: false, ..opts(64) })
+            .unwrap()
+            .reachable;
+        assert_eq!((fast.nx, fast.ny, fast.origin), (slow.nx, slow.ny, slow.origin));
+        let differ = fast.occupied.iter().zip(&slow.occupied).filter(|(a, b)| a != b).count();
+        let boundary_cells: usize = slow.boundary.iter().map(|l| l.len()).sum::<usize>().max(1);
+        // They may differ only in boundary cells.
+        assert!(differ <= 4 * boundary_cells.max(64), "{differ} cells differ");
+        assert!((fast.area - slow.area).abs() / slow.area < 0.03, "{} vs {}", fast.area, slow.area);
+        assert_eq!(fast.boundary.len(), slow.boundary.len());
+        assert!(fast.samples * 10 < slow.samples);
+    }
+}
+
+#[test]
+fn default_resolution_is_fast() {
+    let robot = Robot::report_arm();
+    let t = std::time::Instant::now();
+    let w = workspace_analysis(&robot, &[0.0, FRAC_PI_2], &WorkspaceOptions::default()).unwrap();
+    let dt = t.elapsed();
+    assert_eq!(w.reachable.nx.max(w.reachable.ny), 257.min(w.reachable.nx.max(w.reachable.ny)));
+    // generous: tests run at opt-level 1 on a shared machine
+    assert!(dt.as_secs_f64() < 5.0, "{dt:?}");
+}
+
+#[test]
 fn dexterous_region_agrees_with_the_closed_form() {
     let robot = Robot::report_arm();
     let phis = [0.0, FRAC_PI_2, PI, -FRAC_PI_2];
