@@ -2,7 +2,8 @@
 //! random states (the C++ peer bench's count and ranges), reported per state
 //! (`Throughput::Elements`): `batch/closed_form` (vectorised, one core),
 //! `batch/closed_form_parallel` (rayon, all cores), `batch/closed_form_scalar` (the scalar
-//! `RprClosedForm::tau` in a loop, for reference), `batch/rnea` and `batch/rnea_parallel`.
+//! `RprClosedForm::tau` in a loop, for reference), `batch/rnea` (lane-parallel RNEA),
+//! `batch/rnea_loop` (`rnea` state by state) and `batch/rnea_parallel`.
 //!
 //! `cargo bench -p rpr-dyn --bench batch -- --warm-up-time 1 --measurement-time 3`
 
@@ -12,7 +13,7 @@ use std::hint::black_box;
 use criterion::{Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
 use nalgebra::Vector3;
 use rpr_dh::Robot;
-use rpr_dyn::batch::{BatchWorkspace, RprBatch, rnea_batch, rnea_batch_par};
+use rpr_dyn::batch::{BatchWorkspace, RprBatch, rnea_batch, rnea_batch_loop, rnea_batch_par};
 
 const N: usize = 100_000;
 
@@ -94,6 +95,12 @@ fn bench(c: &mut Criterion) {
     group.bench_function("rnea", |b| {
         b.iter(|| {
             rnea_batch(&robot, &mut ws, black_box(&q), &qd, &qdd, &mut tau).unwrap();
+            black_box(tau[7])
+        })
+    });
+    group.bench_function("rnea_loop", |b| {
+        b.iter(|| {
+            rnea_batch_loop(&robot, &mut ws, black_box(&q), &qd, &qdd, &mut tau).unwrap();
             black_box(tau[7])
         })
     });

@@ -12,8 +12,8 @@ use nalgebra::Vector3;
 use proptest::prelude::*;
 use rpr_dh::{DhError, Robot};
 use rpr_dyn::batch::{
-    BatchWorkspace, PAR_CHUNK, RNEA_PAR_CHUNK, RprBatch, SINCOS_LIMIT, rnea_batch, rnea_batch_par, sin_cos,
-    sin_cos_fused,
+    BatchWorkspace, PAR_CHUNK, RNEA_PAR_CHUNK, RprBatch, SINCOS_LIMIT, rnea_batch, rnea_batch_loop,
+    rnea_batch_par, sin_cos, sin_cos_fused,
 };
 use rpr_dyn::{DynError, DynWorkspace, RprClosedForm, rnea};
 
@@ -310,16 +310,27 @@ proptest! {
     #[test]
     fn rnea_batch_equals_rnea(robot in rpr_dh::strategy::robots(1..=7), seed in any::<u64>(), n in 0usize..40) {
         let dof = robot.dof();
-        let [q, qd, qdd] = random_states(dof, n, seed);
+        let [mut q, qd, qdd] = random_states(dof, n, seed);
+        // Beyond the vectorised sine's range: that lane group uses std's. (At 1e6 rad the
+        // rounding of `offset + q`, 1e-10 rad, which RNEA may or may not do, shows.)
+        let big = robot.joints().iter().position(|j| j.kind == rpr_dh::JointKind::Revolute).filter(|_| n > 9);
+        if let Some(j) = big {
+            q[j * n + 3] = 1e6;
+        }
         let mut tau = vec![f64::NAN; dof * n];
+        let mut looped = vec![f64::NAN; dof * n];
         let mut ws = BatchWorkspace::new(&robot);
         rnea_batch(&robot, &mut ws, &q, &qd, &qdd, &mut tau).unwrap();
+        rnea_batch_loop(&robot, &mut ws, &q, &qd, &qdd, &mut looped).unwrap();
         let mut dws = DynWorkspace::new(&robot);
         for i in 0..n {
             let want = rnea(&robot, &mut dws, &column(&q, dof, i), &column(&qd, dof, i), &column(&qdd, dof, i)).unwrap();
             let got = column(&tau, dof, i);
+            let got_loop = column(&looped, dof, i);
             for j in 0..dof {
-                prop_assert!(close(got[j], want[j], 1e-12), "state {i} joint {j}: batch {} rnea {}", got[j], want[j]);
+                let tol = if big.is_some() && i == 3 { 1e-8 } else { 1e-12 };
+                prop_assert!(close(got[j], want[j], tol), "state {i} joint {j}: lanes {} rnea {}", got[j], want[j]);
+                prop_assert_eq!(got_loop[j].to_bits(), want[j].to_bits(), "state {} joint {}: the loop is rnea", i, j);
             }
         }
     }
@@ -331,7 +342,7 @@ proptest! {
     #[test]
     fn parallel_rnea_equals_serial_bit_for_bit(robot in rpr_dh::strategy::robots(1..=7), seed in any::<u64>()) {
         let dof = robot.dof();
-        let n = 2 * RNEA_PAR_CHUNK + 5;
+        let n = 2 * RNEA_PAR_CHUNK + 7;
         let [q, qd, qdd] = random_states(dof, n, seed);
         let mut serial = vec![0.0; dof * n];
         let mut parallel = vec![1.0; dof * n];
@@ -362,6 +373,8 @@ fn rnea_batch_rejects_mismatched_lengths_and_workspaces() {
             .unwrap();
     let err = rnea_batch(&two, &mut ws, &a, &a, &a, &mut tau).unwrap_err();
     assert!(matches!(err, DynError::WorkspaceMismatch { workspace: 3, robot: 2 }), "{err}");
+    let err = rnea_batch_loop(&two, &mut ws, &a, &a, &a, &mut tau).unwrap_err();
+    assert!(matches!(err, DynError::WorkspaceMismatch { workspace: 3, robot: 2 }), "{err}");
 }
 
 // ---- allocation
@@ -381,6 +394,7 @@ fn serial_batch_paths_allocate_nothing() {
         for _ in 0..3 {
             batch.tau(split(&q), split(&qd), split(&qdd), split_mut(&mut tau)).unwrap();
             rnea_batch(&robot, &mut ws, &q, &qd, &qdd, &mut tau).unwrap();
+            rnea_batch_loop(&robot, &mut ws, &q, &qd, &qdd, &mut tau).unwrap();
         }
     });
     assert_eq!(count, 0, "the serial batch paths allocated {count} times");

@@ -1,6 +1,7 @@
 //! Torques for many states at once: the RPR closed form vectorised over a
-//! structure-of-arrays batch ([`RprBatch`]), the generic RNEA over a batch
-//! ([`rnea_batch`]), both also split across cores with rayon ([`RprBatch::tau_par`],
+//! structure-of-arrays batch ([`RprBatch`]), the generic RNEA over a batch, four states
+//! per SIMD instruction ([`rnea_batch`]; [`rnea_batch_loop`] is the plain loop over
+//! [`crate::rnea`]), both also split across cores with rayon ([`RprBatch::tau_par`],
 //! [`rnea_batch_par`]), and the vectorisable sine–cosine pair behind the first
 //! ([`sin_cos`]).
 //!
@@ -15,7 +16,7 @@
 //! # Agreement
 //!
 //! [`RprBatch::tau`] reproduces [`crate::RprClosedForm::tau`] and [`rnea_batch`]
-//! reproduces [`crate::rnea`] to ~1e-15 relative (the tests hold them to 1e-12); the
+//! and [`rnea_batch_loop`] reproduce [`crate::rnea`] to ~1e-15 relative (the tests hold them to 1e-12); the
 //! parallel variants reproduce the serial ones bit for bit, whatever the thread count.
 //!
 //! ```
@@ -34,8 +35,9 @@
 
 mod closed_form;
 mod rnea;
+mod rnea_lanes;
 mod sincos;
 
 pub use closed_form::{PAR_CHUNK, RprBatch};
-pub use rnea::{BatchWorkspace, RNEA_PAR_CHUNK, rnea_batch, rnea_batch_par};
+pub use rnea::{BatchWorkspace, RNEA_PAR_CHUNK, rnea_batch, rnea_batch_loop, rnea_batch_par};
 pub use sincos::{SINCOS_LIMIT, sin_cos, sin_cos_fused};

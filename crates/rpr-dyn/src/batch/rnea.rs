@@ -1,19 +1,25 @@
 //! The generic RNEA ([`crate::rnea`]) over many states, in the joint-major
-//! structure-of-arrays layout of [`crate::batch`], serial (one reused workspace) and
-//! parallel (one workspace per rayon task).
+//! structure-of-arrays layout of [`crate::batch`]: lane-parallel (four states per SIMD
+//! instruction, `rnea_lanes.rs`), serial or split across cores, and the plain loop over
+//! [`crate::rnea`] with one reused workspace as the reference.
 
 use rayon::prelude::*;
 use rpr_dh::{Robot, check_len};
 
+use super::rnea_lanes::{LANES, LaneRnea};
 use crate::{DynError, DynWorkspace, rnea};
 
-/// States per rayon task in [`rnea_batch_par`].
+/// States per rayon task in [`rnea_batch_par`] (a multiple of the lane count, so the
+/// parallel run groups the states exactly as the serial one).
 pub const RNEA_PAR_CHUNK: usize = 1024;
+const _: () = assert!(RNEA_PAR_CHUNK % LANES == 0);
 
-/// The buffers of [`rnea_batch`]: a [`DynWorkspace`] and one state gathered from the
-/// batch. Build it once per robot; reuse it for any number of batches.
+/// The buffers of [`rnea_batch`] and [`rnea_batch_loop`] for one robot: the lane-parallel
+/// RNEA's body constants and per-body lanes, a [`DynWorkspace`] and one gathered state.
+/// Build it once per robot; reuse it for any number of batches.
 #[derive(Debug, Clone)]
 pub struct BatchWorkspace {
+    lanes: LaneRnea,
     dynamics: DynWorkspace,
     q: Vec<f64>,
     qd: Vec<f64>,
@@ -21,10 +27,11 @@ pub struct BatchWorkspace {
 }
 
 impl BatchWorkspace {
-    /// Allocates the buffers for `robot`.
+    /// Precomputes the body constants of `robot` and allocates the buffers.
     pub fn new(robot: &Robot) -> BatchWorkspace {
         let n = robot.dof();
         BatchWorkspace {
+            lanes: LaneRnea::new(robot),
             dynamics: DynWorkspace::new(robot),
             q: vec![0.0; n],
             qd: vec![0.0; n],
@@ -32,24 +39,25 @@ impl BatchWorkspace {
         }
     }
 
-    /// The dynamics workspace inside (its [`DynWorkspace::tau`] holds the last state's
-    /// torques).
-    pub fn dynamics(&self) -> &DynWorkspace {
-        &self.dynamics
+    /// Number of joints of the robot the workspace was built for.
+    pub fn dof(&self) -> usize {
+        self.lanes.dof()
+    }
+
+    fn check(&self, robot: &Robot) -> Result<(), DynError> {
+        if robot.dof() == self.dof() {
+            Ok(())
+        } else {
+            Err(DynError::WorkspaceMismatch { workspace: self.dof(), robot: robot.dof() })
+        }
     }
 }
 
-/// Number of states in a joint-major batch of `dof` joints held in `len` values, or the
-/// dimension error naming `what`.
-fn states(what: &'static str, dof: usize, len: usize) -> Result<usize, DynError> {
-    let n = len / dof.max(1);
-    check_len(what, dof * n, len)?;
-    Ok(n)
-}
-
+/// The number of states `n` of a joint-major batch, checking every length.
 fn check(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Result<usize, DynError> {
     let dof = robot.dof();
-    let n = states("tau batch (a multiple of the joint count)", dof, tau.len())?;
+    let n = tau.len() / dof.max(1);
+    check_len("tau batch (a multiple of the joint count)", dof * n, tau.len())?;
     check_len("q batch", dof * n, q.len())?;
     check_len("qd batch", dof * n, qd.len())?;
     check_len("qdd batch", dof * n, qdd.len())?;
@@ -57,12 +65,15 @@ fn check(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Resu
 }
 
 /// Inverse dynamics `tau = M(q) qdd + C(q, qd) qd + G(q)` of many states of any chain, by
-/// RNEA with one reused workspace, into the caller's `tau`. Allocates nothing.
+/// RNEA on four states at a time (one per SIMD lane), into the caller's `tau`. Allocates
+/// nothing. Agrees with [`crate::rnea`] to rounding (~1e-15 relative).
 ///
 /// Layout (joint-major structure of arrays, `n` states): `q[j * n + i]` is joint `j` of
 /// state `i`, and likewise `qd`, `qdd` and `tau`; every slice holds `robot.dof() * n`
 /// values, `n = tau.len() / dof`. A length that is not that is a [`DynError::Robot`]
-/// dimension error naming the slice.
+/// dimension error naming the slice; a workspace of another robot size is
+/// [`DynError::WorkspaceMismatch`]. The workspace must come from this robot (or an
+/// identical copy; gravity is read from `robot` on each call).
 ///
 /// ```
 /// use rpr_dyn::batch::{BatchWorkspace, rnea_batch};
@@ -84,46 +95,14 @@ pub fn rnea_batch(
     tau: &mut [f64],
 ) -> Result<(), DynError> {
     let n = check(robot, q, qd, qdd, tau)?;
-    if ws.q.len() != robot.dof() {
-        return Err(DynError::WorkspaceMismatch { workspace: ws.q.len(), robot: robot.dof() });
-    }
-    run_range(robot, ws, n, 0, n, q, qd, qdd, robot.dof(), &mut |j, i, t| tau[j * n + i] = t)
-}
-
-/// States `first..first + count` of a joint-major batch of `n` states; `put(j, i, tau)`
-/// receives joint `j` of state `first + i`.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn run_range(
-    robot: &Robot,
-    ws: &mut BatchWorkspace,
-    n: usize,
-    first: usize,
-    count: usize,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-    dof: usize,
-    put: &mut impl FnMut(usize, usize, f64),
-) -> Result<(), DynError> {
-    for i in 0..count {
-        let s = first + i;
-        for j in 0..dof {
-            ws.q[j] = q[j * n + s];
-            ws.qd[j] = qd[j * n + s];
-            ws.qdd[j] = qdd[j * n + s];
-        }
-        let t = rnea(robot, &mut ws.dynamics, &ws.q, &ws.qd, &ws.qdd)?;
-        for (j, &tj) in t.iter().enumerate() {
-            put(j, i, tj);
-        }
-    }
+    ws.check(robot)?;
+    ws.lanes.run(robot.gravity(), (q, qd, qdd), n, (0, n), tau, n, 0);
     Ok(())
 }
 
 /// [`rnea_batch`] split across rayon's thread pool in chunks of [`RNEA_PAR_CHUNK`] states,
-/// each task with its own [`BatchWorkspace`]; the result equals the serial one bit for
-/// bit. Allocates one workspace per task and rayon's bookkeeping, never per state.
+/// each task with its own lane buffers; the result equals the serial one bit for bit.
+/// Allocates per task (its buffers) and rayon's bookkeeping, never per state.
 pub fn rnea_batch_par(
     robot: &Robot,
     q: &[f64],
@@ -132,22 +111,54 @@ pub fn rnea_batch_par(
     tau: &mut [f64],
 ) -> Result<(), DynError> {
     let n = check(robot, q, qd, qdd, tau)?;
-    let dof = robot.dof();
     if n == 0 {
         return Ok(());
     }
+    let dof = robot.dof();
+    let gravity = robot.gravity();
     // Each task owns, for every joint row j, the sub-slice of that row over its states.
     let mut rows: Vec<std::slice::ChunksMut<'_, f64>> =
         tau.chunks_mut(n).map(|row| row.chunks_mut(RNEA_PAR_CHUNK)).collect();
     let tasks: Vec<Vec<&mut [f64]>> = (0..n.div_ceil(RNEA_PAR_CHUNK))
         .map(|_| rows.iter_mut().map(|r| r.next().expect("every row has the same chunks")).collect())
         .collect();
-    tasks.into_par_iter().enumerate().try_for_each_init(
-        || BatchWorkspace::new(robot),
-        |ws, (c, mut out)| {
-            let first = c * RNEA_PAR_CHUNK;
-            let count = out[0].len();
-            run_range(robot, ws, n, first, count, q, qd, qdd, dof, &mut |j, i, t| out[j][i] = t)
+    tasks.into_par_iter().enumerate().for_each_init(
+        || (LaneRnea::new(robot), vec![0.0; dof * RNEA_PAR_CHUNK]),
+        |(lanes, out), (c, mut rows)| {
+            let (from, count) = (c * RNEA_PAR_CHUNK, rows[0].len());
+            // Into a task-local joint-major block of `count` states, then into the rows.
+            lanes.run(gravity, (q, qd, qdd), n, (from, from + count), out, count, 0);
+            for (j, row) in rows.iter_mut().enumerate() {
+                row.copy_from_slice(&out[j * count..(j + 1) * count]);
+            }
         },
-    )
+    );
+    Ok(())
+}
+
+/// The reference path of [`rnea_batch`]: [`crate::rnea`] on each state in turn, with the
+/// workspace's [`DynWorkspace`] reused (same layout and errors). Allocates nothing.
+pub fn rnea_batch_loop(
+    robot: &Robot,
+    ws: &mut BatchWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &mut [f64],
+) -> Result<(), DynError> {
+    let n = check(robot, q, qd, qdd, tau)?;
+    ws.check(robot)?;
+    let dof = robot.dof();
+    for i in 0..n {
+        for j in 0..dof {
+            ws.q[j] = q[j * n + i];
+            ws.qd[j] = qd[j * n + i];
+            ws.qdd[j] = qdd[j * n + i];
+        }
+        let t = rnea(robot, &mut ws.dynamics, &ws.q, &ws.qd, &ws.qdd)?;
+        for (j, &tj) in t.iter().enumerate() {
+            tau[j * n + i] = tj;
+        }
+    }
+    Ok(())
 }
