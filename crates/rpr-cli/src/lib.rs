@@ -67,11 +67,17 @@ where
     let cli = match cli::Cli::try_parse_from(args) {
         Ok(c) => c,
         Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
+            if !e.use_stderr() {
+                // --help, --version.
+                let _ = out.write_all(e.render().to_string().as_bytes());
+                return 0;
+            }
+            // One sentence: clap's message up to its first blank line, then where to look.
             let text = e.render().to_string();
-            let _ =
-                if e.use_stderr() { err.write_all(text.as_bytes()) } else { out.write_all(text.as_bytes()) };
-            return code;
+            let msg: Vec<&str> = text.lines().take_while(|l| !l.trim().is_empty()).map(str::trim).collect();
+            let msg = msg.join(" ");
+            let _ = writeln!(err, "rpr: error: {} (see `rpr --help`)", msg.trim_start_matches("error: "));
+            return 2;
         }
     };
     let err_is_terminal = {

@@ -294,10 +294,16 @@ fn help_and_garbage_never_panic() {
         vec!["ik", "--pose", "nan,1,1"],
         vec!["jacobian", "--q", "((((,1,1"],
         vec!["nonsense"],
+        vec!["ik"],
+        vec!["traj", "configs/scenarios/fk-sweep.toml", "--dt", "-1"],
+        vec!["simulate", "configs/scenarios/fk-sweep.toml", "--step=0"],
+        vec!["workspace", "--resolution", "0"],
     ] {
         let out = rpr(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
-        assert!(!stderr(&out).contains("panicked"), "{args:?}");
+        let err = stderr(&out);
+        assert!(!err.contains("panicked"), "{args:?}");
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: one sentence: {err}");
     }
 }
 
