@@ -93,6 +93,18 @@ fn kinematics(c: &mut Criterion) {
             black_box(ik_closed_form(&robot, &ws, black_box(targets[i])).unwrap())
         })
     });
+    // Eight independent solves per iteration: the throughput when calls can overlap (one
+    // call alone is bound by its dependency chain sin_cos -> sqrt -> atan2).
+    g.bench_function("ik_closed_form_batch8", |b| {
+        b.iter(|| {
+            i = (i + 8) & (N - 8);
+            let mut acc = 0.0;
+            for t in &targets[i..i + 8] {
+                acc += ik_closed_form(&robot, &ws, black_box(*t)).unwrap()[0].q[0];
+            }
+            black_box(acc)
+        })
+    });
     let opts = NumericIkOptions { attempts: 1, max_solutions: 1, ..Default::default() };
     g.bench_function("ik_numeric", |b| {
         b.iter(|| {
