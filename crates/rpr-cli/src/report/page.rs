@@ -57,7 +57,11 @@ pub fn default_figures(robot: &Robot, data: &[MotionData]) -> Result<Vec<Figure>
     out.push(figures::arm_figure(
         "fig01-arm.svg",
         Some(1),
-        "The 3-DOF RPR manipulator",
+        &if rpr_kin::RprArm::recognise(robot).is_ok() {
+            "The 3-DOF RPR manipulator".to_string()
+        } else {
+            format!("The {}-joint arm {}", robot.dof(), robot.name())
+        },
         "The arm at q = (0.6 rad, 1.5 m, 0.5 rad): links, revolute joints (circles), the prismatic joint's sleeve (square) and every DH frame.",
         robot,
         &generic,

@@ -408,6 +408,14 @@ impl Plot {
         }
         if let Some(a) = &self.animation {
             draw_animation(&mut svg, a, &map);
+            // A time bar along the bottom of the plot: its length is the elapsed share of the motion.
+            let dur = format!("{}s", px(a.duration.max(0.1)));
+            svg.raw(&format!(
+                r##"<rect class="time-bar" x="{}" y="{}" width="0" height="5" fill="#0072B2" fill-opacity="0.6"><animate attributeName="width" dur="{dur}" repeatCount="indefinite" values="0;{}"/></rect>"##,
+                px(MARGIN_L),
+                px(MARGIN_T + ph - 5.0),
+                px(pw)
+            ));
         }
         svg.raw("</g>");
         // Legend: one row between the title and the plot (it never hides data or limit labels);
