@@ -40,7 +40,19 @@
 //! the planar model ([`planar_pose`], `planar.rs`), Jacobians (`jacobian.rs`), Jdot
 //! (`jdot.rs`), singularities (`singularity.rs`), resolved rates (`resolved_rate.rs`),
 //! the reachable and dexterous workspace ([`workspace_analysis`], `reachable.rs`,
-//! `boundary.rs`), inverse kinematics ([`ik`]: `ik/rpr.rs`, `ik/numeric.rs`, one entry point [`solve_ik`]).
+//! `boundary.rs`), inverse kinematics ([`ik`]: `ik/rpr.rs`, `ik/numeric.rs`, one entry
+//! point [`solve_ik`]); `trig.rs` holds the branch-free `sin_cos`/`atan2` of the hot paths
+//! (tested against libm to a few 1e-16).
+//!
+//! ## Conventions
+//!
+//! * Frames: entry i of a frame list is `T(0, i+1)`, the frame after joint i+1's DH row;
+//!   the last entry is the tool. Poses are [`Pose`] (`IsometryMatrix3`, rotation matrix).
+//! * The geometric Jacobian's rows are `[v; ω]` of the tool point in the base frame.
+//! * The planar pose's phi is the tool x axis's angle, continuous in q (not wrapped);
+//!   inverse kinematics returns revolute angles in (−pi, pi].
+//! * Errors are [`KinError`] values naming the vector, joint, value or limit; nothing
+//!   panics on user input and nothing returns NaN for an unreachable or singular case.
 #![deny(missing_docs)]
 
 mod boundary;
