@@ -341,3 +341,24 @@ fn workspace_numbers_and_svg() {
     roxmltree::Document::parse(&text).unwrap();
     assert!(text.contains(r#"class="area""#) && text.contains(r#"class="series""#));
 }
+
+#[test]
+fn report_works_from_any_directory_and_on_a_user_scenario() {
+    let dir = tempfile::tempdir().unwrap();
+    // Default run from a directory without configs/: the motions are built in.
+    let out =
+        Command::new(env!("CARGO_BIN_EXE_rpr")).args(["report"]).current_dir(dir.path()).output().unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(dir.path().join("rpr-report/index.html").is_file());
+    assert!(dir.path().join("rpr-report/fig26-theta3-torque.svg").is_file());
+    // A user scenario: its own figures, named after it.
+    let o = dir.path().join("mine");
+    let scenario = root().join("configs/scenarios/ik-circle.toml");
+    let out = rpr(&["report", scenario.to_str().unwrap(), "--out", o.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    for f in
+        ["ik-circle-path.svg", "ik-circle-d2-torque.svg", "anim-ik-circle.svg", "index.html", "summary.md"]
+    {
+        assert!(o.join(f).is_file(), "missing {f}");
+    }
+}
