@@ -2,14 +2,6 @@
 
 use crate::error::{CliError, Result};
 
-/// How the items of a vector are read.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Items {
-    /// Every item is an angle expression ([`rpr_dh::parse_angle`]): `pi/2`, `-3*pi/4`,
-    /// `90deg` (converted to rad), `1.5`. Lengths are plain numbers, which parse alike.
-    Angles,
-}
-
 /// Parses a comma-separated list such as `"0, 2, pi/2"` or `"-0.5,1,2"`.
 ///
 /// Each item goes through [`rpr_dh::parse_angle`], so `pi/2` and `90deg` work (a
@@ -26,17 +18,6 @@ pub enum Items {
 /// assert!(rpr_cli::vector::parse_vector("q", "1,x,3", Some(3), "joint values").is_err());
 /// ```
 pub fn parse_vector(flag: &str, text: &str, expected: Option<usize>, what: &str) -> Result<Vec<f64>> {
-    parse_items(flag, text, Items::Angles, expected, what)
-}
-
-/// [`parse_vector`] with an explicit item kind.
-pub fn parse_items(
-    flag: &str,
-    text: &str,
-    _items: Items,
-    expected: Option<usize>,
-    what: &str,
-) -> Result<Vec<f64>> {
     let trimmed = text.trim();
     let trimmed = trimmed.strip_prefix('[').and_then(|t| t.strip_suffix(']')).unwrap_or(trimmed);
     if trimmed.is_empty() {
