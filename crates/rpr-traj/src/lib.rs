@@ -169,6 +169,7 @@ mod scenario;
 mod segment;
 mod spline;
 mod trapezoid;
+pub mod retime;
 
 pub use cubic::Cubic;
 pub use error::{LimitKind, ScenarioLocation, TrajError};

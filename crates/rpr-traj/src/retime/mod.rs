@@ -360,7 +360,9 @@ pub enum RetimeError {
         rate: f64,
     },
     /// Nothing bounds the path speed (no finite effort or velocity limit acts).
-    #[error("nothing limits the speed at path position s = {s:.6}: give the joints finite velocity or effort limits")]
+    #[error(
+        "nothing limits the speed at path position s = {s:.6}: give the joints finite velocity or effort limits"
+    )]
     Unbounded {
         /// Path position.
         s: f64,

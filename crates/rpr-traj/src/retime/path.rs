@@ -84,7 +84,10 @@ impl GeometricPath {
         let mut kept: Vec<&Vec<f64>> = Vec::with_capacity(points.len());
         for (k, p) in points.iter().enumerate() {
             if p.len() != points[0].len() {
-                return Err(bad(format!("path point {k} has {} entries, point 0 has {}", p.len(), points[0].len()), "every point needs the same number of coordinates"));
+                return Err(bad(
+                    format!("path point {k} has {} entries, point 0 has {}", p.len(), points[0].len()),
+                    "every point needs the same number of coordinates",
+                ));
             }
             if let Some(v) = p.iter().find(|v| !v.is_finite()) {
                 return Err(bad(format!("path point {k} holds {v}"), "coordinates must be finite"));
@@ -94,7 +97,10 @@ impl GeometricPath {
             }
         }
         if kept.len() < 2 {
-            return Err(bad(format!("{} distinct path point(s)", kept.len()), "a path needs at least two distinct points"));
+            return Err(bad(
+                format!("{} distinct path point(s)", kept.len()),
+                "a path needs at least two distinct points",
+            ));
         }
         let lengths: Vec<f64> = kept
             .windows(2)
@@ -121,12 +127,12 @@ impl GeometricPath {
             kept[k].iter().zip(kept[k + 1].iter()).map(|(a, b)| (b - a) / h).collect()
         };
         let mut junctions = Vec::new();
-        for k in 1..segs {
+        for (k, &knot) in knots.iter().enumerate().take(segs).skip(1) {
             let (l, r) = (slope(k - 1), slope(k));
             let diff = l.iter().zip(&r).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
             let size = l.iter().chain(&r).map(|v| v * v).sum::<f64>().sqrt();
             if diff > JUNCTION_RTOL * size {
-                junctions.push(knots[k]);
+                junctions.push(knot);
             }
         }
         let mut trajectory = Trajectory::new(Motion::Plan(plan), space, 1.0).with_branch(branch);
@@ -140,7 +146,11 @@ impl GeometricPath {
     ///
     /// # Errors
     /// Fewer than two distinct poses, non-finite values.
-    pub fn task_polyline(poses: &[[f64; 3]], spacing: Spacing, branch: Branch) -> Result<GeometricPath, RetimeError> {
+    pub fn task_polyline(
+        poses: &[[f64; 3]],
+        spacing: Spacing,
+        branch: Branch,
+    ) -> Result<GeometricPath, RetimeError> {
         let points: Vec<Vec<f64>> = poses.iter().map(|p| p.to_vec()).collect();
         GeometricPath::polyline(&points, Space::Task, spacing, branch, None)
     }
@@ -184,7 +194,13 @@ impl GeometricPath {
                     if let Some(last) = plan.segments().last() {
                         points.push(last.eval(last.duration(), Side::Left).pos);
                     }
-                    GeometricPath::polyline(&points, traj.space, spacing, traj.branch, Some(traj.singular_tolerance))
+                    GeometricPath::polyline(
+                        &points,
+                        traj.space,
+                        spacing,
+                        traj.branch,
+                        Some(traj.singular_tolerance),
+                    )
                 } else {
                     let (start, end) = (plan.start(), plan.end());
                     let scale = end - start;
@@ -284,7 +300,8 @@ impl<'a> PathEvaluator<'a> {
     pub fn eval(&mut self, s: f64, side: Side) -> Result<&PathPoint, RetimeError> {
         let m = &self.path.trajectory.motion;
         let tau = (self.path.start + self.path.scale * s).clamp(m.start(), m.end());
-        let sample = self.eval.eval(tau, Some(side)).map_err(|source: TrajError| RetimeError::Path { s, source })?;
+        let sample =
+            self.eval.eval(tau, Some(side)).map_err(|source: TrajError| RetimeError::Path { s, source })?;
         let k = self.path.scale;
         let p = &mut self.point;
         for i in 0..p.q.len() {

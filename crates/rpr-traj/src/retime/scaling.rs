@@ -36,7 +36,6 @@ pub struct UniformScaling {
 /// Sampling errors; gravity alone exceeding an effort limit at some sample
 /// ([`RetimeError::Infeasible`], with s = the sample's time share of the motion).
 pub fn uniform_time_scaling(robot: &Robot, traj: &Trajectory) -> Result<UniformScaling, RetimeError> {
-    let n = robot.dof();
     let mut ws = DynWorkspace::new(robot);
     let (mut w_hi, mut w_lo) = (f64::INFINITY, 0.0_f64);
     let mut limited_by = None;
@@ -47,15 +46,17 @@ pub fn uniform_time_scaling(robot: &Robot, traj: &Trajectory) -> Result<UniformS
         let sample = sample?;
         let g = match rpr_dyn::gravity(robot, &mut ws, &sample.q) {
             Ok(g) => g,
-            Err(source) => return Err(RetimeError::Dynamics { s: (sample.t - start) / (end - start), source }),
+            Err(source) => {
+                return Err(RetimeError::Dynamics { s: (sample.t - start) / (end - start), source });
+            }
         };
-        for j in 0..n {
+        for (j, &gj) in g.iter().enumerate() {
             let lim = robot.joint(j).limits;
-            let d = sample.tau[j] - g[j];
+            let d = sample.tau[j] - gj;
             let f = lim.effort;
             if f.is_finite() {
                 // |g + w d| <= f
-                if g[j].abs() > f && d == 0.0 && failure.is_none() {
+                if gj.abs() > f && d == 0.0 && failure.is_none() {
                     failure = Some(RetimeError::Infeasible {
                         s: (sample.t - start) / (end - start),
                         pose: sample.pose,
@@ -63,12 +64,12 @@ pub fn uniform_time_scaling(robot: &Robot, traj: &Trajectory) -> Result<UniformS
                         joint: j + 1,
                         name: robot.joint(j).name.clone(),
                         effort: f,
-                        gravity: g[j],
+                        gravity: gj,
                         reason: "gravity alone exceeds it there",
                     });
                 }
                 if d != 0.0 {
-                    let (b1, b2) = ((f - g[j]) / d, (-f - g[j]) / d);
+                    let (b1, b2) = ((f - gj) / d, (-f - gj) / d);
                     let (lo, hi) = if d > 0.0 { (b2, b1) } else { (b1, b2) };
                     w_lo = w_lo.max(lo);
                     if hi < w_hi {

@@ -195,7 +195,14 @@ fn infeasible(robot: &Robot, g: &Grid, lim: &Lims, p: usize, joint: usize) -> Re
 }
 
 /// Which joint makes stage `i` (or, at a piece's start, `0 ∈ K_i`) infeasible.
-fn diagnose(robot: &Robot, g: &Grid, lim: &Lims, i: usize, next: Option<(f64, f64)>, rows: &mut Vec<Row>) -> RetimeError {
+fn diagnose(
+    robot: &Robot,
+    g: &Grid,
+    lim: &Lims,
+    i: usize,
+    next: Option<(f64, f64)>,
+    rows: &mut Vec<Row>,
+) -> RetimeError {
     for j in 0..g.n {
         match next {
             Some(k) => {
@@ -234,11 +241,19 @@ fn diagnose(robot: &Robot, g: &Grid, lim: &Lims, i: usize, next: Option<(f64, f6
 pub fn retime(robot: &Robot, path: &GeometricPath, options: &RetimeOptions) -> Result<Retimed, RetimeError> {
     let n = robot.dof();
     if options.stages < 2 {
-        return Err(RetimeError::BadOption { name: "stages", value: options.stages as f64, rule: "must be at least 2" });
+        return Err(RetimeError::BadOption {
+            name: "stages",
+            value: options.stages as f64,
+            rule: "must be at least 2",
+        });
     }
     if let Some(dt) = options.dt {
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(RetimeError::BadOption { name: "dt", value: dt, rule: "must be positive and finite" });
+            return Err(RetimeError::BadOption {
+                name: "dt",
+                value: dt,
+                rule: "must be positive and finite",
+            });
         }
     }
     let accel = match &options.acceleration {
@@ -252,7 +267,11 @@ pub fn retime(robot: &Robot, path: &GeometricPath, options: &RetimeOptions) -> R
         }
         Some(a) => {
             if let Some(&v) = a.iter().find(|v| v.is_nan() || **v < 0.0) {
-                return Err(RetimeError::BadOption { name: "acceleration", value: v, rule: "limits must be >= 0" });
+                return Err(RetimeError::BadOption {
+                    name: "acceleration",
+                    value: v,
+                    rule: "limits must be >= 0",
+                });
             }
             a.clone()
         }
