@@ -164,12 +164,12 @@ mod path;
 mod plan;
 mod poly;
 mod quintic;
+pub mod retime;
 mod sample;
 mod scenario;
 mod segment;
 mod spline;
 mod trapezoid;
-pub mod retime;
 
 pub use cubic::Cubic;
 pub use error::{LimitKind, ScenarioLocation, TrajError};
