@@ -163,6 +163,22 @@ pub fn report_fitted_positions(t: f64) -> [f64; 3] {
     }
 }
 
+/// The torques the report's printed model gives along its pick-and-place motion: its
+/// M, V and G (section 4.1) at its fitted joint positions (eqs. 38–43), with its fitted
+/// velocities and accelerations, `tau = M qdd + V + G`.
+pub fn report_torque(p: &Params, t: f64) -> [f64; 3] {
+    let q = report_fitted_positions(t);
+    let (qd, qdd) = report_fitted_rates(t);
+    let m = report_mass_matrix(p, &q);
+    let v = report_velocity(p, &q, &qd);
+    let g = report_gravity(p, &q);
+    let mut tau = [0.0; 3];
+    for i in 0..3 {
+        tau[i] = (0..3).map(|j| m[i][j] * qdd[j]).sum::<f64>() + v[i] + g[i];
+    }
+    tau
+}
+
 /// Every erratum of PHYSICS.md's list, evaluated on `robot` (the report's arm) and the
 /// pick-and-place motion `pick` (for the state of errors 4–13).
 pub fn errata(robot: &rpr_dh::Robot, pick: Option<&MotionData>) -> Result<Vec<Erratum>> {
@@ -379,5 +395,9 @@ mod tests {
         // Error 9: G2 = -(m2 + m3) g c1, the report's is 0.
         let g2 = e.iter().find(|x| x.number == "9").unwrap();
         assert!(g2.report.starts_with("0.000000"), "{g2:?}");
+        // The report's model at t = 0: its G2 = 0 and its fitted angles make tau far from
+        // PHYSICS.md's (11.499579, 16.403652, -2.4).
+        let tau = report_torque(&p, 0.0);
+        assert!((tau[0] - 11.499579).abs() > 5.0 && (tau[1] - 16.403652).abs() > 1.0, "{tau:?}");
     }
 }

@@ -250,6 +250,11 @@ pub fn joint_figures(robot: &Robot, d: &MotionData, report_fits: bool, numbered:
             format!("tau{} ({u})", j + 1),
         )
         .series(Series::new("tau (RNEA, exact qd and qdd)", d.series(&d.tau, j, t0, t1)).color("#0072B2"));
+        if let Some(params) = errata::Params::of(robot).filter(|_| fits) {
+            let mut v = sample_fn(t0, mid, 100, |t| errata::report_torque(&params, t)[j]);
+            v.extend(sample_fn(mid, t1, 100, |t| errata::report_torque(&params, t + 1e-12)[j]));
+            p = p.series(Series::new("ME-452 report (its M, V, G and fits)", v).color("#D55E00").dashed());
+        }
         if effort.is_finite() {
             p = p.hline(effort, format!("effort limit +{effort} {u}"), "#C00000").hline(
                 -effort,
@@ -270,7 +275,7 @@ pub fn joint_figures(robot: &Robot, d: &MotionData, report_fits: bool, numbered:
             number(24 + j as u32),
             &p,
             format!(
-                "{sym} effort along the motion; peak |tau| {:.4} {u} at t = {} s against the limit {effort} {u}.",
+                "{sym} effort along the motion; peak |tau| {:.4} {u} at t = {} s against the limit {effort} {u}. Dashed (default run): what the report's printed model gives.",
                 peak.value.abs(),
                 peak.t
             ),
