@@ -4,7 +4,8 @@
 //! [`SampleTimes`] is an `ExactSizeIterator` of [`SampleTime`]s, computed one at a time
 //! (constant memory for any count). It yields `t_k = start + k dt` for `k = 0, 1, ...` while
 //! `t_k <= end`, every segment boundary and law breakpoint (a grid point within
-//! `1e-6 dt` of one is replaced by it, so `t = 1.0` is exactly 1.0), and `end`. Where the
+//! `1e-6 dt` of one is replaced by it, so `t = 1.0` is exactly 1.0; the start is always sampled
+//! at itself), and `end`. Where the
 //! velocity or acceleration jumps (a `via = "stop"` boundary, a trapezoid blend point) it
 //! yields the time twice: first with `side = Some(Side::Left)` (the value at t⁻), then with
 //! `Some(Side::Right)` (t⁺). Elsewhere `side` is `None` and both limits agree.
@@ -107,10 +108,19 @@ impl SampleTimes {
         breaks.push((end, false));
         // Exact count: grid points, plus breakpoints off the grid, plus the extra one-sided samples.
         let tol = MERGE_TOL * dt;
+        // A grid point absorbs at most one breakpoint (the first within tol), as `next` does.
         let mut count = last_k + 1;
+        let mut absorbed: Option<u64> = None;
         for &(b, jump) in &breaks {
             let k = ((b - start) / dt).round();
-            let on_grid = k >= 0.0 && (k as u64) <= last_k && (start + k * dt - b).abs() <= tol;
+            // The start (k = 0) is always sampled at itself.
+            let on_grid = k >= 1.0
+                && (k as u64) <= last_k
+                && (start + k * dt - b).abs() <= tol
+                && absorbed.is_none_or(|a| a < k as u64);
+            if on_grid {
+                absorbed = Some(k as u64);
+            }
             count += u64::from(!on_grid) + u64::from(jump);
         }
         if count > cap {
@@ -140,7 +150,7 @@ impl Iterator for SampleTimes {
     #[inline]
     fn next(&mut self) -> Option<SampleTime> {
         if let Some(t) = self.pending_right.take() {
-            self.remaining -= 1;
+            self.remaining = self.remaining.saturating_sub(1);
             return Some(SampleTime { t, side: Some(Side::Right) });
         }
         let tol = MERGE_TOL * self.dt;
@@ -148,7 +158,7 @@ impl Iterator for SampleTimes {
         let brk = self.breaks.get(self.next_b).copied();
         let out = match (grid, brk) {
             (None, None) => return None,
-            (Some(tg), Some((tb, jump))) if tg >= tb - tol => {
+            (Some(tg), Some((tb, jump))) if self.next_k > 0 && tg >= tb - tol => {
                 if tg <= tb + tol {
                     self.next_k += 1;
                 }
@@ -164,7 +174,7 @@ impl Iterator for SampleTimes {
                 self.breakpoint(tb, jump)
             }
         };
-        self.remaining -= 1;
+        self.remaining = self.remaining.saturating_sub(1);
         Some(out)
     }
 

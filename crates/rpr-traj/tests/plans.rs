@@ -92,6 +92,31 @@ fn sampling_errors() {
 }
 
 #[test]
+fn breakpoints_closer_than_the_merge_tolerance_are_counted_exactly() {
+    // Segments of 1e-9 s next to grid points at dt = 0.01: boundaries 1e-9 s apart, both
+    // within 1e-6 dt of the grid point t = 1.
+    let w = |t: f64, x: f64| Waypoint::new(t, [x]);
+    for wps in [
+        vec![w(0.0, 0.0), w(1.0, 1.0), w(1.0 + 1e-9, 2.0), w(2.0, 0.0)],
+        vec![w(0.0, 0.0), w(1.0 - 1e-9, 1.0), w(1.0, 2.0), w(2.0, 0.0)],
+        vec![w(0.0, 0.0), w(1e-9, 1.0), w(2.0 - 1e-9, 2.0), w(2.0, 0.0)],
+    ] {
+        let times = SampleTimes::new(
+            &Motion::Plan(Plan::through(&wps, Profile::Cubic, &Via::Stop).unwrap()),
+            0.01,
+            None,
+        )
+        .unwrap();
+        let n = times.len();
+        let all: Vec<_> = times.collect();
+        assert_eq!(all.len(), n);
+        for w in &wps {
+            assert!(all.iter().any(|s| s.t == w.t), "{} not sampled", w.t);
+        }
+    }
+}
+
+#[test]
 fn waypoint_errors() {
     let w = |t: f64, x: f64| Waypoint::new(t, [x]);
     let e = Plan::through(&[w(0.0, 0.0), w(1.0, 1.0), w(1.0, 2.0)], Profile::Cubic, &Via::Stop).unwrap_err();
