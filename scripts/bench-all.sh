@@ -12,7 +12,8 @@
 #
 # Environment: CARGO_TARGET_DIR (default ./target), RPR_PEERS (the peers folder; default
 # ../shared/peers beside the repository), PEER_REPEATS (default 11).
-# Takes about 6-9 minutes on 2 cores (build ~2-4 min, ~35 criterion benches, the peers).
+# Takes about 6-11 minutes on 2 cores (the release build of the workspace 2-6 min, ~35
+# criterion benches ~5 min, the peers a few seconds once compiled).
 # Ratios, not absolute times, are what carries over between machines: run it on an idle
 # machine.
 set -euo pipefail
@@ -47,8 +48,10 @@ START=$(date +%s)
 log() { printf '[bench-all %4ss] %s\n' "$(( $(date +%s) - START ))" "$*" >&2; }
 
 log "building the benches (cargo bench --workspace --no-run)"
-cargo bench --workspace --no-run --quiet 2>&1 | grep -v '^\s*Executable' >&2 || {
-  echo "bench-all.sh: the benches do not build" >&2; exit 1; }
+if ! cargo bench --workspace --no-run --quiet >"$WORK/build.txt" 2>&1; then
+  log "the workspace's benches do not all build; going on bench by bench. The build said:"
+  grep -E '^(error|warning: unused)' -A6 "$WORK/build.txt" | head -40 >&2 || true
+fi
 
 PEER_JSON="$WORK/pinocchio.json"
 if [ "$RUN_PEERS" = 1 ]; then
@@ -81,7 +84,7 @@ for p in m["packages"]:
   fi
 done
 
-log "done; table:"
+log "done in $(( $(date +%s) - START )) s; table:"
 CPU="$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)"
 python3 - "$CRITERION_HOME" "$PEER_JSON" "$CPU" "$(date -u '+%Y-%m-%d %H:%M UTC')" \
   "$(rustc --version)" "$(git rev-parse --short HEAD 2>/dev/null || echo '?')" "$(nproc)" "${OUT:-}" <<'PY'
@@ -104,6 +107,7 @@ PEERS = {
     "batch/closed_form": "closed-form tau, SIMD batch SoA, 100k pool",
     "batch/closed_form_parallel": "closed-form tau, SIMD batch SoA, 100k pool",
     "batch/rnea": "pinocchio rnea",
+    "batch/rnea_loop": "pinocchio rnea",
     "batch/rnea_parallel": "pinocchio rnea",
     "scaling/rnea/3": "pinocchio rnea",
     "scaling/crba/3": "pinocchio crba",
