@@ -318,3 +318,33 @@ fn planar_3r_arm_follows_a_circle_by_numeric_ik() {
     let e = JointEvaluator::new(&robot, &named).unwrap_err();
     assert!(matches!(e, TrajError::BranchNotApplicable { .. }) && e.to_string().contains("nearest"), "{e}");
 }
+
+#[test]
+fn continuous_via_points_give_continuous_joint_accelerations_and_torques() {
+    let robot = Robot::report_arm();
+    let wps = [
+        Waypoint::new(0.0, [1.5, 2.0, FRAC_PI_2]),
+        Waypoint::new(1.0, [2.5, 2.0, FRAC_PI_2]),
+        Waypoint::new(2.0, [2.5, 2.5, FRAC_PI_2]),
+    ];
+    for (via, smooth) in [(Via::continuous(), true), (Via::Stop, false)] {
+        let plan = Plan::through(&wps, Profile::Cubic, &via).unwrap();
+        let traj = Trajectory::new(Motion::Plan(plan), Space::Task, 0.01)
+            .with_branch(Branch::Rpr(RprBranch::D2Plus));
+        let mut ev = JointEvaluator::new(&robot, &traj).unwrap();
+        let l = ev.eval(1.0, Some(Side::Left)).unwrap().clone();
+        let r = ev.eval(1.0, Some(Side::Right)).unwrap().clone();
+        let jump = l
+            .qdd
+            .iter()
+            .zip(&r.qdd)
+            .chain(l.tau.iter().zip(&r.tau))
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert_eq!(jump < 1e-9, smooth, "{via:?}: jump {jump}");
+        let at_one = Sampler::new(&robot, &traj).unwrap().for_each(|_| {}).is_ok();
+        assert!(at_one);
+        let n = Sampler::new(&robot, &traj).unwrap().len();
+        assert_eq!(n, if smooth { 201 } else { 202 });
+    }
+}
