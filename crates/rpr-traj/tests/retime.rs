@@ -315,3 +315,73 @@ fn bad_options_are_rejected() {
     let free = slider(1.0, f64::INFINITY, f64::INFINITY);
     assert!(matches!(retime(&free, &path, &options(10)), Err(RetimeError::Unbounded { .. })));
 }
+
+mod random_robots {
+    use proptest::prelude::*;
+    use rpr_dh::strategy::robots;
+    use rpr_dh::{Limits, Robot};
+    use rpr_traj::retime::{GeometricPath, RetimeOptions, Spacing, retime, uniform_time_scaling};
+    use rpr_traj::{Motion, Plan, Profile, Space, Trajectory, Via, Waypoint};
+
+    /// The robot with unbounded positions, the given velocity limits and effort limits of
+    /// twice the largest gravity torque along the polyline (plus 1), so holding still is
+    /// possible everywhere.
+    fn limited(robot: &Robot, points: &[Vec<f64>], velocity: &[f64]) -> Robot {
+        let n = robot.dof();
+        let mut gmax = vec![0.0_f64; n];
+        for w in points.windows(2) {
+            for k in 0..=50 {
+                let s = f64::from(k) / 50.0;
+                let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
+                let g = rpr_dyn::gravity_alloc(robot, &q).unwrap();
+                for (m, gi) in gmax.iter_mut().zip(&g) {
+                    *m = m.max(gi.abs());
+                }
+            }
+        }
+        let mut joints = robot.joints().to_vec();
+        for (i, j) in joints.iter_mut().enumerate() {
+            j.limits = Limits { velocity: velocity[i], effort: 2.0 * gmax[i] + 1.0, ..Limits::UNBOUNDED };
+        }
+        Robot::new(robot.name(), robot.convention(), robot.gravity(), joints, *robot.tool()).unwrap()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+
+        /// On random chains and joint-space polylines with a corner: the retimed motion keeps
+        /// every limit at the grid points, its torques are RNEA's, the profile stays in the
+        /// controllable set, and it is no slower than the best uniform scaling of the
+        /// rest-to-rest cubic motion along the same path.
+        #[test]
+        fn retimed_motion_keeps_the_limits_and_beats_uniform_scaling(
+            robot in robots(1..=5),
+            raw in proptest::collection::vec(-1.5..1.5f64, 15),
+            vraw in proptest::collection::vec(0.5..3.0f64, 5),
+        ) {
+            let n = robot.dof();
+            let points: Vec<Vec<f64>> = (0..3).map(|k| raw[5 * k..5 * k + n].to_vec()).collect();
+            prop_assume!(points.windows(2).all(|w| w[0].iter().zip(&w[1]).any(|(a, b)| (a - b).abs() > 0.1)));
+            let robot = limited(&robot, &points, &vraw[..n]);
+            let path = GeometricPath::joint_polyline(&points, Spacing::Length).unwrap();
+            let r = retime(&robot, &path, &RetimeOptions { stages: 300, dt: None, ..RetimeOptions::default() }).unwrap();
+            prop_assert!(r.duration.is_finite() && r.duration > 0.0);
+            for g in &r.grid {
+                let tau = rpr_dyn::rnea_alloc(&robot, &g.q, &g.qd, &g.qdd).unwrap();
+                for (i, &rnea) in tau.iter().enumerate() {
+                    let l = robot.joint(i).limits;
+                    prop_assert!(g.tau[i].abs() <= l.effort * (1.0 + 1e-6), "tau{} = {} > {}", i, g.tau[i], l.effort);
+                    prop_assert!(g.qd[i].abs() <= l.velocity * (1.0 + 1e-6));
+                    prop_assert!((rnea - g.tau[i]).abs() <= 1e-8 * (1.0 + rnea.abs()));
+                }
+                prop_assert!(g.sd <= g.controllable[1] * (1.0 + 1e-9) + 1e-12);
+            }
+            let waypoints: Vec<Waypoint> =
+                points.iter().enumerate().map(|(k, p)| Waypoint::new(k as f64, p.clone())).collect();
+            let plan = Plan::through(&waypoints, Profile::Cubic, &Via::Stop).unwrap();
+            let traj = Trajectory::new(Motion::Plan(plan), Space::Joint, 0.005);
+            let uniform = uniform_time_scaling(&robot, &traj).unwrap();
+            prop_assert!(r.duration <= uniform.duration * 1.01, "{} vs uniform {}", r.duration, uniform.duration);
+        }
+    }
+}
