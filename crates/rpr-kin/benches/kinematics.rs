@@ -55,6 +55,15 @@ fn kinematics(c: &mut Criterion) {
             black_box(frames[3].translation.x)
         })
     });
+    // Reference on the same machine: rpr-dh's own frames (unit quaternions, full products).
+    let mut iso = [nalgebra::Isometry3::identity(); 4];
+    g.bench_function("fk_rpr_dh_reference", |b| {
+        b.iter(|| {
+            i = (i + 1) & (N - 1);
+            robot.frames_into(black_box(&qs[i]), &mut iso).unwrap();
+            black_box(iso[3].translation.x)
+        })
+    });
     g.bench_function("planar_pose", |b| {
         b.iter(|| {
             i = (i + 1) & (N - 1);
