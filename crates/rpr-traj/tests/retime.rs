@@ -118,6 +118,41 @@ fn pick_place_path_has_its_corner() {
     assert!(a.grid[j - 1].dq != a.grid[j].dq);
 }
 
+#[test]
+fn every_shipped_scenario_and_a_continuous_plan_retime_within_limits() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../configs/scenarios");
+    let mut cases = Vec::new();
+    for file in ["pick-place.toml", "ik-circle.toml", "fk-sweep.toml"] {
+        cases.push((file.to_string(), Scenario::from_file(root.join(file)).unwrap()));
+    }
+    // The pick-and-place waypoints as a C2 spline: curved, no corner, no stop.
+    let mut continuous = pick_place();
+    let waypoints: Vec<rpr_traj::Waypoint> = [[1.5, 2.0], [2.5, 2.0], [2.5, 2.5]]
+        .iter()
+        .enumerate()
+        .map(|(k, p)| rpr_traj::Waypoint::new(k as f64, [p[0], p[1], std::f64::consts::FRAC_PI_2]))
+        .collect();
+    let plan =
+        rpr_traj::Plan::through(&waypoints, rpr_traj::Profile::Cubic, &rpr_traj::Via::continuous()).unwrap();
+    continuous.trajectory.motion = rpr_traj::Motion::Plan(plan);
+    cases.push(("continuous spline".into(), continuous));
+    for (name, sc) in &cases {
+        let path = GeometricPath::from_scenario(sc, Spacing::Length).unwrap();
+        let expected_junctions = usize::from(name == "pick-place.toml");
+        assert_eq!(path.junctions().len(), expected_junctions, "{name}");
+        let r = retime(&sc.robot, &path, &options(300)).unwrap();
+        for g in &r.grid {
+            for (i, joint) in sc.robot.joints().iter().enumerate() {
+                assert!(g.tau[i].abs() <= joint.limits.effort * (1.0 + 1e-6), "{name}: s = {}", g.s);
+                assert!(g.qd[i].abs() <= joint.limits.velocity * (1.0 + 1e-6), "{name}: s = {}", g.s);
+            }
+        }
+        let uniform = uniform_time_scaling(&sc.robot, &sc.trajectory).unwrap();
+        println!("{name}: time-optimal {:.6} s, best uniform scaling {:.6} s", r.duration, uniform.duration);
+        assert!(r.duration < uniform.duration * 1.001, "{name}");
+    }
+}
+
 /// The uniform time scaling by bisection on the original samples' torques:
 /// tau_k = G + (tau - G) / k², qd_k = qd / k.
 fn bisect_scaling(sc: &Scenario) -> f64 {
