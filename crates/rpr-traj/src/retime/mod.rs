@@ -139,8 +139,10 @@ impl Default for RetimeOptions {
     }
 }
 
-/// The constraint that limits a stage of the time-optimal motion.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The constraint that limits a stage of the time-optimal motion (serialises as
+/// `{"kind": "effort", "joint": 0, "upper": true}` and so on).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum ActiveConstraint {
     /// A torque or force at its limit (`joint` 0-based; `upper`: at `+effort`, else `−effort`).
@@ -194,7 +196,8 @@ impl ActiveConstraint {
 ///
 /// Path velocities `sd` are in 1/s (s is dimensionless), `sdd` in 1/s². At a junction the
 /// point appears twice (end of one piece, start of the next), with the one-sided q'.
-#[derive(Debug, Clone, PartialEq)]
+/// Serialisable (infinite curve values become `null` in JSON).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct GridPoint {
     /// Path position.
     pub s: f64,
@@ -237,7 +240,7 @@ pub struct GridPoint {
 }
 
 /// A uniform-time sample of the retimed motion.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RetimedSample {
     /// Time, s.
     pub t: f64,
@@ -260,7 +263,7 @@ pub struct RetimedSample {
 }
 
 /// One piece of the path (between junctions) as retimed.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Piece {
     /// `[s_start, s_end]`.
     pub s: [f64; 2],
@@ -272,8 +275,8 @@ pub struct Piece {
     pub first: usize,
 }
 
-/// The time-optimal motion along a path ([`retime`]).
-#[derive(Debug, Clone, PartialEq)]
+/// The time-optimal motion along a path ([`retime`]). Serialisable without the path.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Retimed {
     /// Total time, s.
     pub duration: f64,
@@ -284,6 +287,7 @@ pub struct Retimed {
     /// The pieces.
     pub pieces: Vec<Piece>,
     /// The path (kept to evaluate the motion at any time, [`Retimed::evaluator`]).
+    #[serde(skip)]
     pub path: GeometricPath,
 }
 

@@ -19,7 +19,7 @@ use super::RetimeError;
 use crate::joint_space::{Sampler, Trajectory};
 
 /// The result of [`uniform_time_scaling`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct UniformScaling {
     /// The time factor k (< 1: the trajectory can run faster).
     pub k: f64,
