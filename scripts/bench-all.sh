@@ -78,7 +78,8 @@ for p in m["packages"]:
 '); do
   pkg="${target%%:*}"; bench="${target#*:}"
   log "  $pkg --bench $bench"
-  if ! cargo bench --quiet -p "$pkg" --bench "$bench" -- --warm-up-time "$WARM" --measurement-time "$MEAS" \
+  # --workspace keeps the feature resolution of the build above (no rebuild per package).
+  if ! cargo bench --quiet --workspace --bench "$bench" -- --warm-up-time "$WARM" --measurement-time "$MEAS" \
       ${FILTERS[@]+"${FILTERS[@]}"} >"$WORK/$pkg-$bench.txt" 2>&1; then
     FAILED+=("$pkg/$bench"); log "  $pkg --bench $bench FAILED:"; tail -20 "$WORK/$pkg-$bench.txt" >&2
   fi
