@@ -306,6 +306,27 @@ fn gravity_above_the_effort_limit_is_named() {
 }
 
 #[test]
+fn interior_infeasibility_names_s_the_point_and_the_joint() {
+    // theta1 swings from -1.2 to 2.0 rad with d2 = 0.5 m, theta3 = 0: G1 = g (2.4 c1 + s1) is
+    // small at both ends (-0.6 and -0.9 N m) but peaks at 25.5 N m near theta1 = 0.39. With an
+    // 8 N m limit no swing gets through (with 20 N m one does, braking through the peak).
+    let arm = Robot::report_arm();
+    let path =
+        GeometricPath::joint_polyline(&[vec![-1.2, 0.5, 0.0], vec![2.0, 0.5, 0.0]], Spacing::Length).unwrap();
+    let strong = with_limits(&arm, 0, |l| l.effort = 20.0);
+    let r = retime(&strong, &path, &options(400)).unwrap();
+    assert!(r.grid.iter().any(|g| g.tau[0] < rpr_dyn::gravity_alloc(&strong, &g.q).unwrap()[0] - 5.0));
+    let weak = with_limits(&arm, 0, |l| l.effort = 8.0);
+    let e = retime(&weak, &path, &options(400)).unwrap_err();
+    let msg = e.to_string();
+    let RetimeError::Infeasible { s, q, joint, gravity, effort, .. } = e else { panic!("{e:?}") };
+    assert!(s > 0.2 && s < 0.8, "s = {s}");
+    assert_eq!((joint, effort), (1, 8.0));
+    assert!((rpr_dyn::gravity_alloc(&weak, &q).unwrap()[0] - gravity).abs() < 1e-12 && gravity > 8.0);
+    assert!(msg.contains(&format!("s = {s:.6}")) && msg.contains("`theta1`"), "{msg}");
+}
+
+#[test]
 fn lifting_more_than_the_effort_fails_at_the_start() {
     // A slider lifting a mass along gravity with an effort below m g cannot even hold still.
     let m = 1.0;
