@@ -15,6 +15,9 @@ Examples:
   rpr dynamics --q 0.3,2,0.1 --qd 0.1,0.2,0.3 --qdd 0,0,0
   rpr traj configs/scenarios/pick-place.toml --format csv > samples.csv
   rpr --robot my_arm.toml workspace --out ws.svg
+  rpr retime configs/scenarios/pick-place.toml  the time-optimal motion along the same path
+  rpr export urdf > rpr.urdf                  the arm for ROS / Pinocchio (mjcf: MuJoCo)
+  rpr import urdf arm.urdf > arm.toml         a serial-chain URDF as a robot file
 
 Angles accept expressions: pi/2, -3*pi/4, 90deg. Exit status: 0 success, 2 bad input, 1 other errors.";
 
@@ -79,6 +82,74 @@ pub enum Command {
         after_help = "Examples:\n  rpr report                         the report's three motions -> ./rpr-report/\n  rpr report my-motion.toml --out out/\n\nOpen rpr-report/index.html in a browser; summary.md holds the key numbers and\nthe list of the ME-452 report's errors with the size of each."
     )]
     Report(ReportArgs),
+    /// The robot as a URDF (ROS, Pinocchio, RViz) or MJCF (MuJoCo) model.
+    #[command(
+        after_help = "Examples:\n  rpr export urdf > rpr.urdf                    the built-in arm as URDF\n  rpr --robot my_arm.toml export mjcf --out my_arm.xml\n\nURDF has no gravity: the robot's gravity goes into an <rpr gravity=\"...\"/> element that URDF\nreaders ignore (set it in your tool); MJCF carries it in <option gravity=\"...\"/>. See docs/interop.md."
+    )]
+    Export(ExportArgs),
+    /// A serial-chain URDF as an rpr robot file (TOML).
+    #[command(
+        after_help = "Examples:\n  rpr import urdf arm.urdf > arm.toml\n  rpr import urdf arm.urdf --out arm.toml && rpr --robot arm.toml fk --q 0,2,0\n\nThe URDF must be one unbranched chain of revolute, continuous, prismatic and fixed joints\nwhose axes DH can describe; otherwise the error names the joint or link (exit status 2)."
+    )]
+    Import(ImportArgs),
+    /// The time-optimal motion along a scenario's path (TOPP-RA) within the effort and velocity limits.
+    #[command(
+        after_help = "Examples:\n  rpr retime configs/scenarios/pick-place.toml --format csv > fast.csv\n  rpr retime configs/scenarios/pick-place.toml --stages 800 --out fast.csv --format csv\n\nThe summary (optimal duration, the scenario's own duration, the best uniform time scaling, and\nwhich limit is active along the path s in [0, 1]) goes to stderr, or to stdout with --out.\nSamples: t,x,y,phi,q1..qN,qd1..qdN,qdd1..qddN,tau1..tauN (as `rpr traj`), at the scenario's dt.\nA path no motion can follow within the limits exits with status 2, naming s and the joint."
+    )]
+    Retime(RetimeArgs),
+}
+
+/// The model formats of `rpr export`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExportFormat {
+    /// URDF (ROS, RViz, MoveIt, Pinocchio, Gazebo).
+    Urdf,
+    /// MJCF (MuJoCo).
+    Mjcf,
+}
+
+/// Arguments of `rpr export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// The model format: urdf or mjcf.
+    #[arg(value_enum, value_name = "FORMAT")]
+    pub model: ExportFormat,
+    /// Write the model to this file (atomically) instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+/// The formats `rpr import` reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ImportFormat {
+    /// URDF: a serial chain of revolute, continuous, prismatic and fixed joints.
+    Urdf,
+}
+
+/// Arguments of `rpr import`.
+#[derive(Debug, Args)]
+pub struct ImportArgs {
+    /// The model format: urdf.
+    #[arg(value_enum, value_name = "FORMAT")]
+    pub model: ImportFormat,
+    /// The model file.
+    pub file: PathBuf,
+    /// Write the robot file (TOML) here (atomically) instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+/// Arguments of `rpr retime`.
+#[derive(Debug, Args)]
+pub struct RetimeArgs {
+    /// The scenario file (TOML); its motion's path is retimed.
+    pub scenario: PathBuf,
+    /// Number of stages of the s grid (more: closer to the true optimum, slower).
+    #[arg(long, value_name = "N", default_value_t = 400)]
+    pub stages: usize,
+    /// Write the samples to this file (atomically) instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 /// `--q` alone.
@@ -211,6 +282,9 @@ pub struct ReportArgs {
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "rpr-report")]
     pub out: PathBuf,
+    /// Write into DIR even if it holds files that rpr did not write (not in its .rpr-manifest).
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[cfg(test)]

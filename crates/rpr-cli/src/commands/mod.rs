@@ -4,7 +4,9 @@
 pub mod dynamics;
 pub mod fk;
 pub mod ik;
+pub mod interop;
 pub mod jacobian;
+pub mod retime;
 pub mod simulate;
 pub mod traj;
 pub mod workspace;
@@ -26,6 +28,9 @@ pub fn dispatch(ctx: &mut Ctx<'_>, command: Command) -> Result<()> {
         Command::Simulate(a) => simulate::run(ctx, &a),
         Command::Workspace(a) => workspace::run(ctx, &a),
         Command::Report(a) => crate::report::run(ctx, &a),
+        Command::Export(a) => interop::run_export(ctx, &a),
+        Command::Import(a) => interop::run_import(ctx, &a),
+        Command::Retime(a) => retime::run(ctx, &a),
     }
 }
 

@@ -96,7 +96,7 @@ impl Peaks {
 }
 
 /// Shortest round-trip text of a double (Rust's `Debug`: `0.5`, `2.0`, `2.6645e-16`).
-fn push_num(buf: &mut String, x: f64) {
+pub fn push_num(buf: &mut String, x: f64) {
     use std::fmt::Write as _;
     if x.is_finite() {
         let x = if x == 0.0 { 0.0 } else { x }; // no "-0.0"
@@ -108,7 +108,8 @@ fn push_num(buf: &mut String, x: f64) {
     }
 }
 
-fn push_json_num(buf: &mut String, x: f64) {
+/// [`push_num`] for JSON: non-finite values become `null`.
+pub fn push_json_num(buf: &mut String, x: f64) {
     if x.is_finite() {
         push_num(buf, x);
     } else {
