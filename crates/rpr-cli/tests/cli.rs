@@ -229,6 +229,41 @@ fn report_writes_every_figure_and_a_consistent_page() {
     {
         assert!(md.contains(needle), "summary.md lacks {needle}");
     }
+    // The time-optimal pick-and-place (TOPP-RA): phase plane and retimed torques, linked from
+    // the page, and its duration against the report's 2 s on both pages.
+    let retimed = [
+        "fig29-phase-plane.svg",
+        "fig29-phase-plane-full.svg",
+        "fig30-retimed-theta1-torque.svg",
+        "fig31-retimed-d2-torque.svg",
+        "fig32-retimed-theta3-torque.svg",
+    ];
+    for f in retimed {
+        let text = std::fs::read_to_string(out_dir.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{f}: {e}"));
+        let names: Vec<&str> = doc
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("series"))
+            .filter_map(|n| n.attribute("data-name"))
+            .collect();
+        if f.starts_with("fig29") {
+            for want in ["optimal profile", "velocity-limit curve", "torque-limit curve", "MVC"] {
+                assert!(names.iter().any(|n| n.starts_with(want)), "{f} lacks {want}: {names:?}");
+            }
+            assert!(text.contains("sd = ds/dt (1/s)") && text.contains("s (path position"), "{f} axes");
+            assert!(text.contains(r#"class="legend""#), "{f} legend");
+        } else {
+            assert!(text.contains(r#"class="limit""#) && text.contains("effort limit"), "{f}");
+        }
+        assert!(html.contains(&format!("src=\"{f}\"")), "index.html does not show {f}");
+    }
+    let line = md
+        .lines()
+        .find(|l| l.contains("against the report's 2 s"))
+        .expect("the optimal duration in summary.md");
+    let t: f64 = line.split("takes ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+    assert!(t > 0.0 && t < 2.0, "{line}");
+    assert!(html.contains("against the report&apos;s 2 s"), "index.html lacks the optimal duration");
     // A re-run replaces rpr's files and leaves others alone; a stale rpr file is removed.
     std::fs::write(out_dir.join("fig99-old.svg"), "<svg/>").unwrap();
     let manifest = out_dir.join(".rpr-manifest");

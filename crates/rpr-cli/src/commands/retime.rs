@@ -65,16 +65,20 @@ pub fn constraint_text(robot: &Robot, c: &ActiveConstraint) -> String {
 /// Rest points (piece ends) are left out.
 pub fn active_runs(r: &Retimed) -> Vec<(f64, f64, ActiveConstraint)> {
     let mut runs: Vec<(f64, f64, ActiveConstraint)> = Vec::new();
+    let mut fresh = true;
     for (k, g) in r.grid.iter().enumerate() {
         if g.active == ActiveConstraint::Rest {
+            // A stop (junction or end): the next stage starts a new run.
+            fresh = true;
             continue;
         }
         // A stage runs from its grid point to the next one.
         let end = r.grid.get(k + 1).map_or(g.s, |n| n.s);
         match runs.last_mut() {
-            Some(last) if last.2 == g.active && (last.1 - g.s).abs() < 1e-12 => last.1 = end,
+            Some(last) if !fresh && last.2 == g.active && (last.1 - g.s).abs() < 1e-12 => last.1 = end,
             _ => runs.push((g.s, end, g.active)),
         }
+        fresh = false;
     }
     runs
 }

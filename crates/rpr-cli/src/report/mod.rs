@@ -19,6 +19,7 @@ pub mod errata;
 pub mod figures;
 pub mod motions;
 pub mod page;
+pub mod retime;
 
 use std::path::Path;
 
@@ -116,7 +117,13 @@ pub fn build(ctx: &Ctx<'_>, args: &ReportArgs, progress: &dyn Fn(&str)) -> Resul
     progress("summary");
     let pick = data.iter().find(|d| d.name == "pick-place");
     let errata = if default_run || ctx.robot_given { errata::errata(robot, pick)? } else { Vec::new() };
-    let blocks = page::summary_blocks(robot, &loaded, &data, &errata)?;
+    let mut blocks = page::summary_blocks(robot, &loaded, &data, &errata)?;
+    // The time-optimal motion along the pick-and-place path (TOPP-RA).
+    if let Some(l) = loaded.iter().find(|l| l.name == "pick-place") {
+        let (f, b) = retime::section(l)?;
+        figs.extend(f);
+        retime::insert(&mut blocks, b);
+    }
     let summary_md = page::blocks_md(&blocks);
     let index_html = page::index_html(robot, &figs, &blocks);
     Ok(Report { robot_name: robot.name().to_string(), figures: figs, motions: data, summary_md, index_html })
