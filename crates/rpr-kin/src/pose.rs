@@ -68,14 +68,17 @@ impl fmt::Display for PlanarPose {
 /// ```
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {
-    if a > -PI && a <= PI {
-        return a;
-    }
     if a.is_nan() || a.abs() >= 1e15 {
-        // NaN, infinities and huge angles (whose wrapped value is meaningless anyway).
-        return if a.is_finite() { a.rem_euclid(TAU) - PI } else { f64::NAN };
+        // NaN, infinities and huge angles: the exact remainder, folded into (-pi, pi].
+        return if a.is_finite() {
+            let r = a.rem_euclid(TAU);
+            if r > PI { r - TAU } else { r }
+        } else {
+            f64::NAN
+        };
     }
-    // a - k 2pi with k = round(a / 2pi) (by the 1.5 * 2^52 trick: no libm call).
+    // a - k 2pi with k = round(a / 2pi) (by the 1.5 * 2^52 trick: no libm call, no
+    // data-dependent branch; k = 0 and w = a exactly inside (-pi, pi)).
     let k = (a * (1.0 / TAU) + crate::trig::ROUND_MAGIC) - crate::trig::ROUND_MAGIC;
     let w = a - k * TAU;
     // Rounding can land just outside (-pi, pi]: fold back.

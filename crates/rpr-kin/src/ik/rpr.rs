@@ -216,7 +216,9 @@ impl RprArm {
         let disc = ww - ll;
         let r = if disc >= 0.0 {
             disc.sqrt()
-        } else if disc >= -1e-12 * ll.max(1.0) {
+        } else if disc >= -1e-12 * ll {
+            // Rounding just inside the boundary (relative to l1^2: an absolute tolerance
+            // would take the whole hole of a micro-scale arm for its boundary).
             0.0
         } else {
             let distance = ww.sqrt();
@@ -244,19 +246,26 @@ impl RprArm {
         let one = |branch: RprBranch, q2: f64, th: f64| -> RprSolution {
             let q1 = fit_angle(self.s1 * th, &self.limits[0]);
             let q3 = fit_angle(self.s3 * (phi - self.phi0 - th), &self.limits[2]);
+            // `&`, not `&&`: no data-dependent branches
             let within_limits =
-                self.limits[0].contains(q1) && self.limits[1].contains(q2) && self.limits[2].contains(q3);
+                inside(&self.limits[0], q1) & inside(&self.limits[1], q2) & inside(&self.limits[2], q3);
             RprSolution { q: [q1, q2, q3], branch, within_limits }
         };
         Ok([one(RprBranch::D2Plus, r - self.bu, aw - sg), one(RprBranch::D2Minus, -r - self.bu, aw + sg)])
     }
 }
 
+/// `lower <= q <= upper` without a branch.
+#[inline(always)]
+fn inside(lim: &Limits, q: f64) -> bool {
+    (lim.lower <= q) & (q <= lim.upper)
+}
+
 /// Wraps to (−pi, pi]; when that is outside the limits but a 2 pi shift is inside, the shift.
 #[inline]
 fn fit_angle(a: f64, lim: &Limits) -> f64 {
     let w = wrap_angle(a);
-    if lim.contains(w) {
+    if inside(lim, w) {
         w
     } else if lim.contains(w + TAU) {
         w + TAU
