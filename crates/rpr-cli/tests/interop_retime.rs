@@ -147,6 +147,12 @@ fn retime_pick_place_is_faster_and_within_the_effort_limits() {
     assert!((optimal_duration(&text(&out.stdout)) - t).abs() < 1e-6);
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&f).unwrap()).unwrap();
     assert!((v["duration"].as_f64().unwrap() - t).abs() < 1e-6);
+    assert_eq!(v["original_duration"].as_f64().unwrap(), 2.0);
+    let uniform = v["uniform_duration"].as_f64().unwrap();
+    assert!(uniform > t && uniform < 2.0, "optimal {t} s, uniform scaling {uniform} s");
+    let active = v["active"].as_array().unwrap();
+    assert!(active.iter().any(|a| a["limit"] == "effort" && a["joint"].as_u64().is_some()), "{active:?}");
+    assert_eq!(active[0]["s"][0].as_f64().unwrap(), 0.0);
     assert_eq!(v["rows"].as_array().unwrap().len(), rows.len());
 }
 
@@ -164,6 +170,25 @@ fn retime_with_a_zero_velocity_limit_exits_2() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("s = ") && err.contains("d2"), "{err}");
     assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
+
+#[test]
+fn retime_where_gravity_exceeds_an_effort_limit_exits_2_naming_s_and_the_joint() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = rpr_dh::Robot::report_arm().to_toml_string();
+    // d2 carries about 4.8 N of gravity at the start; a 1 N limit cannot hold it.
+    let weak = robot.replacen("effort = 100.0", "effort = 1.0", 1);
+    assert_ne!(weak, robot, "{robot}");
+    let p = dir.path().join("weak.toml");
+    std::fs::write(&p, weak).unwrap();
+    let out = rpr(&["--robot", p.to_str().unwrap(), "retime", "configs/scenarios/pick-place.toml"]);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("infeasible at s = ") && err.contains("joint 2 `d2`") && err.contains("limit 1"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
 }
 
 #[test]

@@ -125,6 +125,10 @@ pub fn summary(
 }
 
 /// The samples as CSV, JSON or a table (the columns of `rpr traj`).
+///
+/// JSON: `duration`, `original_duration`, `uniform_duration` (s; `null` when there is none),
+/// `active` [{`s`: [from, to], `limit`: effort|velocity|acceleration|controllable,
+/// `joint`: 1-based or `null`}], then `columns` and `rows` as `rpr traj`.
 pub fn samples_text(r: &Retimed, n: usize, format: Format, durations: [f64; 3]) -> String {
     let head = header(n);
     let mut buf = String::with_capacity(16 * head.len() * (r.samples.len() + 1));
@@ -140,6 +144,16 @@ pub fn samples_text(r: &Retimed, n: usize, format: Format, durations: [f64; 3]) 
             push_json_num(&mut buf, durations[1]);
             buf.push_str(", \"uniform_duration\": ");
             push_json_num(&mut buf, durations[2]);
+            buf.push_str(",\n\"active\": [");
+            for (k, (a, b, c)) in active_runs(r).iter().enumerate() {
+                buf.push_str(if k == 0 { "\n  {\"s\": [" } else { ",\n  {\"s\": [" });
+                push_json_num(&mut buf, *a);
+                buf.push_str(", ");
+                push_json_num(&mut buf, *b);
+                let joint = c.joint().map_or("null".to_string(), |j| (j + 1).to_string());
+                buf.push_str(&format!("], \"limit\": \"{}\", \"joint\": {joint}}}", c.name()));
+            }
+            buf.push(']');
             buf.push_str(&format!(
                 ",\n\"columns\": [{}],\n\"rows\": [\n",
                 head.iter().map(|h| format!("\"{h}\"")).collect::<Vec<_>>().join(", ")
