@@ -160,7 +160,7 @@ pub fn samples_text(r: &Retimed, n: usize, format: Format, durations: [f64; 3]) 
             ));
         }
         Format::Table => {
-            buf.push_str(&head.iter().map(|h| format!("{h:>11}")).collect::<String>());
+            buf.push_str(&head.iter().map(|h| format!(" {h:>11}")).collect::<String>());
             buf.push('\n');
         }
     }
@@ -193,7 +193,7 @@ pub fn samples_text(r: &Retimed, n: usize, format: Format, durations: [f64; 3]) 
             }
             Format::Table => {
                 for v in values {
-                    buf.push_str(&format!("{:>11}", crate::output::fmt_num((v * 1e6).round() / 1e6)));
+                    buf.push_str(&format!(" {:>11}", crate::output::fmt_num((v * 1e6).round() / 1e6)));
                 }
                 buf.push('\n');
             }

@@ -169,10 +169,10 @@ pub fn run(ctx: &mut Ctx<'_>, a: &SimulateArgs) -> Result<()> {
             }
         }
         Format::Table => {
-            w(out, format!("{}\n", head.iter().map(|h| format!("{h:>11}")).collect::<String>()))?;
+            w(out, format!("{}\n", head.iter().map(|h| format!(" {h:>11}")).collect::<String>()))?;
             for k in 0..tr.samples.len() {
                 let r: String =
-                    row(k).iter().map(|x| format!("{:>11}", crate::output::fmt_num(*x))).collect();
+                    row(k).iter().map(|x| format!(" {:>11}", crate::output::fmt_num(*x))).collect();
                 w(out, format!("{r}\n"))?;
             }
         }

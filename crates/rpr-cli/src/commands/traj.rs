@@ -146,7 +146,7 @@ pub fn run(ctx: &mut Ctx<'_>, a: &TrajArgs) -> Result<()> {
             ),
         )?,
         Format::Table => {
-            w(out, &format!("{}\n", head.iter().map(|h| format!("{h:>11}")).collect::<String>()))?
+            w(out, &format!("{}\n", head.iter().map(|h| format!(" {h:>11}")).collect::<String>()))?
         }
     }
     let mut first = true;
@@ -182,7 +182,7 @@ pub fn run(ctx: &mut Ctx<'_>, a: &TrajArgs) -> Result<()> {
             }
             Format::Table => {
                 for v in values {
-                    buf.push_str(&format!("{:>11}", crate::output::fmt_num((v * 1e6).round() / 1e6)));
+                    buf.push_str(&format!(" {:>11}", crate::output::fmt_num((v * 1e6).round() / 1e6)));
                 }
                 buf.push('\n');
             }
