@@ -232,3 +232,29 @@ pub fn run(ctx: &mut Ctx<'_>, a: &RetimeArgs) -> Result<()> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::motions::{BUILTIN, load_str};
+
+    #[test]
+    fn active_runs_tile_the_path_and_restart_at_the_via_point() {
+        let robot = Robot::report_arm();
+        let (_, text) = BUILTIN[2];
+        let l = load_str(text, "pick-place", std::path::Path::new(""), &robot, true).unwrap();
+        let r = optimal(&robot, &l.traj, 100, 0.01).unwrap();
+        let runs = active_runs(&r);
+        assert_eq!(runs[0].0, 0.0);
+        assert!((runs.last().unwrap().1 - 1.0).abs() < 1e-12);
+        for w in runs.windows(2) {
+            assert!((w[0].1 - w[1].0).abs() < 1e-12, "gap between {:?} and {:?}", w[0], w[1]);
+        }
+        // A run ends exactly at the via point (the motion stops there).
+        let junction = r.path.junctions()[0];
+        assert!(runs.iter().any(|run| (run.1 - junction).abs() < 1e-12), "{runs:?} vs {junction}");
+        assert!(runs.iter().all(|run| run.2 != ActiveConstraint::Rest && run.1 > run.0));
+        let text = summary(&robot, &l.title, 2.0, &r, &uniform(&robot, &l.traj), 100, 16);
+        assert!(text.contains("optimal duration: ") && text.contains("effort of joint"), "{text}");
+    }
+}

@@ -177,3 +177,47 @@ pub fn torques(robot: &Robot, r: &Retimed) -> Vec<Figure> {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::motions::{BUILTIN, load_str};
+
+    #[test]
+    fn section_has_five_figures_and_goes_before_the_errata() {
+        let robot = Robot::report_arm();
+        let (_, text) = BUILTIN[2];
+        let l = load_str(text, "pick-place", std::path::Path::new(""), &robot, true).unwrap();
+        let (figs, section) = section(&l).unwrap();
+        assert_eq!(figs.len(), 5);
+        assert!(figs[0].caption.contains("torque-limit curve"), "{}", figs[0].caption);
+        let mut blocks = vec![
+            Block::Heading(1, "x".into()),
+            Block::Heading(2, "Where the ME-452 report errs".into()),
+            Block::Para("errata".into()),
+        ];
+        let n = section.len();
+        insert(&mut blocks, section);
+        assert!(matches!(&blocks[1], Block::Heading(2, t) if t.starts_with("Time-optimal")));
+        assert!(matches!(&blocks[2], Block::Para(t) if t.contains("against the report's 2 s")));
+        assert!(matches!(&blocks[1 + n], Block::Heading(2, t) if t.starts_with("Where")));
+    }
+
+    #[test]
+    fn an_infeasible_path_gives_a_paragraph_not_an_error() {
+        let weak = rpr_dh::Robot::from_toml_str(&Robot::report_arm().to_toml_string().replacen(
+            "effort = 100.0",
+            "effort = 1.0",
+            1,
+        ))
+        .unwrap();
+        let (_, text) = BUILTIN[2];
+        let l = load_str(text, "pick-place", std::path::Path::new(""), &weak, true).unwrap();
+        let (figs, blocks) = section(&l).unwrap();
+        assert!(figs.is_empty());
+        assert!(
+            matches!(&blocks[1], Block::Para(t) if t.contains("infeasible") && t.contains("d2")),
+            "{blocks:?}"
+        );
+    }
+}
