@@ -273,6 +273,48 @@ impl Reader<'_> {
     }
 }
 
+/// The TOML reader's message in the file's words: serde's names of the raw structs and of
+/// the number-or-expression type become the user's, and the key whose value is at `offset`
+/// (`key = value` on that line, or inside an inline table) is named when the message does not.
+fn plain_message(text: &str, offset: usize, message: &str) -> String {
+    const WORDS: [(&str, &str); 7] = [
+        (
+            "data did not match any variant of untagged enum RawNum",
+            "expected a number or a string expression such as \"pi/2\"",
+        ),
+        ("struct RawRobot", "a robot table"),
+        ("struct RawJoint", "a [[joint]] table"),
+        ("struct RawRow", "a DH row table { alpha, a, d, theta }"),
+        ("struct RawLimits", "a table { lower, upper, velocity, effort }"),
+        ("struct RawLink", "a table { mass, com, inertia }"),
+        ("struct RawInertia", "a table { ixx, iyy, izz, ixy, ixz, iyz }"),
+    ];
+    let mut m = message.trim().to_string();
+    for (from, to) in WORDS {
+        m = m.replace(from, to);
+    }
+    let before = text.get(..offset.min(text.len())).unwrap_or("");
+    let line = before.rsplit('\n').next().unwrap_or("");
+    let key = line
+        .trim_end()
+        .strip_suffix('=')
+        .map(|k| {
+            let k = k.trim_end();
+            // The char after the last one that cannot be in a bare key (a byte index on a char boundary).
+            let start = k
+                .char_indices()
+                .rev()
+                .find(|&(_, c)| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'))
+                .map_or(0, |(p, c)| p + c.len_utf8());
+            &k[start..]
+        })
+        .filter(|k| !k.is_empty());
+    match key {
+        Some(k) if !m.contains(&format!("`{k}`")) => format!("field `{k}`: {m}"),
+        _ => m,
+    }
+}
+
 impl Robot {
     /// Reads a robot from TOML text; errors name the file as `<string>`.
     ///
@@ -305,7 +347,7 @@ impl Robot {
                 file: file.to_string(),
                 line,
                 column,
-                message: format!("{context}{}", e.message().trim()),
+                message: format!("{context}{}", plain_message(text, offset, e.message())),
             }
         })?;
         let joint_names: Vec<String> = raw

@@ -334,9 +334,15 @@ impl<'a> JointEvaluator<'a> {
     /// The closed-form RPR solution on the scenario's branch (or the nearest), into `sample.q`.
     fn closed_form_ik(&mut self, t: f64, pose: [f64; 3], target: PlanarPose) -> Result<(), TrajError> {
         let sols = rpr_kin::ik_closed_form(self.robot, &self.kin, target).map_err(|e| match e {
-            KinError::Unreachable { .. } | KinError::InfiniteSolutions { .. } => {
-                TrajError::Unreachable { t, pose, reason: e.to_string() }
-            }
+            // The pose is in the message already: give only the reason.
+            KinError::Unreachable { distance, minimum, short, .. } => TrajError::Unreachable {
+                t,
+                pose,
+                reason: format!(
+                    "the wrist point is {distance:.6} m from the base axis but must be at least {minimum} m away ({short:.6} m short)"
+                ),
+            },
+            KinError::InfiniteSolutions { .. } => TrajError::Unreachable { t, pose, reason: e.to_string() },
             other => TrajError::Kinematics { t, source: other },
         })?;
         let pick = match (self.traj.branch, self.have_prev) {

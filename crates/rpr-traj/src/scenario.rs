@@ -224,6 +224,46 @@ impl Reader<'_> {
     }
 }
 
+/// The TOML reader's message in the file's words: serde's names of the raw structs and of
+/// the number-or-expression type become the user's, and the key whose value is at `offset`
+/// (`key = value` on that line, or inside an inline table) is named when the message does not.
+fn plain_message(text: &str, offset: usize, message: &str) -> String {
+    const WORDS: [(&str, &str); 5] = [
+        (
+            "data did not match any variant of untagged enum RawNum",
+            "expected a number or a string expression such as \"pi/2\"",
+        ),
+        ("struct RawScenario", "a scenario table"),
+        ("struct RawMotion", "a [motion] table"),
+        ("struct RawWaypoint", "a table { t, at }"),
+        ("struct RawPath", "a path table { kind, center, radius, ... }"),
+    ];
+    let mut m = message.trim().to_string();
+    for (from, to) in WORDS {
+        m = m.replace(from, to);
+    }
+    let before = text.get(..offset.min(text.len())).unwrap_or("");
+    let line = before.rsplit('\n').next().unwrap_or("");
+    let key = line
+        .trim_end()
+        .strip_suffix('=')
+        .map(|k| {
+            let k = k.trim_end();
+            // The char after the last one that cannot be in a bare key (a byte index on a char boundary).
+            let start = k
+                .char_indices()
+                .rev()
+                .find(|&(_, c)| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'))
+                .map_or(0, |(p, c)| p + c.len_utf8());
+            &k[start..]
+        })
+        .filter(|k| !k.is_empty());
+    match key {
+        Some(k) if !m.contains(&format!("`{k}`")) => format!("field `{k}`: {m}"),
+        _ => m,
+    }
+}
+
 impl Scenario {
     /// Reads a scenario file; its `robot` path is relative to the file's folder.
     ///
@@ -272,7 +312,7 @@ impl Scenario {
                 file: file.to_string(),
                 line,
                 column,
-                message: e.message().trim().to_string(),
+                message: plain_message(text, e.span().map_or(0, |s| s.start), e.message()),
             }
         })?;
         let rd = Reader { text, file: file.to_string() };
