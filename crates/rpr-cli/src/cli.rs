@@ -228,7 +228,7 @@ pub struct TrajArgs {
     /// The scenario file (TOML).
     pub scenario: PathBuf,
     /// Sampling step in seconds (overrides the scenario's dt).
-    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub dt: Option<f64>,
 }
 
@@ -250,13 +250,13 @@ pub struct SimulateArgs {
     #[arg(long, value_enum, default_value_t = Controller::Ff)]
     pub controller: Controller,
     /// Proportional gain of the computed-torque controller, 1/s^2.
-    #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 100.0, allow_hyphen_values = true)]
     pub kp: f64,
     /// Derivative gain of the computed-torque controller, 1/s.
-    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
     pub kd: f64,
     /// Integration step, s.
-    #[arg(long, value_name = "SECONDS", default_value_t = 1e-3, allow_negative_numbers = true)]
+    #[arg(long, value_name = "SECONDS", default_value_t = 1e-3, allow_hyphen_values = true)]
     pub step: f64,
 }
 

@@ -106,6 +106,25 @@ impl CliError {
         }
     }
 
+    /// Names the input file in a message that comes from sampling its motion (an unreachable
+    /// pose, a singularity, a joint limit at some t), which the libraries report without it.
+    /// Messages that already name the file, and other variants, are returned unchanged.
+    ///
+    /// ```
+    /// use rpr_cli::CliError;
+    /// let e = CliError::Scenario("at t = 0.5 s joint 2 (\"d2\") is at 6.1, outside its limits [0, 6]".into());
+    /// assert!(e.in_file("s.toml").to_string().starts_with("s.toml: at t = 0.5 s"));
+    /// ```
+    pub fn in_file(self, file: &str) -> CliError {
+        let prefix = |m: String| if m.contains(file) { m } else { format!("{file}: {m}") };
+        match self {
+            CliError::Scenario(m) => CliError::Scenario(prefix(m)),
+            CliError::Library(m) => CliError::Library(prefix(m)),
+            CliError::Unreachable { pose, reason } => CliError::Unreachable { pose, reason: prefix(reason) },
+            other => other,
+        }
+    }
+
     /// Wraps an error of writing to stdout/stderr, recognising a closed pipe.
     pub fn output(e: std::io::Error) -> CliError {
         if e.kind() == std::io::ErrorKind::BrokenPipe { CliError::BrokenPipe } else { CliError::Output(e) }

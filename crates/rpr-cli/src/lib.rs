@@ -109,5 +109,14 @@ fn run_cli(cli: cli::Cli, out: &mut dyn Write, err: &mut dyn Write, err_is_termi
         None => (rpr_dh::Robot::report_arm(), false),
     };
     let mut ctx = Ctx { robot, robot_given, format: cli.format, out, err, err_is_terminal };
-    commands::dispatch(&mut ctx, cli.command)
+    // Errors found while sampling a scenario name the scenario file.
+    let file = match &cli.command {
+        cli::Command::Traj(a) => Some(a.scenario.display().to_string()),
+        cli::Command::Simulate(a) => Some(a.scenario.display().to_string()),
+        _ => None,
+    };
+    commands::dispatch(&mut ctx, cli.command).map_err(|e| match &file {
+        Some(f) => e.in_file(f),
+        None => e,
+    })
 }

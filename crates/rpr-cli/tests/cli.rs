@@ -165,10 +165,10 @@ fn traj_json_is_arrays() {
 fn report_writes_every_figure_and_a_consistent_page() {
     let dir = tempfile::tempdir().unwrap();
     let out_dir = dir.path().join("out");
-    // A foreign file in the directory must survive re-runs.
+    // A foreign file in the directory must survive re-runs (writing beside it needs --force).
     std::fs::create_dir_all(&out_dir).unwrap();
     std::fs::write(out_dir.join("notes.txt"), "mine").unwrap();
-    let out = rpr(&["report", "--out", out_dir.to_str().unwrap()]);
+    let out = rpr(&["report", "--out", out_dir.to_str().unwrap(), "--force"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let files: Vec<String> = std::fs::read_dir(&out_dir)
         .unwrap()
@@ -270,7 +270,7 @@ fn report_writes_every_figure_and_a_consistent_page() {
     let mut m = std::fs::read_to_string(&manifest).unwrap();
     m.push_str("fig99-old.svg\n");
     std::fs::write(&manifest, m).unwrap();
-    let again = rpr(&["report", "--out", out_dir.to_str().unwrap()]);
+    let again = rpr(&["report", "--out", out_dir.to_str().unwrap(), "--force"]);
     assert!(again.status.success(), "{}", stderr(&again));
     assert!(!out_dir.join("fig99-old.svg").exists());
     assert_eq!(std::fs::read_to_string(out_dir.join("notes.txt")).unwrap(), "mine");

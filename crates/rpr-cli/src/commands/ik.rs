@@ -75,6 +75,33 @@ pub fn ik_json(
     Ok((json!({ "target": target_json, "method": result.method.name(), "solutions": chosen }), any_within))
 }
 
+/// The error for a target that only joint vectors outside the position limits reach: names
+/// the target, the first solution's branch, and its first joint outside the limits.
+fn outside_limits(robot: &rpr_dh::Robot, target: &Value, v: &Value) -> CliError {
+    let first = &v["solutions"][0];
+    let q: Vec<f64> =
+        first["q"].as_array().map(|a| a.iter().filter_map(Value::as_f64).collect()).unwrap_or_default();
+    let joint = robot.joints().iter().zip(&q).enumerate().find(|(_, (j, x))| !j.limits.contains(**x));
+    let why = match joint {
+        Some((i, (j, x))) => format!(
+            "; its {} solution needs joint {} ({:?}) = {x} {}, outside its limits [{}, {}]",
+            first["branch"].as_str().unwrap_or("first"),
+            i + 1,
+            j.name,
+            super::unit_of(j.kind, "q"),
+            j.limits.lower,
+            j.limits.upper
+        ),
+        None => String::new(),
+    };
+    CliError::Unreachable {
+        pose: target.to_string(),
+        reason: format!(
+            "target {target} is reachable only outside the joint position limits{why} (--all prints every solution anyway)"
+        ),
+    }
+}
+
 /// Runs `rpr ik`.
 pub fn run(ctx: &mut Ctx<'_>, a: &IkArgs) -> Result<()> {
     let robot = &ctx.robot;
@@ -119,7 +146,10 @@ pub fn run(ctx: &mut Ctx<'_>, a: &IkArgs) -> Result<()> {
         }
         (None, None) => return Err(CliError::BadArgument("give --pose or --position".into())),
     };
-    let (v, any_within) = ik_json(robot, &target, tj, a.all, seed)?;
+    let (v, any_within) = ik_json(robot, &target, tj.clone(), a.all, seed)?;
+    if !any_within && !a.all {
+        return Err(outside_limits(robot, &tj, &v));
+    }
     if !any_within {
         ctx.err
             .write_all(b"rpr: warning: no solution is within the joint position limits\n")

@@ -12,6 +12,10 @@
 //! - `.rpr-manifest`, the list of the files rpr wrote: a re-run replaces those and removes
 //!   the ones it no longer writes, and never touches any other file in DIR.
 //!
+//! DIR must be new, empty, or hold only what its manifest lists: a directory with other
+//! files is refused (exit 2, naming one of them) unless `--force` is given
+//! ([`check_out_dir`]), so `rpr report --out ~` cannot litter a home directory.
+//!
 //! Every file is written atomically (temporary file, then rename).
 
 pub mod data;
@@ -95,9 +99,13 @@ pub fn build(ctx: &Ctx<'_>, args: &ReportArgs, progress: &dyn Fn(&str)) -> Resul
         }
     }
     let mut data = Vec::new();
-    for l in &loaded {
+    for (k, l) in loaded.iter().enumerate() {
         progress(&format!("sampling {}", l.name));
-        data.push(motions::collect(l)?);
+        let file = match args.scenarios.get(k) {
+            Some(p) => p.display().to_string(),
+            None => format!("configs/scenarios/{}.toml (built in)", l.name),
+        };
+        data.push(motions::collect(l).map_err(|e| e.in_file(&file))?);
     }
     let robot = &ctx.robot;
     let mut figs = Vec::new();
@@ -162,8 +170,64 @@ pub fn write(dir: &Path, report: &Report) -> Result<Vec<String>> {
     Ok(written)
 }
 
+/// Checks that `dir` is a directory `rpr report` may write into: new, empty, or holding
+/// only the files its `.rpr-manifest` lists (and the manifest). Anything else (a directory
+/// without a manifest that holds files, or a file the manifest does not list) is refused with
+/// [`CliError::BadArgument`] (exit 2) naming the directory and one foreign file; `--force`
+/// skips this check. A path that exists but is not a directory is refused too.
+///
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// rpr_cli::report::check_out_dir(dir.path()).unwrap(); // empty: fine
+/// std::fs::write(dir.path().join("thesis.tex"), "mine").unwrap();
+/// let e = rpr_cli::report::check_out_dir(dir.path()).unwrap_err();
+/// assert!(e.to_string().contains("thesis.tex") && e.to_string().contains("--force"), "{e}");
+/// assert_eq!(e.exit_code(), 2);
+/// ```
+pub fn check_out_dir(dir: &Path) -> Result<()> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(source) => {
+            if dir.exists() && !dir.is_dir() {
+                return Err(CliError::BadArgument(format!(
+                    "--out {} is not a directory; name a new or empty directory for the report",
+                    dir.display()
+                )));
+            }
+            return Err(CliError::WriteFile { path: dir.to_path_buf(), source });
+        }
+    };
+    let listed: Option<Vec<String>> = std::fs::read_to_string(dir.join(MANIFEST)).ok().map(|m| {
+        m.lines().map(str::trim).filter(|l| !l.is_empty() && !l.starts_with('#')).map(String::from).collect()
+    });
+    let mut names: Vec<String> =
+        entries.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    let foreign = names.iter().find(|n| {
+        // The manifest, what it lists, and temporary files of an interrupted rpr write are rpr's.
+        n.as_str() != MANIFEST
+            && !n.contains(".rpr-tmp-")
+            && !listed.as_ref().is_some_and(|l| l.iter().any(|w| w == *n))
+    });
+    match (foreign, &listed) {
+        (None, _) => Ok(()),
+        (Some(f), None) => Err(CliError::BadArgument(format!(
+            "--out {} is not empty and has no {MANIFEST}, so rpr did not make it (it holds {f:?}); choose a new or empty directory, or pass --force to write there anyway",
+            dir.display()
+        ))),
+        (Some(f), Some(_)) => Err(CliError::BadArgument(format!(
+            "--out {} holds {f:?}, which is not in its {MANIFEST} (rpr did not write it); move it away, or pass --force to write there anyway",
+            dir.display()
+        ))),
+    }
+}
+
 /// Runs `rpr report`.
 pub fn run(ctx: &mut Ctx<'_>, args: &ReportArgs) -> Result<()> {
+    if !args.force {
+        check_out_dir(&args.out)?;
+    }
     let steps = 4 + 3 * args.scenarios.len().max(3) as u64;
     let bar = Progress::new(ctx.err_is_terminal, steps);
     let report = build(ctx, args, &|m| bar.step(m))?;

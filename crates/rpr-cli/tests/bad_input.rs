@@ -1,0 +1,366 @@
+//! The bad-input corpus: every malformed robot file, scenario file and command line in
+//! `tests/bad_input/` (and the table below) is run through the built `rpr` binary.
+//!
+//! Each case states the exit code and the key words of the message. Every case must also:
+//! print exactly one line on stderr, starting `rpr: error:` (one sentence naming the file,
+//! field, value and rule); never panic (no "panicked", no exit code 101, no signal); print
+//! no NaN or infinity on stdout; and leave no temporary file behind.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// One bad input: the arguments (run in `tests/bad_input/`), the exit code, and words the
+/// one-line message must contain.
+struct Case {
+    args: &'static [&'static str],
+    code: i32,
+    words: &'static [&'static str],
+}
+
+const fn c(args: &'static [&'static str], code: i32, words: &'static [&'static str]) -> Case {
+    Case { args, code, words }
+}
+
+/// Robot files, loaded by `rpr --robot FILE fk --q 0`.
+const ROBOTS: &[(&str, &[&str])] = &[
+    ("syntax.toml", &["robots/syntax.toml:1:", "string"]),
+    (
+        "wrong_type_kind.toml",
+        &["robots/wrong_type_kind.toml:3:", "joint 1", "field `kind`", "expected a string"],
+    ),
+    ("wrong_type_mass.toml", &["robots/wrong_type_mass.toml:5:", "link.mass", "\"heavy\"", "does not parse"]),
+    (
+        "mass_wrong_type.toml",
+        &["robots/mass_wrong_type.toml:5:8:", "joint 1", "field `mass`", "expected a number"],
+    ),
+    (
+        "wrong_type_limits.toml",
+        &["robots/wrong_type_limits.toml:4:", "joint 1", "field `limits`", "lower, upper"],
+    ),
+    (
+        "mass_wrong_type.toml",
+        &["robots/mass_wrong_type.toml:5:8:", "joint 1", "field `mass`", "expected a number"],
+    ),
+    ("unknown_key.toml", &["robots/unknown_key.toml:5:", "joint 1", "unknown field `mas`"]),
+    ("unknown_top_key.toml", &["robots/unknown_top_key.toml:1:", "unknown field `gravty`"]),
+    ("missing_kind.toml", &["robots/missing_kind.toml:", "joint 1", "missing field `kind`"]),
+    ("missing_mass.toml", &["robots/missing_mass.toml:", "missing field `mass`"]),
+    ("nan_mass.toml", &["robots/nan_mass.toml:5:", "link.mass", "NaN", "not finite"]),
+    ("inf_length.toml", &["robots/inf_length.toml:4:", "field `a`", "inf", "not finite"]),
+    ("neg_inf_limit.toml", &["robots/neg_inf_limit.toml:4:", "limits.lower", "-inf", "not finite"]),
+    ("nan_gravity.toml", &["robots/nan_gravity.toml:1:", "gravity[1]", "NaN", "not finite"]),
+    ("negative_mass.toml", &["robots/negative_mass.toml:5:", "link.mass", "-1", "negative"]),
+    ("inertia_negative.toml", &["robots/inertia_negative.toml:", "link.inertia", "positive semi-definite"]),
+    ("inertia_triangle.toml", &["robots/inertia_triangle.toml:", "link.inertia", "triangle inequality"]),
+    ("lower_above_upper.toml", &["robots/lower_above_upper.toml:", "limits", "lower > upper"]),
+    (
+        "negative_velocity_limit.toml",
+        &["robots/negative_velocity_limit.toml:", "limits.velocity", "-3", ">= 0"],
+    ),
+    ("empty_chain.toml", &["robots/empty_chain.toml", "field `joint`", "at least one [[joint]]"]),
+    ("empty_joint_array.toml", &["robots/empty_joint_array.toml", "field `joint`", "at least one [[joint]]"]),
+    ("too_many_joints.toml", &["robots/too_many_joints.toml", "200", "joints rpr supports"]),
+    ("bad_angle.toml", &["robots/bad_angle.toml:4:", "alpha", "\"pie/2\"", "does not parse"]),
+    ("bad_angle_unit.toml", &["robots/bad_angle_unit.toml:4:", "theta", "\"90 degrees\"", "does not parse"]),
+    ("unknown_convention.toml", &["robots/unknown_convention.toml:1:", "convention", "\"craig-ish\""]),
+    ("unknown_kind.toml", &["robots/unknown_kind.toml:3:", "kind", "\"spherical\"", "revolute"]),
+    ("duplicate_name.toml", &["robots/duplicate_name.toml:", "joint 2", "\"j\"", "unique"]),
+    ("gravity_length.toml", &["robots/gravity_length.toml:1:", "gravity", "2 entries", "needs 3"]),
+    ("com_length.toml", &["robots/com_length.toml:6:", "link.com", "4 entries", "needs 3"]),
+    ("empty_name.toml", &["robots/empty_name.toml:", "name", "empty"]),
+    ("not_utf8.toml", &["robots/not_utf8.toml", "UTF-8"]),
+];
+
+/// Scenario files, run by `rpr traj FILE`.
+const SCENARIOS: &[(&str, &[&str])] = &[
+    ("syntax.toml", &["scenarios/syntax.toml:2:"]),
+    ("unknown_key.toml", &["scenarios/unknown_key.toml:5:", "unknown field `speed`"]),
+    ("missing_dt.toml", &["scenarios/missing_dt.toml:", "missing field `dt`"]),
+    ("dt_zero.toml", &["scenarios/dt_zero.toml:1:", "field `dt`", "value 0", "must be positive"]),
+    ("dt_negative.toml", &["scenarios/dt_negative.toml:1:", "field `dt`", "-0.01", "must be positive"]),
+    ("dt_nan.toml", &["scenarios/dt_nan.toml:1:", "field `dt`", "NaN", "not finite"]),
+    ("dt_inf.toml", &["scenarios/dt_inf.toml:1:", "field `dt`", "inf", "not finite"]),
+    (
+        "dt_tiny.toml",
+        &["scenarios/dt_tiny.toml:1:6:", "field `dt`", "0.000000000001", "more than the cap of 100000000"],
+    ),
+    ("dt_string.toml", &["scenarios/dt_string.toml:1:", "field `dt`", "\"fast\"", "does not parse"]),
+    ("dt_wrong_type.toml", &["scenarios/dt_wrong_type.toml:1:6:", "field `dt`", "expected a number"]),
+    (
+        "decreasing_times.toml",
+        &["scenarios/decreasing_times.toml:", "motion.waypoint[3].t", "value 1", "must increase"],
+    ),
+    (
+        "duplicate_times.toml",
+        &["scenarios/duplicate_times.toml:", "motion.waypoint[3].t", "zero-length segment"],
+    ),
+    ("nan_time.toml", &["scenarios/nan_time.toml:", "motion.waypoint[1].t", "NaN", "not finite"]),
+    ("one_waypoint.toml", &["scenarios/one_waypoint.toml:", "motion.waypoint", "at least 2 waypoints"]),
+    ("no_motion.toml", &["scenarios/no_motion.toml:", "motion", "no waypoints and no path"]),
+    (
+        "wrong_length_waypoint.toml",
+        &["scenarios/wrong_length_waypoint.toml:", "motion.waypoint[1].at", "2 entries", "must have 3"],
+    ),
+    (
+        "bad_angle.toml",
+        &["scenarios/bad_angle.toml:", "motion.waypoint[1].at[0]", "\"pi//2\"", "does not parse"],
+    ),
+    (
+        "unknown_profile.toml",
+        &["scenarios/unknown_profile.toml:4:", "motion.profile", "\"sigmoid\"", "is not one of"],
+    ),
+    (
+        "unknown_space.toml",
+        &["scenarios/unknown_space.toml:3:", "motion.space", "\"cartesian\"", "is not one of"],
+    ),
+    (
+        "unknown_branch.toml",
+        &["scenarios/unknown_branch.toml:2:", "branch", "\"elbow-up\"", "not an IK branch"],
+    ),
+    ("outside_workspace.toml", &["scenarios/outside_workspace.toml: at t = ", "unreachable", "m short"]),
+    (
+        "through_singularity.toml",
+        &["scenarios/through_singularity.toml: at t = 0.5 s", "singularity", "det J"],
+    ),
+    (
+        "beyond_joint_limits.toml",
+        &["scenarios/beyond_joint_limits.toml: at t = ", "joint 2 (\"d2\")", "outside its limits [0, 6]"],
+    ),
+    ("path_and_waypoints.toml", &["scenarios/path_and_waypoints.toml:", "motion.path", "not both"]),
+    (
+        "path_no_duration.toml",
+        &["scenarios/path_no_duration.toml:", "motion.duration", "missing", "required"],
+    ),
+    ("circle_zero_radius.toml", &["scenarios/circle_zero_radius.toml", "radius", "0"]),
+    ("blend_out_of_range.toml", &["scenarios/blend_out_of_range.toml:", "motion.blend", "0.9", "(0, 0.5]"]),
+    ("missing_robot.toml", &["scenarios/missing_robot.toml", "no-such-robot.toml", "cannot read"]),
+    ("invalid_robot.toml", &["scenarios/invalid_robot.toml", "negative_mass.toml", "link.mass", "negative"]),
+    ("max_samples_zero.toml", &["scenarios/max_samples_zero.toml:2:", "max_samples", "positive integer"]),
+    ("max_samples_exceeded.toml", &["scenarios/max_samples_exceeded.toml", "10"]),
+];
+
+/// Command lines (on the built-in RPR arm unless `--robot` is given).
+const COMMANDS: &[Case] = &[
+    c(&["fk", "--q", "1,2"], 2, &["--q has 2 values but 3 are needed", "theta1", "d2", "theta3"]),
+    c(&["fk", "--q", "1,2,3,4"], 2, &["--q has 4 values but 3 are needed"]),
+    c(&["fk", "--q", "1,x,3"], 2, &["--q", "item 2", "\"x\""]),
+    c(&["fk", "--q", "nan,0,0"], 2, &["--q", "item 1", "\"nan\""]),
+    c(&["fk", "--q", "1e400,0,0"], 2, &["--q", "item 1"]),
+    c(&["fk", "--q", "inf,0,0"], 2, &["--q", "item 1"]),
+    c(&["fk", "--q", "1,,3"], 2, &["--q", "item 2", "empty"]),
+    c(&["fk", "--q", ""], 2, &["--q", "empty"]),
+    c(&["fk", "--q", "pi/0,2,0"], 2, &["--q", "item 1"]),
+    c(&["dynamics", "--q", "0,2,0", "--qd", "1,2"], 2, &["--qd has 2 values but 3"]),
+    c(&["forward", "--q", "0,2,0", "--tau", "1,2,3,4,5"], 2, &["--tau has 5 values but 3"]),
+    c(&["jacobian", "--q", "0,2"], 2, &["--q has 2 values but 3"]),
+    c(
+        &["ik", "--pose", "100,0,0"],
+        2,
+        &["[100.0,0.0,0.0]", "only outside the joint position limits", "joint 2 (\"d2\")", "[0, 6]"],
+    ),
+    c(&["ik", "--pose", "0.1,0.1,0"], 2, &["unreachable", "short"]),
+    c(&["ik", "--pose", "1,2"], 2, &["--pose", "2 values"]),
+    c(&["ik", "--pose", "1.5,2.0,pi/2", "--seed", "1,2"], 2, &["--seed", "2 values"]),
+    c(
+        &["--robot", "no/such/robot.toml", "fk", "--q", "0"],
+        2,
+        &["no/such/robot.toml", "cannot read robot file"],
+    ),
+    c(&["--robot", "robots", "fk", "--q", "0"], 2, &["robots", "cannot read robot file"]),
+    c(&["traj", "no/such/scenario.toml"], 2, &["no/such/scenario.toml", "cannot read"]),
+    c(&["traj", "scenarios"], 2, &["scenarios", "cannot read"]),
+    c(&["traj", "../../../../configs/scenarios/pick-place.toml", "--dt", "0"], 2, &["dt", "0", "positive"]),
+    c(&["traj", "../../../../configs/scenarios/pick-place.toml", "--dt", "-1"], 2, &["dt", "-1", "positive"]),
+    c(
+        &["traj", "../../../../configs/scenarios/pick-place.toml", "--dt", "1e-12"],
+        2,
+        &["pick-place.toml", "0.000000000001", "more than the cap of 100000000"],
+    ),
+    c(&["traj", "../../../../configs/scenarios/pick-place.toml", "--dt", "nan"], 2, &["dt", "NaN"]),
+    c(&["simulate", "../../../../configs/scenarios/pick-place.toml", "--step", "0"], 2, &["step", "0"]),
+    c(
+        &["simulate", "../../../../configs/scenarios/pick-place.toml", "--step", "-1e-3"],
+        2,
+        &["step", "-0.001"],
+    ),
+    c(&["simulate", "../../../../configs/scenarios/pick-place.toml", "--kp", "x"], 2, &["--kp", "x"]),
+    c(&["workspace", "--resolution", "0"], 2, &["resolution", "0"]),
+    c(&["workspace", "--phi", "x"], 2, &["--phi", "item 1"]),
+    c(&["fk"], 2, &["--q"]),
+    c(&["frobnicate"], 2, &["frobnicate"]),
+    c(&["fk", "--q", "0,2,0", "--format", "yaml"], 2, &["yaml"]),
+    c(
+        &["report", "--out", "/proc/rpr-cannot-write-here"],
+        1,
+        &["/proc/rpr-cannot-write-here", "cannot write"],
+    ),
+];
+
+fn corpus() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_input")
+}
+
+fn rpr(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rpr")).args(args).current_dir(dir).output().expect("run rpr")
+}
+
+/// The checks every bad input must pass; returns a description of what failed.
+fn check(args: &[&str], dir: &Path, code: i32, words: &[&str]) -> Result<(), String> {
+    let out = rpr(args, dir);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    let mut problems = Vec::new();
+    match out.status.code() {
+        Some(got) if got == code => {}
+        Some(101) => problems.push("exit code 101 (a panic)".to_string()),
+        got => problems.push(format!("exit code {got:?}, expected {code}")),
+    }
+    if err.contains("panicked") || err.contains("internal error") {
+        problems.push("panicked".into());
+    }
+    let lines: Vec<&str> = err.lines().collect();
+    if lines.len() != 1 || !lines[0].starts_with("rpr: error: ") {
+        problems.push(format!("stderr is not one `rpr: error:` line ({} lines)", lines.len()));
+    }
+    for w in words {
+        if !err.contains(w) {
+            problems.push(format!("message lacks {w:?}"));
+        }
+    }
+    let lower = stdout.to_ascii_lowercase();
+    if lower
+        .split(|ch: char| !ch.is_ascii_alphanumeric())
+        .any(|t| t == "nan" || t == "inf" || t == "infinity")
+    {
+        problems.push("NaN or infinity on stdout".into());
+    }
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("rpr {}: {}\n    stderr: {}", args.join(" "), problems.join("; "), err.trim_end()))
+    }
+}
+
+fn run_all<'w>(cases: impl IntoIterator<Item = (Vec<String>, i32, Vec<&'w str>)>) -> usize {
+    let dir = corpus();
+    let mut failures = Vec::new();
+    let mut n = 0;
+    for (args, code, words) in cases {
+        n += 1;
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        if let Err(e) = check(&args, &dir, code, &words) {
+            failures.push(e);
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {n} bad inputs misbehave:\n  {}",
+        failures.len(),
+        failures.join("\n  ")
+    );
+    n
+}
+
+#[test]
+fn bad_robot_files() {
+    let n = run_all(ROBOTS.iter().map(|(file, words)| {
+        let path = format!("robots/{file}");
+        (vec!["--robot".to_string(), path, "fk".into(), "--q".into(), "0".into()], 2, words.to_vec())
+    }));
+    assert_eq!(n, ROBOTS.len());
+}
+
+#[test]
+fn every_corpus_file_is_in_a_table() {
+    for (sub, table) in [("robots", ROBOTS), ("scenarios", SCENARIOS)] {
+        for entry in std::fs::read_dir(corpus().join(sub)).unwrap() {
+            let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+            assert!(table.iter().any(|(f, _)| *f == name), "{sub}/{name} is not in the {sub} table");
+        }
+    }
+    assert!(ROBOTS.len() + SCENARIOS.len() + COMMANDS.len() >= 40);
+}
+
+#[test]
+fn bad_scenario_files() {
+    run_all(
+        SCENARIOS
+            .iter()
+            .map(|(file, words)| (vec!["traj".to_string(), format!("scenarios/{file}")], 2, words.to_vec())),
+    );
+}
+
+#[test]
+fn bad_scenario_files_in_simulate_and_report() {
+    // The same loader behind the other scenario commands: spot checks.
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("r");
+    let out = out.to_str().unwrap().to_string();
+    run_all([
+        (
+            vec!["simulate".into(), "scenarios/dt_zero.toml".into()],
+            2,
+            vec!["scenarios/dt_zero.toml:1:", "dt"],
+        ),
+        (
+            vec!["report".into(), "scenarios/decreasing_times.toml".into(), "--out".into(), out.clone()],
+            2,
+            vec!["scenarios/decreasing_times.toml:", "must increase"],
+        ),
+    ]);
+    assert!(!Path::new(&out).exists(), "a failed report must not create its directory");
+}
+
+#[test]
+fn bad_command_lines() {
+    run_all(
+        COMMANDS.iter().map(|c| (c.args.iter().map(|s| s.to_string()).collect(), c.code, c.words.to_vec())),
+    );
+}
+
+#[test]
+fn report_refuses_a_directory_it_did_not_make() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("mine");
+    std::fs::create_dir(&dir).unwrap();
+    std::fs::write(dir.join("notes.txt"), "my own notes").unwrap();
+    let d = dir.to_str().unwrap();
+    let names = |p: &Path| {
+        let mut v: Vec<String> = std::fs::read_dir(p)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+
+    // No manifest: refused, naming the directory and the foreign file; nothing written.
+    let words = [d, "notes.txt", "no .rpr-manifest", "--force"];
+    run_all([(vec!["report".into(), "--out".into(), d.into()], 2, words.to_vec())]);
+    assert_eq!(names(&dir), ["notes.txt"]);
+
+    // --force writes there, leaves the foreign file alone and does not list it.
+    let out = rpr(&["report", "--out", d, "--force"], &corpus());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(std::fs::read_to_string(dir.join("notes.txt")).unwrap(), "my own notes");
+    let manifest = std::fs::read_to_string(dir.join(".rpr-manifest")).unwrap();
+    assert!(manifest.contains("index.html") && !manifest.contains("notes.txt"), "{manifest}");
+    assert!(!names(&dir).iter().any(|n| n.contains(".rpr-tmp-")), "temporary files left: {:?}", names(&dir));
+
+    // With a manifest, a file it does not list is still refused ...
+    let words = [d, "\"notes.txt\"", "not in its .rpr-manifest", "--force"];
+    run_all([(vec!["report".into(), "--out".into(), d.into()], 2, words.to_vec())]);
+    // ... and once it is gone, the directory holds only rpr's files: a re-run is fine.
+    std::fs::remove_file(dir.join("notes.txt")).unwrap();
+    let before = names(&dir);
+    let out = rpr(&["report", "--out", d], &corpus());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(names(&dir), before);
+
+    // An --out that is a file is refused too.
+    let file = tmp.path().join("plain.txt");
+    std::fs::write(&file, "x").unwrap();
+    let f = file.to_str().unwrap();
+    run_all([(vec!["report".into(), "--out".into(), f.into()], 2, vec![f, "not a directory"])]);
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
+}
