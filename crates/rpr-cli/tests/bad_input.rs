@@ -364,3 +364,21 @@ fn report_refuses_a_directory_it_did_not_make() {
     run_all([(vec!["report".into(), "--out".into(), f.into()], 2, vec![f, "not a directory"])]);
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
 }
+
+#[test]
+fn results_that_overflow_are_errors_not_null() {
+    // Found while checking stdout for non-finite numbers: --qd 1e200 squared overflows and
+    // `rpr dynamics` printed `null` torques with exit 0.
+    run_all([
+        (
+            ["dynamics", "--q", "0,1e200,0", "--qd", "1e200,1e200,0"].map(String::from).to_vec(),
+            2,
+            vec!["rpr dynamics: tau[0]", "non-finite", "too large"],
+        ),
+        (
+            ["forward", "--q", "0,1e300,0", "--qd", "1e300,0,0"].map(String::from).to_vec(),
+            2,
+            vec!["rpr forward: M[", "overflows", "too large"],
+        ),
+    ]);
+}
