@@ -55,7 +55,7 @@ impl MotionData {
         (self.t.first().copied().unwrap_or(0.0), self.t.last().copied().unwrap_or(0.0))
     }
 
-    /// (t, column[joint]) points of a per-joint quantity, restricted to `t0 <= t <= t1`.
+    /// (t, `column[joint]`) points of a per-joint quantity, restricted to `t0 <= t <= t1`.
     pub fn series(&self, col: &[Vec<f64>], joint: usize, t0: f64, t1: f64) -> Vec<(f64, f64)> {
         self.t
             .iter()
