@@ -31,6 +31,7 @@ use crate::angle::{parse_angle, parse_number};
 use crate::dh::{Convention, DhRow, JointKind};
 use crate::error::{DhError, Location, Rule};
 use crate::robot::{Joint, Limits, Link, Robot, Spans};
+use crate::toml_text::line_col;
 
 /// A number in a robot file: a TOML number or a string expression.
 #[derive(Debug, Clone, Deserialize)]
@@ -101,16 +102,6 @@ struct RawInertia {
     ixy: Option<SNum>,
     ixz: Option<SNum>,
     iyz: Option<SNum>,
-}
-
-/// 1-based (line, column) of a byte offset in `text`.
-pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = &text.as_bytes()[..offset];
-    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-    let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
-    let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
-    (line, column)
 }
 
 /// The `[[joint]]` table (1-based index, and its `name` if written) that contains a byte
@@ -273,15 +264,10 @@ impl Reader<'_> {
     }
 }
 
-/// The TOML reader's message in the file's words: serde's names of the raw structs and of
-/// the number-or-expression type become the user's, and the key whose value is at `offset`
-/// (`key = value` on that line, or inside an inline table) is named when the message does not.
+/// The TOML reader's message in the file's words (see [`crate::toml_text::plain_message`]).
 fn plain_message(text: &str, offset: usize, message: &str) -> String {
     const WORDS: [(&str, &str); 7] = [
-        (
-            "data did not match any variant of untagged enum RawNum",
-            "expected a number or a string expression such as \"pi/2\"",
-        ),
+        crate::toml_text::NUMBER_OR_EXPRESSION,
         ("struct RawRobot", "a robot table"),
         ("struct RawJoint", "a [[joint]] table"),
         ("struct RawRow", "a DH row table { alpha, a, d, theta }"),
@@ -289,30 +275,7 @@ fn plain_message(text: &str, offset: usize, message: &str) -> String {
         ("struct RawLink", "a table { mass, com, inertia }"),
         ("struct RawInertia", "a table { ixx, iyy, izz, ixy, ixz, iyz }"),
     ];
-    let mut m = message.trim().to_string();
-    for (from, to) in WORDS {
-        m = m.replace(from, to);
-    }
-    let before = text.get(..offset.min(text.len())).unwrap_or("");
-    let line = before.rsplit('\n').next().unwrap_or("");
-    let key = line
-        .trim_end()
-        .strip_suffix('=')
-        .map(|k| {
-            let k = k.trim_end();
-            // The char after the last one that cannot be in a bare key (a byte index on a char boundary).
-            let start = k
-                .char_indices()
-                .rev()
-                .find(|&(_, c)| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'))
-                .map_or(0, |(p, c)| p + c.len_utf8());
-            &k[start..]
-        })
-        .filter(|k| !k.is_empty());
-    match key {
-        Some(k) if !m.contains(&format!("`{k}`")) => format!("field `{k}`: {m}"),
-        _ => m,
-    }
+    crate::toml_text::plain_message(text, offset, message, &WORDS)
 }
 
 impl Robot {

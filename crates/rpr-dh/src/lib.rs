@@ -37,6 +37,7 @@ mod io;
 mod robot;
 #[cfg(feature = "proptest")]
 pub mod strategy;
+pub mod toml_text;
 
 pub use angle::{AngleError, parse_angle, parse_number};
 pub use dh::{Convention, DhRow, JointKind, dh_transform, joint_motion};

@@ -7,6 +7,7 @@
 use std::ops::Range;
 use std::path::{Path as FsPath, PathBuf};
 
+use rpr_dh::toml_text::line_col;
 use rpr_dh::{JointKind, Robot, parse_angle, parse_number};
 use serde::Deserialize;
 use toml::Spanned;
@@ -108,15 +109,6 @@ enum NumKind {
 struct Reader<'t> {
     text: &'t str,
     file: String,
-}
-
-fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = &text.as_bytes()[..offset];
-    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-    let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
-    let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
-    (line, column)
 }
 
 impl Reader<'_> {
@@ -224,44 +216,16 @@ impl Reader<'_> {
     }
 }
 
-/// The TOML reader's message in the file's words: serde's names of the raw structs and of
-/// the number-or-expression type become the user's, and the key whose value is at `offset`
-/// (`key = value` on that line, or inside an inline table) is named when the message does not.
+/// The TOML reader's message in the file's words (see [`rpr_dh::toml_text::plain_message`]).
 fn plain_message(text: &str, offset: usize, message: &str) -> String {
     const WORDS: [(&str, &str); 5] = [
-        (
-            "data did not match any variant of untagged enum RawNum",
-            "expected a number or a string expression such as \"pi/2\"",
-        ),
+        rpr_dh::toml_text::NUMBER_OR_EXPRESSION,
         ("struct RawScenario", "a scenario table"),
         ("struct RawMotion", "a [motion] table"),
         ("struct RawWaypoint", "a table { t, at }"),
         ("struct RawPath", "a path table { kind, center, radius, ... }"),
     ];
-    let mut m = message.trim().to_string();
-    for (from, to) in WORDS {
-        m = m.replace(from, to);
-    }
-    let before = text.get(..offset.min(text.len())).unwrap_or("");
-    let line = before.rsplit('\n').next().unwrap_or("");
-    let key = line
-        .trim_end()
-        .strip_suffix('=')
-        .map(|k| {
-            let k = k.trim_end();
-            // The char after the last one that cannot be in a bare key (a byte index on a char boundary).
-            let start = k
-                .char_indices()
-                .rev()
-                .find(|&(_, c)| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'))
-                .map_or(0, |(p, c)| p + c.len_utf8());
-            &k[start..]
-        })
-        .filter(|k| !k.is_empty());
-    match key {
-        Some(k) if !m.contains(&format!("`{k}`")) => format!("field `{k}`: {m}"),
-        _ => m,
-    }
+    rpr_dh::toml_text::plain_message(text, offset, message, &WORDS)
 }
 
 impl Scenario {
