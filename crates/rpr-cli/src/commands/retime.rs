@@ -11,7 +11,7 @@ use rpr_traj::retime::{
     ActiveConstraint, GeometricPath, RetimeError, RetimeOptions, Retimed, Spacing, UniformScaling,
 };
 
-use super::traj::{header, push_json_num, push_num};
+use super::traj::{header, push_json_num, push_row};
 use crate::Ctx;
 use crate::cli::RetimeArgs;
 use crate::error::{CliError, Result};
@@ -171,33 +171,7 @@ pub fn samples_text(r: &Retimed, n: usize, format: Format, durations: [f64; 3]) 
             .chain(s.qd.iter().copied())
             .chain(s.qdd.iter().copied())
             .chain(s.tau.iter().copied());
-        match format {
-            Format::Csv => {
-                for (i, v) in values.enumerate() {
-                    if i > 0 {
-                        buf.push(',');
-                    }
-                    push_num(&mut buf, v);
-                }
-                buf.push('\n');
-            }
-            Format::Json => {
-                buf.push_str(if k == 0 { "[" } else { ",\n[" });
-                for (i, v) in values.enumerate() {
-                    if i > 0 {
-                        buf.push_str(", ");
-                    }
-                    push_json_num(&mut buf, v);
-                }
-                buf.push(']');
-            }
-            Format::Table => {
-                for v in values {
-                    buf.push_str(&format!(" {:>11}", crate::output::fmt_num((v * 1e6).round() / 1e6)));
-                }
-                buf.push('\n');
-            }
-        }
+        push_row(&mut buf, format, k == 0, values);
     }
     if format == Format::Json {
         buf.push_str("\n]}\n");

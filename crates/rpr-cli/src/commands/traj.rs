@@ -95,6 +95,38 @@ impl Peaks {
     }
 }
 
+/// Appends one sample row (t, pose, q, qd, qdd, tau values) in `format`: a CSV line, a JSON
+/// array (preceded by `,\n` unless it is the `first` row) or a table line.
+pub fn push_row(buf: &mut String, format: Format, first: bool, values: impl Iterator<Item = f64>) {
+    match format {
+        Format::Csv => {
+            for (k, v) in values.enumerate() {
+                if k > 0 {
+                    buf.push(',');
+                }
+                push_num(buf, v);
+            }
+            buf.push('\n');
+        }
+        Format::Json => {
+            buf.push_str(if first { "[" } else { ",\n[" });
+            for (k, v) in values.enumerate() {
+                if k > 0 {
+                    buf.push_str(", ");
+                }
+                push_json_num(buf, v);
+            }
+            buf.push(']');
+        }
+        Format::Table => {
+            for v in values {
+                buf.push_str(&format!(" {:>11}", crate::output::fmt_num((v * 1e6).round() / 1e6)));
+            }
+            buf.push('\n');
+        }
+    }
+}
+
 /// Shortest round-trip text of a double (Rust's `Debug`: `0.5`, `2.0`, `2.6645e-16`).
 pub fn push_num(buf: &mut String, x: f64) {
     use std::fmt::Write as _;
@@ -160,33 +192,7 @@ pub fn run(ctx: &mut Ctx<'_>, a: &TrajArgs) -> Result<()> {
             .chain(s.qd.iter().copied())
             .chain(s.qdd.iter().copied())
             .chain(s.tau.iter().copied());
-        match ctx.format {
-            Format::Csv => {
-                for (k, v) in values.enumerate() {
-                    if k > 0 {
-                        buf.push(',');
-                    }
-                    push_num(&mut buf, v);
-                }
-                buf.push('\n');
-            }
-            Format::Json => {
-                buf.push_str(if first { "[" } else { ",\n[" });
-                for (k, v) in values.enumerate() {
-                    if k > 0 {
-                        buf.push_str(", ");
-                    }
-                    push_json_num(&mut buf, v);
-                }
-                buf.push(']');
-            }
-            Format::Table => {
-                for v in values {
-                    buf.push_str(&format!(" {:>11}", crate::output::fmt_num((v * 1e6).round() / 1e6)));
-                }
-                buf.push('\n');
-            }
-        }
+        push_row(&mut buf, ctx.format, first, values);
         first = false;
         w(out, &buf)?;
     }
