@@ -15,7 +15,7 @@
 //! p = 1.5 + 3 tau² - 2 tau³, the report's segment A.
 
 use crate::error::TrajError;
-use crate::law::{Derivatives, Side, TimeLaw, check_duration, check_vec};
+use crate::law::{check_duration, check_vec};
 use crate::poly::{MAX_DEGREE, Poly};
 
 /// A vector cubic segment (see the module docs for the coefficients).
@@ -71,17 +71,4 @@ impl Cubic {
     }
 }
 
-impl TimeLaw for Cubic {
-    fn dim(&self) -> usize {
-        self.poly.dim()
-    }
-    fn duration(&self) -> f64 {
-        self.poly.duration
-    }
-    fn eval_into(&self, tau: f64, side: Side, out: &mut Derivatives) -> Result<(), TrajError> {
-        self.poly.eval_into(tau, side, out)
-    }
-    fn eval_axis(&self, axis: usize, tau: f64, side: Side) -> [f64; 4] {
-        self.poly.eval_axis(axis, tau, side)
-    }
-}
+crate::poly::time_law_via_poly!(Cubic);

@@ -4,7 +4,7 @@
 //! comes before and after); on a path parameter it gives uniform speed, as the report's circle.
 
 use crate::error::TrajError;
-use crate::law::{Derivatives, Side, TimeLaw, check_duration, check_vec};
+use crate::law::{check_duration, check_vec};
 use crate::poly::{MAX_DEGREE, Poly};
 
 /// A vector linear segment.
@@ -50,17 +50,4 @@ impl Linear {
     }
 }
 
-impl TimeLaw for Linear {
-    fn dim(&self) -> usize {
-        self.poly.dim()
-    }
-    fn duration(&self) -> f64 {
-        self.poly.duration
-    }
-    fn eval_into(&self, tau: f64, side: Side, out: &mut Derivatives) -> Result<(), TrajError> {
-        self.poly.eval_into(tau, side, out)
-    }
-    fn eval_axis(&self, axis: usize, tau: f64, side: Side) -> [f64; 4] {
-        self.poly.eval_axis(axis, tau, side)
-    }
-}
+crate::poly::time_law_via_poly!(Linear);

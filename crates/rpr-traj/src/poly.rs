@@ -77,3 +77,30 @@ impl TimeLaw for Poly {
         [p, v, a, j]
     }
 }
+
+/// Implements [`TimeLaw`] for a time law that is one [`Poly`] in a field `poly`
+/// (cubic, quintic, linear), by delegating to it.
+macro_rules! time_law_via_poly {
+    ($law:ty) => {
+        impl $crate::law::TimeLaw for $law {
+            fn dim(&self) -> usize {
+                self.poly.dim()
+            }
+            fn duration(&self) -> f64 {
+                self.poly.duration
+            }
+            fn eval_into(
+                &self,
+                tau: f64,
+                side: $crate::law::Side,
+                out: &mut $crate::law::Derivatives,
+            ) -> Result<(), $crate::error::TrajError> {
+                self.poly.eval_into(tau, side, out)
+            }
+            fn eval_axis(&self, axis: usize, tau: f64, side: $crate::law::Side) -> [f64; 4] {
+                self.poly.eval_axis(axis, tau, side)
+            }
+        }
+    };
+}
+pub(crate) use time_law_via_poly;

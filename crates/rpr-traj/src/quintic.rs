@@ -14,7 +14,7 @@
 //! are continuous where quintic segments with matching end conditions meet.
 
 use crate::error::TrajError;
-use crate::law::{Derivatives, Side, TimeLaw, check_duration, check_vec};
+use crate::law::{check_duration, check_vec};
 use crate::poly::{MAX_DEGREE, Poly};
 
 /// A vector quintic segment (see the module docs).
@@ -84,17 +84,4 @@ impl Quintic {
     }
 }
 
-impl TimeLaw for Quintic {
-    fn dim(&self) -> usize {
-        self.poly.dim()
-    }
-    fn duration(&self) -> f64 {
-        self.poly.duration
-    }
-    fn eval_into(&self, tau: f64, side: Side, out: &mut Derivatives) -> Result<(), TrajError> {
-        self.poly.eval_into(tau, side, out)
-    }
-    fn eval_axis(&self, axis: usize, tau: f64, side: Side) -> [f64; 4] {
-        self.poly.eval_axis(axis, tau, side)
-    }
-}
+crate::poly::time_law_via_poly!(Quintic);
