@@ -31,15 +31,7 @@ use crate::angle::{parse_angle, parse_number};
 use crate::dh::{Convention, DhRow, JointKind};
 use crate::error::{DhError, Location, Rule};
 use crate::robot::{Joint, Limits, Link, Robot, Spans};
-use crate::toml_text::line_col;
-
-/// A number in a robot file: a TOML number or a string expression.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
-enum RawNum {
-    Num(f64),
-    Text(String),
-}
+use crate::toml_text::{RawNum, line_col};
 
 type SNum = Spanned<RawNum>;
 

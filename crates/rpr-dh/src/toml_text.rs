@@ -1,6 +1,18 @@
 //! Helpers for TOML file readers (used by rpr-dh's robot files and rpr-traj's scenario
 //! files): positions as line and column, and the TOML reader's messages in the file's words.
 
+/// A number in a robot or scenario file: a TOML number, or a string expression for
+/// [`crate::parse_angle`] / [`crate::parse_number`]. (Its serde name appears in the TOML
+/// reader's messages; [`NUMBER_OR_EXPRESSION`] turns that into the user's words.)
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(untagged)]
+pub enum RawNum {
+    /// A TOML integer or float.
+    Num(f64),
+    /// A string expression such as `"pi/2"`.
+    Text(String),
+}
+
 /// The TOML reader's message for a value that failed to deserialise as a number or a
 /// string expression, in the user's words.
 pub const NUMBER_OR_EXPRESSION: (&str, &str) = (

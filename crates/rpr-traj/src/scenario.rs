@@ -7,7 +7,7 @@
 use std::ops::Range;
 use std::path::{Path as FsPath, PathBuf};
 
-use rpr_dh::toml_text::line_col;
+use rpr_dh::toml_text::{RawNum, line_col};
 use rpr_dh::{JointKind, Robot, parse_angle, parse_number};
 use serde::Deserialize;
 use toml::Spanned;
@@ -22,13 +22,6 @@ use crate::sample::{DEFAULT_MAX_SAMPLES, SampleTimes};
 /// Default trapezoid blend fraction: accelerate for a third of each segment (cruise at 1.5
 /// times the mean speed).
 pub const DEFAULT_BLEND: f64 = 1.0 / 3.0;
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
-enum RawNum {
-    Num(f64),
-    Text(String),
-}
 
 type SNum = Spanned<RawNum>;
 
