@@ -57,6 +57,10 @@ proptest! {
         let mut ws = Workspace::new(&robot);
         let target = planar_pose(&robot, &ws, &q).unwrap();
         let closed = ik_closed_form(&robot, &ws, target).unwrap();
+        // Near the singularity the two branches merge (d2+ - d2- -> 0) and J is near-singular,
+        // so a pose residual of 1e-10 no longer pins q to 1e-6: compare well-conditioned poses only
+        // (seen: branches 1e-4 apart, numeric answer between them).
+        prop_assume!((closed[0].q[1] - closed[1].q[1]).abs() > 1e-2);
         let report = ik_numeric(&robot, &mut ws, &IkTarget::Planar(target), &NumericIkOptions::default()).unwrap();
         for s in &report.solutions {
             prop_assert!(planar_pose(&robot, &ws, &s.q).unwrap().max_error(&target) < 1e-9);
