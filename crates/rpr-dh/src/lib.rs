@@ -38,6 +38,7 @@ mod robot;
 #[cfg(feature = "proptest")]
 pub mod strategy;
 pub mod toml_text;
+pub mod trig;
 
 pub use angle::{AngleError, parse_angle, parse_number};
 pub use dh::{Convention, DhRow, JointKind, dh_transform, joint_motion};

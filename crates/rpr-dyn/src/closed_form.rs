@@ -55,6 +55,7 @@
 use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::{Matrix3, Vector3};
+use rpr_dh::trig::sin_cos;
 use rpr_dh::{Convention, JointKind, Robot};
 
 use crate::DynError;
@@ -171,8 +172,8 @@ impl RprClosedForm {
     #[inline]
     pub fn tau(&self, q: &Vector3<f64>, qd: &Vector3<f64>, qdd: &Vector3<f64>) -> Vector3<f64> {
         let (t1, d2, t3) = (q.x + self.offset.x, q.y + self.offset.y, q.z + self.offset.z);
-        let (s1, c1) = t1.sin_cos();
-        let (s3, c3) = t3.sin_cos();
+        let (s1, c1) = sin_cos(t1);
+        let (s3, c3) = sin_cos(t3);
         let (w1, v2, w3) = (qd.x, qd.y, qd.z);
         let k = self.k;
         let p = self.l1 * c3 - d2 * s3;
@@ -212,7 +213,7 @@ impl RprClosedForm {
     /// The mass matrix `M(q)` (symmetric; kg, kg m, kg m^2).
     pub fn mass_matrix(&self, q: &Vector3<f64>) -> Matrix3<f64> {
         let (d2, t3) = (q.y + self.offset.y, q.z + self.offset.z);
-        let (s3, c3) = t3.sin_cos();
+        let (s3, c3) = sin_cos(t3);
         let kp = self.k * (self.l1 * c3 - d2 * s3);
         let m11 = self.c0 + self.mu * d2 * d2 + 2.0 * kp;
         let m12 = -(self.mul1 + self.k * c3);
@@ -225,7 +226,7 @@ impl RprClosedForm {
     /// `C qd = V` and `Mdot − 2C` is skew-symmetric.
     pub fn coriolis(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Matrix3<f64> {
         let (d2, t3) = (q.y + self.offset.y, q.z + self.offset.z);
-        let (s3, c3) = t3.sin_cos();
+        let (s3, c3) = sin_cos(t3);
         let (w1, v2, w3) = (qd.x, qd.y, qd.z);
         let s = self.k * s3;
         let a = self.mu * d2 - s;
@@ -251,8 +252,8 @@ impl RprClosedForm {
     /// The gravity torques `G(q) = ∂U/∂q`.
     pub fn gravity(&self, q: &Vector3<f64>) -> Vector3<f64> {
         let (t1, d2, t3) = (q.x + self.offset.x, q.y + self.offset.y, q.z + self.offset.z);
-        let (s1, c1) = t1.sin_cos();
-        let (s3, c3) = t3.sin_cos();
+        let (s1, c1) = sin_cos(t1);
+        let (s3, c3) = sin_cos(t3);
         let (gn, gu, ge) = self.gravity_dots(s1, c1, s3, c3);
         Vector3::new(-(self.a * gn + self.mu * d2 * gu + self.k * ge), self.mu * gn, -self.k * ge)
     }

@@ -261,12 +261,12 @@ impl DynWorkspace {
 }
 
 /// Fills `s`, `c`, `p` of every node for joint vector `q` (lengths already checked):
-/// one `sin_cos` per revolute joint.
+/// one [`rpr_dh::trig::sin_cos`] per revolute joint.
 #[inline(always)]
 pub(crate) fn place(ws: &mut DynWorkspace, q: &[f64]) {
     for ((node, b), &qi) in ws.nodes.iter_mut().zip(ws.bodies.iter()).zip(q) {
         if b.revolute {
-            let (s, c) = (b.theta + qi).sin_cos();
+            let (s, c) = rpr_dh::trig::sin_cos(b.theta + qi);
             node.s = s;
             node.c = c;
             node.p = b.p0;

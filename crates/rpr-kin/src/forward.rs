@@ -19,8 +19,8 @@ use rpr_dh::{JointKind, Robot};
 
 use crate::error::{KinError, check_vec};
 use crate::pose::{Pose, from_isometry};
-use crate::trig;
 use crate::workspace::Workspace;
+use rpr_dh::trig;
 
 /// A rigid transform as plain arrays (the hot-path form): the rotation's columns x, y, z
 /// (the frame's axes in the base frame) and the origin p.

@@ -41,8 +41,8 @@
 //! (`jdot.rs`), singularities (`singularity.rs`), resolved rates (`resolved_rate.rs`),
 //! the reachable and dexterous workspace ([`workspace_analysis`], `reachable.rs`,
 //! `boundary.rs`), inverse kinematics ([`ik`]: `ik/rpr.rs`, `ik/numeric.rs`, one entry
-//! point [`solve_ik`]); `trig.rs` holds the branch-free `sin_cos`/`atan2` of the hot paths
-//! (tested against libm to a few 1e-16).
+//! point [`solve_ik`]); the hot paths take their sines, cosines and arctangents from
+//! [`rpr_dh::trig`] (branch-free, tested against libm to a few 1e-16).
 //!
 //! ## Conventions
 //!
@@ -67,7 +67,6 @@ mod pose;
 mod reachable;
 mod resolved_rate;
 mod singularity;
-mod trig;
 mod workspace;
 
 pub use error::KinError;

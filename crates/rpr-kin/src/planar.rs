@@ -21,8 +21,8 @@ use rpr_dh::{JointKind, Robot};
 use crate::error::{KinError, check_vec};
 use crate::forward::{Axis, Rt, compile, fk_core};
 use crate::pose::{PlanarPose, wrap_angle};
-use crate::trig;
 use crate::workspace::Workspace;
+use rpr_dh::trig;
 
 /// Tolerance of the planar checks on unit vectors.
 const PLANAR_TOL: f64 = 1e-9;

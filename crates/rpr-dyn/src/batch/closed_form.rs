@@ -2,7 +2,7 @@
 //! structure-of-arrays layout, vectorised.
 //!
 //! The loop body is the closed form of `closed_form.rs` (`tau = M qdd + V + G`, 2 sine–cosine
-//! pairs and ~70 flops) with the vectorisable [`super::sincos`] pair in place of libm's, so
+//! pairs and ~70 flops) with the vectorisable [`rpr_dh::trig::sin_cos`] pair in place of libm's, so
 //! the compiler turns the whole loop into SIMD code. At run time the kernel is dispatched
 //! (by `pulp`, which keeps the `unsafe` of `#[target_feature]` inside it) to an AVX2 + FMA
 //! build where the CPU has them (4 states per instruction, fused multiply–adds), else to
@@ -13,8 +13,8 @@
 use rayon::prelude::*;
 use rpr_dh::{Robot, check_len};
 
-use super::sincos::{SINCOS_LIMIT, mad, sin_cos_with};
 use crate::{DynError, RprClosedForm};
+use rpr_dh::trig::{SINCOS_LIMIT, mad, sin_cos_kernel};
 
 /// States per rayon task in [`RprBatch::tau_par`]: large enough that the split costs
 /// nothing, small enough that 2–16 cores share 10^5 states evenly.
@@ -249,8 +249,8 @@ fn kernel<const FMA: bool>(
     for i in 0..n {
         let (x1, x3) = (t1[i] + c.o1, t3[i] + c.o3);
         all_in_range &= (x1.abs() <= SINCOS_LIMIT) & (x3.abs() <= SINCOS_LIMIT);
-        let (s1, c1) = sin_cos_with::<FMA>(x1);
-        let (s3, c3) = sin_cos_with::<FMA>(x3);
+        let (s1, c1) = sin_cos_kernel::<FMA>(x1);
+        let (s3, c3) = sin_cos_kernel::<FMA>(x3);
         let t = body::<FMA>(
             c,
             [s1, c1, s3, c3],

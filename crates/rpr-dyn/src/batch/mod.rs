@@ -2,8 +2,8 @@
 //! structure-of-arrays batch ([`RprBatch`]), the generic RNEA over a batch, four states
 //! per SIMD instruction ([`rnea_batch`]; [`rnea_batch_loop`] is the plain loop over
 //! [`crate::rnea`]), both also split across cores with rayon ([`RprBatch::tau_par`],
-//! [`rnea_batch_par`]), and the vectorisable sine–cosine pair behind the first
-//! ([`sin_cos`]).
+//! [`rnea_batch_par`]). The sine–cosine pair of the kernels is rpr-dh's vectorisable
+//! [`sin_cos`] (re-exported here), fused multiply–adds under the AVX2 + FMA dispatch.
 //!
 //! # Layout
 //!
@@ -36,8 +36,7 @@
 mod closed_form;
 mod rnea;
 mod rnea_lanes;
-mod sincos;
 
 pub use closed_form::{PAR_CHUNK, RprBatch};
 pub use rnea::{BatchWorkspace, RNEA_PAR_CHUNK, rnea_batch, rnea_batch_loop, rnea_batch_par};
-pub use sincos::{SINCOS_LIMIT, sin_cos, sin_cos_fused};
+pub use rpr_dh::trig::{SINCOS_LIMIT, sin_cos, sin_cos_fused};

@@ -6,7 +6,7 @@
 //!
 //! Per body, in its motion frame `J_i` (see `rnea.rs` for the equations and the sources):
 //! the joint transform `R = Rc Rz(q)`, `p = pc` (revolute; the sine and cosine from the
-//! vectorisable [`super::sincos`]) or `R = Rc`, `p = pc + Rc e_z q` (prismatic); the outward
+//! vectorisable [`rpr_dh::trig::sin_cos`]) or `R = Rc`, `p = pc + Rc e_z q` (prismatic); the outward
 //! pass for `w`, `wd`, `a` and the body's net force and moment; the inward pass for the
 //! joint forces. The body constants are computed here from the robot as in
 //! [`crate::DynWorkspace::new`], so the two implementations share no code.
@@ -16,7 +16,7 @@ use std::array::from_fn;
 use nalgebra::{Matrix3, Vector3};
 use rpr_dh::{JointKind, Robot};
 
-use super::sincos::{SINCOS_LIMIT, mad, sin_cos_with};
+use rpr_dh::trig::{SINCOS_LIMIT, mad, sin_cos_kernel};
 
 /// States per lane group.
 pub(crate) const LANES: usize = 4;
@@ -253,7 +253,7 @@ fn load(s: &[f64], at: usize) -> Ln {
 fn sin_cos_lanes<const F: bool>(x: Ln) -> (Ln, Ln) {
     let in_range = x.iter().fold(true, |ok, x| ok & (x.abs() <= SINCOS_LIMIT));
     let sc: [(f64, f64); LANES] =
-        if in_range { from_fn(|l| sin_cos_with::<F>(x[l])) } else { from_fn(|l| x[l].sin_cos()) };
+        if in_range { from_fn(|l| sin_cos_kernel::<F>(x[l])) } else { from_fn(|l| x[l].sin_cos()) };
     (from_fn(|l| sc[l].0), from_fn(|l| sc[l].1))
 }
 

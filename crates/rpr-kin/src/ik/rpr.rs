@@ -48,8 +48,8 @@ use rpr_dh::{JointKind, Limits, Robot};
 use crate::error::KinError;
 use crate::planar::PlanarModel;
 use crate::pose::{PlanarPose, wrap_angle};
-use crate::trig;
 use crate::workspace::Workspace;
+use rpr_dh::trig;
 
 /// The two branches of the RPR inverse: the larger and the smaller root for the prismatic
 /// joint (for the report's arm: d2 > 0 and d2 < 0).

@@ -1,18 +1,41 @@
-//! Sine/cosine and arctangent for the hot paths, accurate to a few ulp and several times
-//! cheaper than two libm calls.
+//! Sine–cosine and arctangent for the hot paths: branch-free, accurate to a few units in
+//! the last place, several times cheaper than libm's calls, and written in plain arithmetic
+//! so that loops over them vectorise. Shared by every rpr crate (forward kinematics, the
+//! closed-form inverse, the dynamics' joint placements and the batch kernels).
 //!
-//! * [`sin_cos`]: Cody–Waite reduction `r = x − k pi/2` with pi/2 split in two parts
-//!   (the first exact in products with |k| < 2^28), then the Taylor series of sin and
-//!   cos on |r| ≤ pi/4 to degree 17/18 (truncation < 1e-19) and the quadrant k mod 4.
-//!   For |x| ≥ 2^19 (and NaN/inf) it defers to the standard library.
-//! * [`atan2`]: reduction to t = min/max ∈ [0, 1] (one division), then the degree-10
-//!   Taylor polynomial of atan about the nearest τ = k/16 (|t − τ| ≤ 1/32, truncation
-//!   < 3e-18), then the octant. Zeros, NaN and infinities defer to the standard library.
+//! # Method
 //!
-//! Both are tested against the standard library over random and edge arguments
-//! (maximum differences of a few 1e-16).
+//! ```text
+//! sin_cos:  k = round(x · 2/π)                     (adding and subtracting 1.5·2^52)
+//!           r = (x − k P1) − k P23                 P1 = π/2 to 25 bits (k P1 exact for
+//!                                                   |k| < 2^28), P23 = π/2 − P1 to ~1e-26
+//!           sin r = r + r z S(z),  cos r = 1 − z/2 + z² C(z)     z = r², |r| ≤ π/4
+//!           S, C: Taylor series of sin and cos to degree 17 and 18 (truncation < 1e-19),
+//!           in Estrin's scheme (short dependency chains)
+//!           (sin x, cos x) = (s, c), (c, −s), (−s, −c), (−c, s)  for k mod 4 = 0, 1, 2, 3,
+//!           selected with bit masks (no branch for the predictor to miss)
+//! atan2:    t = min(|x|, |y|) / max(|x|, |y|) ∈ [0, 1]   (one division)
+//!           atan t = degree-10 Taylor polynomial about the nearest τ = k/16
+//!           (|t − τ| ≤ 1/32, truncation < 3e-18), then the octant in one multiply-add
+//! ```
+//!
+//! [`sin_cos`] keeps its accuracy for |x| ≤ [`SINCOS_LIMIT`] and hands larger arguments,
+//! infinities and NaN to the standard library; [`atan2`] hands zeros, infinities and NaN
+//! to it. The tests hold both to the standard library within 4e-16 (sin, cos) and 5e-16
+//! (atan2) absolute over random and edge arguments.
+//!
+//! ```
+//! use rpr_dh::trig::{atan2, sin_cos};
+//! let (s, c) = sin_cos(1.0);
+//! assert!((s - 1f64.sin()).abs() < 1e-16 && (c - 1f64.cos()).abs() < 1e-16);
+//! assert!((atan2(1.0, -1.0) - 0.75 * std::f64::consts::PI).abs() < 1e-15);
+//! ```
 
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4, PI};
+
+/// Largest |x| (rad) for which [`sin_cos`] uses its own method (|k| < 2^19); beyond it the
+/// standard library's.
+pub const SINCOS_LIMIT: f64 = 524_288.0; // 2^19
 
 /// pi/2 = P1 + P2 + P3: P1 has 25 significant bits (so k·P1 is exact for |k| < 2^28), P2
 /// holds the rest of fl(pi/2) and P3 = pi/2 − fl(pi/2); P23 = fl(P2 + P3) carries pi/2 − P1
@@ -21,9 +44,11 @@ const P1: f64 = f64::from_bits(FRAC_PI_2.to_bits() & !((1u64 << 28) - 1));
 const P2: f64 = FRAC_PI_2 - P1;
 const P3: f64 = 6.123_233_995_736_766e-17;
 const P23: f64 = P2 + P3;
-/// Adding then subtracting 1.5·2^52 rounds to the nearest integer.
-pub(crate) const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
-const REDUCE_LIMIT: f64 = 524_288.0; // 2^19
+/// 1.5 · 2^52: adding it to a double of magnitude < 2^51 rounds it to an integer, which
+/// then sits in the low mantissa bits (two's complement modulo 2^52); subtracting it again
+/// gives the integer as a double.
+#[doc(hidden)]
+pub const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 
 const S3: f64 = -1.0 / 6.0;
 const S5: f64 = 1.0 / 120.0;
@@ -42,24 +67,47 @@ const C14: f64 = -1.0 / 87_178_291_200.0;
 const C16: f64 = 1.0 / 20_922_789_888_000.0;
 const C18: f64 = -1.0 / 6_402_373_705_728_000.0;
 
-/// `(sin x, cos x)`.
+/// `a · b + c`, fused (one rounding, one instruction) when `FMA` is true. Only set `FMA`
+/// where the fused multiply–add instruction is enabled (e.g. under a run-time dispatch to
+/// AVX2 + FMA): elsewhere `mul_add` is a slow library call.
+#[doc(hidden)]
 #[inline(always)]
-pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-    if x.is_nan() || x.abs() >= REDUCE_LIMIT {
-        return x.sin_cos();
-    }
-    let kt = x * FRAC_2_PI + ROUND_MAGIC;
+pub fn mad<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FMA { a.mul_add(b, c) } else { a * b + c }
+}
+
+/// `(sin x, cos x)`: this module's method for |x| ≤ [`SINCOS_LIMIT`], the standard
+/// library's beyond (and for infinities and NaN).
+#[inline(always)]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() <= SINCOS_LIMIT { sin_cos_kernel::<false>(x) } else { x.sin_cos() }
+}
+
+/// [`sin_cos`] with fused multiply–adds (computed in software where the instruction is
+/// missing: slow, but the same bits as the vectorised kernels under FMA), for tests.
+#[doc(hidden)]
+pub fn sin_cos_fused(x: f64) -> (f64, f64) {
+    if x.abs() <= SINCOS_LIMIT { sin_cos_kernel::<true>(x) } else { x.sin_cos() }
+}
+
+/// The branch-free core of [`sin_cos`], without its range check: accurate for
+/// |x| ≤ [`SINCOS_LIMIT`], meaningless beyond (NaN for NaN). For vectorised loops, which
+/// check the range once for a whole batch.
+#[doc(hidden)]
+#[inline(always)]
+pub fn sin_cos_kernel<const FMA: bool>(x: f64) -> (f64, f64) {
+    let m = mad::<FMA>;
+    let kt = m(x, FRAC_2_PI, ROUND_MAGIC);
     let quadrant = kt.to_bits();
     let k = kt - ROUND_MAGIC;
-    let r = (x - k * P1) - k * P23;
+    let r = m(-k, P23, m(-k, P1, x));
     let z = r * r;
-    // Estrin's scheme: shorter dependency chains than Horner's.
     let z2 = z * z;
     let z4 = z2 * z2;
-    let ps = (S3 + z * S5) + z2 * (S7 + z * S9) + z4 * ((S11 + z * S13) + z2 * (S15 + z * S17));
-    let pc = (C4 + z * C6) + z2 * (C8 + z * C10) + z4 * ((C12 + z * C14) + z2 * (C16 + z * C18));
-    let s = r + r * z * ps;
-    let c = 1.0 - 0.5 * z + z * z * pc;
+    let ps = m(z4, m(z2, m(z, S17, S15), m(z, S13, S11)), m(z2, m(z, S9, S7), m(z, S5, S3)));
+    let pc = m(z4, m(z2, m(z, C18, C16), m(z, C14, C12)), m(z2, m(z, C10, C8), m(z, C6, C4)));
+    let s = m(r * z, ps, r);
+    let c = m(z2, pc, m(-0.5, z, 1.0));
     // quadrant 0: (s, c), 1: (c, -s), 2: (-s, -c), 3: (-c, s); branch-free (random
     // quadrants would defeat the branch predictor).
     let swap = 0u64.wrapping_sub(quadrant & 1);
@@ -96,9 +144,9 @@ const ATAN_POLY: [[f64; 11]; 17] = [
     [FRAC_PI_4, 0.5, -0.25, 0.08333333333333333, 0.0, -0.025, 0.020833333333333332, -0.008928571428571428, 0.0, 0.003472222222222222, -0.003125],
 ];
 
-/// `atan2(y, x)` in [−pi, pi] (as the standard library's).
+/// `atan2(y, x)` in [−pi, pi], as the standard library's (see the module docs).
 #[inline(always)]
-pub(crate) fn atan2(y: f64, x: f64) -> f64 {
+pub fn atan2(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
     let (num, den) = (ax.min(ay), ax.max(ay));
     // den == 0 (both zero), NaN, infinities: the standard library's special cases.
@@ -171,6 +219,18 @@ mod tests {
         assert!(worst < 4e-16, "worst {worst:e}");
         assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::INFINITY).1.is_nan());
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
+        assert_eq!(sin_cos(1.5 * SINCOS_LIMIT), (1.5 * SINCOS_LIMIT).sin_cos());
+    }
+
+    #[test]
+    fn fused_and_unfused_agree() {
+        let mut seed = 3;
+        for _ in 0..20_000 {
+            let x =
+                (2.0 * lcg(&mut seed) - 1.0) * SINCOS_LIMIT * if lcg(&mut seed) < 0.5 { 1e-5 } else { 1.0 };
+            let ((s0, c0), (s1, c1)) = (sin_cos(x), sin_cos_fused(x));
+            assert!((s0 - s1).abs() < 4e-16 && (c0 - c1).abs() < 4e-16, "x = {x:e}");
+        }
     }
 
     #[test]
