@@ -10,8 +10,9 @@
 //!           r = (x − k P1) − k P23                 P1 = π/2 to 25 bits (k P1 exact for
 //!                                                   |k| < 2^28), P23 = π/2 − P1 to ~1e-26
 //!           sin r = r + r z S(z),  cos r = 1 − z/2 + z² C(z)     z = r², |r| ≤ π/4
-//!           S, C: Taylor series of sin and cos to degree 17 and 18 (truncation < 1e-19),
-//!           in Estrin's scheme (short dependency chains)
+//!           S, C: near-minimax polynomials of degree 5 in z (sin to degree 13 in r with
+//!           error < 1.9e-17, cos to degree 14 with error < 1e-18), in Estrin's scheme
+//!           (short dependency chains)
 //!           (sin x, cos x) = (s, c), (c, −s), (−s, −c), (−c, s)  for k mod 4 = 0, 1, 2, 3,
 //!           selected with bit masks (no branch for the predictor to miss)
 //! atan2:    t = min(|x|, |y|) / max(|x|, |y|) ∈ [0, 1]   (one division)
@@ -50,22 +51,23 @@ const P23: f64 = P2 + P3;
 #[doc(hidden)]
 pub const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 
-const S3: f64 = -1.0 / 6.0;
-const S5: f64 = 1.0 / 120.0;
-const S7: f64 = -1.0 / 5040.0;
-const S9: f64 = 1.0 / 362_880.0;
-const S11: f64 = -1.0 / 39_916_800.0;
-const S13: f64 = 1.0 / 6_227_020_800.0;
-const S15: f64 = -1.0 / 1_307_674_368_000.0;
-const S17: f64 = 1.0 / 355_687_428_096_000.0;
-const C4: f64 = 1.0 / 24.0;
-const C6: f64 = -1.0 / 720.0;
-const C8: f64 = 1.0 / 40_320.0;
-const C10: f64 = -1.0 / 3_628_800.0;
-const C12: f64 = 1.0 / 479_001_600.0;
-const C14: f64 = -1.0 / 87_178_291_200.0;
-const C16: f64 = 1.0 / 20_922_789_888_000.0;
-const C18: f64 = -1.0 / 6_402_373_705_728_000.0;
+// Near-minimax polynomials on z = r² ∈ [0, 0.6169] ⊇ [0, (pi/4)²], from a Chebyshev fit
+// in 50-digit arithmetic (mpmath's chebyfit) rounded to doubles:
+// sin r = r + r z S(z) with S(z) ≈ (sin √z − √z)/z^{3/2}: |error of sin| < 1.9e-17;
+// cos r = 1 − z/2 + z² C(z) with C(z) ≈ (cos √z − 1 + z/2)/z²: |error of cos| < 1e-18.
+// (The Taylor series would need degree 17 and 18 for the same accuracy.)
+const S0: f64 = -0.166_666_666_666_666_66;
+const S1: f64 = 0.008_333_333_333_330_948;
+const S2: f64 = -0.000_198_412_698_367_571_2;
+const S3: f64 = 2.755_731_610_179_909e-6;
+const S4: f64 = -2.505_113_168_800_029_7e-8;
+const S5: f64 = 1.591_811_798_384_881_5e-10;
+const C0: f64 = 0.041_666_666_666_666_664;
+const C1: f64 = -0.001_388_888_888_888_739_8;
+const C2: f64 = 2.480_158_729_876_477_8e-5;
+const C3: f64 = -2.755_731_727_125_851_5e-7;
+const C4: f64 = 2.087_614_617_018_397_6e-9;
+const C5: f64 = -1.138_262_534_944_759_2e-11;
 
 /// `a · b + c`, fused (one rounding, one instruction) when `FMA` is true. Only set `FMA`
 /// where the fused multiply–add instruction is enabled (e.g. under a run-time dispatch to
@@ -104,8 +106,8 @@ pub fn sin_cos_kernel<const FMA: bool>(x: f64) -> (f64, f64) {
     let z = r * r;
     let z2 = z * z;
     let z4 = z2 * z2;
-    let ps = m(z4, m(z2, m(z, S17, S15), m(z, S13, S11)), m(z2, m(z, S9, S7), m(z, S5, S3)));
-    let pc = m(z4, m(z2, m(z, C18, C16), m(z, C14, C12)), m(z2, m(z, C10, C8), m(z, C6, C4)));
+    let ps = m(z4, m(z, S5, S4), m(z2, m(z, S3, S2), m(z, S1, S0)));
+    let pc = m(z4, m(z, C5, C4), m(z2, m(z, C3, C2), m(z, C1, C0)));
     let s = m(r * z, ps, r);
     let c = m(z2, pc, m(-0.5, z, 1.0));
     // quadrant 0: (s, c), 1: (c, -s), 2: (-s, -c), 3: (-c, s); branch-free (random

@@ -148,10 +148,11 @@ pub(crate) fn check_len(what: &'static str, expected: usize, got: usize) -> Resu
 #[inline]
 pub(crate) fn check_vec(what: &'static str, expected: usize, v: &[f64]) -> Result<(), KinError> {
     check_len(what, expected, v.len())?;
-    for (index, &value) in v.iter().enumerate() {
-        if !value.is_finite() {
-            return Err(KinError::NotFinite { what, index, value });
-        }
+    // 0·x is ±0 for finite x and NaN for ±inf and NaN: one branch for the whole vector
+    // on the hot path, the search for the culprit only when there is one.
+    if v.iter().fold(0.0, |acc, &x| acc + 0.0 * x) == 0.0 {
+        return Ok(());
     }
-    Ok(())
+    let (index, &value) = v.iter().enumerate().find(|(_, x)| !x.is_finite()).expect("a non-finite entry");
+    Err(KinError::NotFinite { what, index, value })
 }
