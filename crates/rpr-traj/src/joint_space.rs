@@ -138,7 +138,7 @@ pub struct Sample {
 }
 
 impl Sample {
-    fn zeros(n: usize) -> Sample {
+    pub(crate) fn zeros(n: usize) -> Sample {
         Sample {
             t: 0.0,
             side: None,
@@ -245,6 +245,32 @@ impl<'a> JointEvaluator<'a> {
     /// Forgets the previous sample (the next task-space sample picks its branch afresh).
     pub fn reset(&mut self) {
         self.have_prev = false;
+    }
+
+    /// The state carried from one sample to the next: whether there is a previous sample,
+    /// and its joint positions (the branch choice and the unwrapping of revolute angles
+    /// depend on them, nothing else does).
+    pub(crate) fn carried(&self) -> (bool, &[f64]) {
+        (self.have_prev, &self.prev_q)
+    }
+
+    /// Sets the carried state (see [`JointEvaluator::carried`]); allocates nothing.
+    pub(crate) fn set_carried(&mut self, have_prev: bool, prev_q: &[f64]) {
+        self.have_prev = have_prev;
+        self.prev_q.copy_from_slice(prev_q);
+    }
+
+    /// True when a sample depends on the previous one through more than a discrete choice:
+    /// numeric IK in task space starts from the previous solution, so its result moves with
+    /// every bit of it. Closed-form IK and joint-space motions depend on the previous sample
+    /// only through the branch picked and the multiple of 2 pi added to revolute angles.
+    pub(crate) fn follows_continuously(&self) -> bool {
+        self.traj.space == Space::Task && !self.closed_form
+    }
+
+    /// The robot and trajectory evaluated.
+    pub(crate) fn parts(&self) -> (&'a Robot, &'a Trajectory) {
+        (self.robot, self.traj)
     }
 
     /// The velocity and effort excesses recorded so far (by [`JointEvaluator::eval`]).
@@ -472,9 +498,9 @@ impl<'a> JointEvaluator<'a> {
 /// ```
 #[derive(Debug)]
 pub struct Sampler<'a> {
-    eval: JointEvaluator<'a>,
-    times: SampleTimes,
-    failed: bool,
+    pub(crate) eval: JointEvaluator<'a>,
+    pub(crate) times: SampleTimes,
+    pub(crate) failed: bool,
 }
 
 impl<'a> Sampler<'a> {
