@@ -52,7 +52,7 @@ const P23: f64 = P2 + P3;
 pub const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 
 // Near-minimax polynomials on z = r² ∈ [0, 0.6169] ⊇ [0, (pi/4)²], from a Chebyshev fit
-// in 50-digit arithmetic (mpmath's chebyfit) rounded to doubles:
+// in 50-digit arithmetic (mpmath's chebyfit) rounded to doubles (`scripts/trig-coefficients.py`):
 // sin r = r + r z S(z) with S(z) ≈ (sin √z − √z)/z^{3/2}: |error of sin| < 1.9e-17;
 // cos r = 1 − z/2 + z² C(z) with C(z) ≈ (cos √z − 1 + z/2)/z²: |error of cos| < 1e-18.
 // (The Taylor series would need degree 17 and 18 for the same accuracy.)
