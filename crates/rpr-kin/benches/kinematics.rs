@@ -131,6 +131,29 @@ fn kinematics(c: &mut Criterion) {
             black_box(workspace_analysis(&robot, &[], &WorkspaceOptions::default()).unwrap().reachable.area)
         })
     });
+    // As `rpr workspace` computes it (eight tool angles k pi/4, resolution 256), serially and
+    // on rayon's global pool; then the general sweep without the symmetry shortcut
+    // (resolution 128, about 2 10^6 joint samples). Parallel results equal serial ones
+    // exactly (tests/workspace.rs).
+    let phis: Vec<f64> =
+        (0..8).map(|k| k as f64 * std::f64::consts::FRAC_PI_4 - 0.75 * std::f64::consts::PI).collect();
+    for (name, parallel) in [("reachable_serial", false), ("reachable_parallel", true)] {
+        let opts = WorkspaceOptions { parallel, ..WorkspaceOptions::default() };
+        g.bench_function(name, |b| {
+            b.iter(|| black_box(workspace_analysis(&robot, black_box(&phis), &opts).unwrap().reachable.area))
+        });
+    }
+    for (name, parallel) in [("full_sweep_serial", false), ("full_sweep_parallel", true)] {
+        let opts = WorkspaceOptions {
+            parallel,
+            exploit_symmetry: false,
+            resolution: 128,
+            ..WorkspaceOptions::default()
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| black_box(workspace_analysis(&robot, &[], &opts).unwrap().reachable.area))
+        });
+    }
     g.finish();
 }
 

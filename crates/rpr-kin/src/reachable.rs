@@ -32,9 +32,20 @@
 //! within `angle_tolerance` of phi_k (default 0.05 rad); this is an approximation, and the
 //! result says which method was used.
 //!
+//! **Parallel** (`WorkspaceOptions::parallel`, the default): the joint sweep is split into
+//! tasks by ranges of the grid index of its outermost joint with more than one value (a
+//! fixed split into 64 ranges, whatever the thread count), each task with its
+//! own occupancy grid, radial bins or angle masks, merged by OR (sample counts by sum);
+//! the symmetric rasterisation and the closed-form dexterity tests run by rows of cells.
+//! Each task computes its samples exactly as the serial odometer does (the same products
+//! of the same tabulated factors), and OR and integer sums do not depend on the order,
+//! so the result equals the serial one bit for bit. On a one-thread pool it is the serial
+//! computation.
+//!
 
 use std::f64::consts::PI;
 
+use rayon::prelude::*;
 use rpr_dh::{JointKind, Robot};
 
 use crate::boundary::{signed_area, trace};
@@ -57,6 +68,10 @@ pub struct WorkspaceOptions {
     /// Use the rotational symmetry when the first joint is revolute with a full turn of
     /// range (default true): sweep the other joints once and rotate (see the module docs).
     pub exploit_symmetry: bool,
+    /// Split the work across rayon's current thread pool (default true): the joint sweep by
+    /// ranges of one joint's grid index, the cell tests by rows. The result equals the
+    /// serial one (`false`) exactly; see "Parallel" in the module docs.
+    pub parallel: bool,
 }
 
 impl Default for WorkspaceOptions {
@@ -66,6 +81,7 @@ impl Default for WorkspaceOptions {
             max_samples: 20_000_000,
             angle_tolerance: 0.05,
             exploit_symmetry: true,
+            parallel: true,
         }
     }
 }
@@ -223,47 +239,124 @@ fn factor(j: &crate::planar::PlanarJoint, q: f64) -> G2 {
     }
 }
 
-/// Sweeps the joint grid `values` (one list per joint), calling `f(point, phi)` for each sample.
-fn sweep(model: &PlanarModel, values: &[Vec<f64>], mut f: impl FnMut([f64; 2], f64)) -> usize {
-    let n = values.len();
-    let tables: Vec<Vec<G2>> =
-        values.iter().zip(&model.joints).map(|(vs, j)| vs.iter().map(|&q| factor(j, q)).collect()).collect();
-    let phis: Vec<Vec<f64>> =
-        values.iter().zip(&model.joints).map(|(vs, j)| vs.iter().map(|&q| j.s * q).collect()).collect();
-    let mut idx = vec![0usize; n];
-    let mut prefix = vec![G2::ID; n + 1];
-    let mut phi_prefix = vec![model.phi0; n + 1];
-    for k in 0..n {
-        prefix[k + 1] = prefix[k].then(&tables[k][0]);
-        phi_prefix[k + 1] = phi_prefix[k] + phis[k][0];
+/// Ranges of the sweep's split joint per parallel task (see "Parallel" in the module docs).
+const SWEEP_TASKS: usize = 64;
+
+/// The joint grid of a sweep with its factors tabulated once: one list per joint.
+struct Grid<'m> {
+    model: &'m PlanarModel,
+    tables: Vec<Vec<G2>>,
+    phis: Vec<Vec<f64>>,
+}
+
+impl<'m> Grid<'m> {
+    fn new(model: &'m PlanarModel, values: &[Vec<f64>]) -> Grid<'m> {
+        let tables = values
+            .iter()
+            .zip(&model.joints)
+            .map(|(vs, j)| vs.iter().map(|&q| factor(j, q)).collect())
+            .collect();
+        let phis =
+            values.iter().zip(&model.joints).map(|(vs, j)| vs.iter().map(|&q| j.s * q).collect()).collect();
+        Grid { model, tables, phis }
     }
-    let mut count = 0;
-    let last = n - 1;
-    loop {
-        // innermost joint: run through its table
-        let base = prefix[last];
-        let pbase = phi_prefix[last];
-        for (g, dphi) in tables[last].iter().zip(&phis[last]) {
-            f(base.then(g).apply(model.p0), pbase + dphi);
+
+    /// The outermost joint with more than one grid value (the last joint if none): the
+    /// sweep is split along its index.
+    fn split_joint(&self) -> usize {
+        let last = self.tables.len() - 1;
+        self.tables.iter().position(|t| t.len() > 1).unwrap_or(last)
+    }
+
+    /// Calls `f(point, phi)` for each sample whose split-joint index lies in `range` (all
+    /// joints before the split joint have one value), in odometer order; returns the count.
+    fn sweep_part(&self, range: std::ops::Range<usize>, mut f: impl FnMut([f64; 2], f64)) -> usize {
+        let (tables, phis, model) = (&self.tables, &self.phis, self.model);
+        let n = tables.len();
+        let split = self.split_joint();
+        let last = n - 1;
+        if range.is_empty() {
+            return 0;
         }
-        count += tables[last].len();
-        // odometer over the outer joints
-        let mut k = last;
+        let mut idx = vec![0usize; n];
+        idx[split] = range.start;
+        let mut prefix = vec![G2::ID; n + 1];
+        let mut phi_prefix = vec![model.phi0; n + 1];
+        for k in 0..n {
+            prefix[k + 1] = prefix[k].then(&tables[k][idx[k]]);
+            phi_prefix[k + 1] = phi_prefix[k] + phis[k][idx[k]];
+        }
+        let inner = if split == last { range.clone() } else { 0..tables[last].len() };
+        let mut count = 0;
         loop {
-            if k == 0 {
-                return count;
+            // innermost joint: run through its table
+            let base = prefix[last];
+            let pbase = phi_prefix[last];
+            for (g, dphi) in tables[last][inner.clone()].iter().zip(&phis[last][inner.clone()]) {
+                f(base.then(g).apply(model.p0), pbase + dphi);
             }
-            k -= 1;
-            idx[k] += 1;
-            if idx[k] < tables[k].len() {
-                break;
+            count += inner.len();
+            // odometer over the outer joints, down to the split joint
+            let mut k = last;
+            loop {
+                if k == split {
+                    return count;
+                }
+                k -= 1;
+                idx[k] += 1;
+                let end = if k == split { range.end } else { tables[k].len() };
+                if idx[k] < end {
+                    break;
+                }
+                idx[k] = 0;
             }
-            idx[k] = 0;
+            for m in k..last {
+                prefix[m + 1] = prefix[m].then(&tables[m][idx[m]]);
+                phi_prefix[m + 1] = phi_prefix[m] + phis[m][idx[m]];
+            }
         }
-        for m in k..last {
-            prefix[m + 1] = prefix[m].then(&tables[m][idx[m]]);
-            phi_prefix[m + 1] = phi_prefix[m] + phis[m][idx[m]];
+    }
+
+    /// Sweeps the whole grid into a state `S`: serially into one `init()`, or (`parallel`)
+    /// in `SWEEP_TASKS` ranges of the split joint, each into its own state, merged by
+    /// `merge`, which must not depend on the order (OR, sums). Returns the state and the
+    /// sample count.
+    fn sweep<S: Send>(
+        &self,
+        parallel: bool,
+        init: impl Fn() -> S + Sync,
+        visit: impl Fn(&mut S, [f64; 2], f64) + Sync,
+        merge: impl Fn(&mut S, S) + Sync,
+    ) -> (S, usize) {
+        let len = self.tables[self.split_joint()].len();
+        if !parallel || len < 2 || rayon::current_num_threads() < 2 {
+            let mut s = init();
+            let count = self.sweep_part(0..len, |p, phi| visit(&mut s, p, phi));
+            return (s, count);
         }
+        let per = len.div_ceil(SWEEP_TASKS);
+        (0..len.div_ceil(per))
+            .into_par_iter()
+            .fold(
+                || (init(), 0usize),
+                |(mut s, count), task| {
+                    let range = task * per..((task + 1) * per).min(len);
+                    let c = self.sweep_part(range, |p, phi| visit(&mut s, p, phi));
+                    (s, count + c)
+                },
+            )
+            .reduce_with(|(mut a, ca), (b, cb)| {
+                merge(&mut a, b);
+                (a, ca + cb)
+            })
+            .unwrap_or_else(|| (init(), 0))
+    }
+}
+
+/// `a |= b` element by element (the merge of occupancy grids and bins).
+fn or_into(a: &mut [bool], b: Vec<bool>) {
+    for (x, y) in a.iter_mut().zip(b) {
+        *x |= y;
     }
 }
 
@@ -420,10 +513,10 @@ pub fn workspace_analysis(
     let values: Vec<Vec<f64>> =
         ranges.iter().zip(&counts).map(|(&(lo, hi), &m)| linspace(lo, hi, m)).collect();
 
-    let mut occ = vec![false; nx * ny];
     let use_closed = ws.rpr_arm().is_some();
     let nphi = phis.len();
-    let mut dex_hits = if !use_closed && nphi > 0 { vec![0u64; nx * ny] } else { Vec::new() };
+    // Sampled dexterity: per cell, a bit per tool angle met by some sample in it.
+    let with_dex = !use_closed && nphi > 0;
     let wrapped: Vec<f64> = phis.iter().map(|&p| wrap_angle(p)).collect();
     let inv = 1.0 / cell;
     let cell_of = |p: [f64; 2]| -> Option<usize> {
@@ -437,7 +530,7 @@ pub fn workspace_analysis(
     };
     let full_turn =
         model.joints[0].kind == JointKind::Revolute && ranges[0].1 - ranges[0].0 >= 2.0 * PI - 1e-12;
-    if opts.exploit_symmetry && full_turn && dex_hits.is_empty() {
+    if opts.exploit_symmetry && full_turn && !with_dex {
         // Sweep joints 2..n at q1 = lower limit, record reached distances from c1.
         let c1 = model.joints[0].v;
         // Radial bins a quarter cell wide, swept with steps four times finer so that no
@@ -467,20 +560,25 @@ pub fn workspace_analysis(
             })
             .fold(0.0, f64::max);
         let nb = (rmax * binv).ceil() as usize + 2;
-        let mut bins = vec![false; nb];
-        let samples = sweep(&model, &sub, |p, _| {
-            let b = ((p[0] - c1[0]).hypot(p[1] - c1[1]) * binv) as usize;
-            if b < nb {
-                bins[b] = true;
-            }
-        });
+        let grid = Grid::new(&model, &sub);
+        let (bins, samples) = grid.sweep(
+            opts.parallel,
+            || vec![false; nb],
+            |bins, p, _| {
+                let b = ((p[0] - c1[0]).hypot(p[1] - c1[1]) * binv) as usize;
+                if b < nb {
+                    bins[b] = true;
+                }
+            },
+            |a, b| or_into(a, b),
+        );
         // prefix counts of reached bins
         let mut pre = vec![0u32; nb + 1];
         for b in 0..nb {
             pre[b + 1] = pre[b] + bins[b] as u32;
         }
-        for iy in 0..ny {
-            for ix in 0..nx {
+        let raster_row = |iy: usize, row: &mut [bool]| {
+            for (ix, cell_occupied) in row.iter_mut().enumerate() {
                 let (xa, ya) = (x0 + ix as f64 * cell - c1[0], y0 + iy as f64 * cell - c1[1]);
                 let (xb, yb) = (xa + cell, ya + cell);
                 let nearx = if xa > 0.0 {
@@ -501,30 +599,46 @@ pub fn workspace_analysis(
                 let fary = ya.abs().max(yb.abs());
                 let lo = ((nearx.hypot(neary) * binv) as usize).min(nb);
                 let hi = ((farx.hypot(fary) * binv) as usize + 1).min(nb);
-                occ[iy * nx + ix] = pre[hi] > pre[lo];
+                *cell_occupied = pre[hi] > pre[lo];
             }
-        }
+        };
+        let mut occ = vec![false; nx * ny];
+        by_rows(opts.parallel, &mut occ, nx, |iy, row| {
+            raster_row(iy, row);
+            0
+        });
         let reachable = Region::finish([x0, y0], cell, nx, ny, occ, samples);
-        let (dexterous, method) = dexterous_closed_form(&ws, &reachable, phis);
+        let (dexterous, method) = dexterous_closed_form(&ws, &reachable, phis, opts.parallel);
         return Ok(WorkspaceAnalysis { reachable, dexterous, phis: phis.to_vec(), dexterity_method: method });
     }
-    let samples = sweep(&model, &values, |p, phi| {
-        if let Some(c) = cell_of(p) {
-            occ[c] = true;
-            if !dex_hits.is_empty() {
-                let ph = wrap_angle(phi);
-                for (k, &t) in wrapped.iter().enumerate() {
-                    if wrap_angle(ph - t).abs() <= opts.angle_tolerance {
-                        dex_hits[c] |= 1 << k;
+    let grid = Grid::new(&model, &values);
+    let ((occ, dex_hits), samples) = grid.sweep(
+        opts.parallel,
+        || (vec![false; nx * ny], if with_dex { vec![0u64; nx * ny] } else { Vec::new() }),
+        |(occ, dex_hits), p, phi| {
+            if let Some(c) = cell_of(p) {
+                occ[c] = true;
+                if with_dex {
+                    let ph = wrap_angle(phi);
+                    for (k, &t) in wrapped.iter().enumerate() {
+                        if wrap_angle(ph - t).abs() <= opts.angle_tolerance {
+                            dex_hits[c] |= 1 << k;
+                        }
                     }
                 }
             }
-        }
-    });
+        },
+        |(occ, hits), (o, h)| {
+            or_into(occ, o);
+            for (x, y) in hits.iter_mut().zip(h) {
+                *x |= y;
+            }
+        },
+    );
     let reachable = Region::finish([x0, y0], cell, nx, ny, occ, samples);
 
     let (dexterous, method) = if nphi == 0 || ws.rpr_arm().is_some() {
-        dexterous_closed_form(&ws, &reachable, phis)
+        dexterous_closed_form(&ws, &reachable, phis, opts.parallel)
     } else {
         let full: u64 = if nphi >= 64 { u64::MAX } else { (1u64 << nphi) - 1 };
         let dex: Vec<bool> = dex_hits.iter().map(|&h| h & full == full).collect();
@@ -533,12 +647,30 @@ pub fn workspace_analysis(
     Ok(WorkspaceAnalysis { reachable, dexterous, phis: phis.to_vec(), dexterity_method: method })
 }
 
+/// Calls `row(iy, cells)` for each row of the row-major grid `grid` (`nx` cells wide),
+/// across rayon's current pool when `parallel`, and returns the sum of what the rows
+/// return. Each row is its own, so the result does not depend on the split.
+fn by_rows(
+    parallel: bool,
+    grid: &mut [bool],
+    nx: usize,
+    row: impl Fn(usize, &mut [bool]) -> usize + Sync,
+) -> usize {
+    if parallel && rayon::current_num_threads() > 1 {
+        grid.par_chunks_mut(nx).enumerate().map(|(iy, r)| row(iy, r)).sum()
+    } else {
+        grid.chunks_mut(nx).enumerate().map(|(iy, r)| row(iy, r)).sum()
+    }
+}
+
 /// The dexterous region by exact closed-form tests of each reachable cell's centre
-/// (`None` when no angles were asked or the arm has no closed form).
+/// (`None` when no angles were asked or the arm has no closed form); by rows across
+/// rayon's pool when `parallel`.
 fn dexterous_closed_form(
     ws: &Workspace,
     reachable: &Region,
     phis: &[f64],
+    parallel: bool,
 ) -> (Option<Region>, Option<DexterityMethod>) {
     let Some(arm) = ws.rpr_arm() else { return (None, None) };
     if phis.is_empty() {
@@ -546,19 +678,20 @@ fn dexterous_closed_form(
     }
     let (nx, ny) = (reachable.nx, reachable.ny);
     let mut dex = vec![false; nx * ny];
-    let mut tests = 0;
-    for iy in 0..ny {
-        for ix in 0..nx {
+    let tests = by_rows(parallel, &mut dex, nx, |iy, row| {
+        let mut tests = 0;
+        for (ix, dexterous) in row.iter_mut().enumerate() {
             if !reachable.occupied[iy * nx + ix] {
                 continue;
             }
             let c = reachable.cell_centre(ix, iy);
-            dex[iy * nx + ix] = phis.iter().all(|&phi| {
+            *dexterous = phis.iter().all(|&phi| {
                 tests += 1;
                 arm.solve(PlanarPose::new(c[0], c[1], phi)).is_ok_and(|s| s.iter().any(|b| b.within_limits))
             });
         }
-    }
+        tests
+    });
     (
         Some(Region::finish(reachable.origin, reachable.cell, nx, ny, dex, tests)),
         Some(DexterityMethod::ClosedForm),

@@ -150,3 +150,86 @@ fn workspace_errors() {
     assert!(workspace_analysis(&robot, &[], &opts(0)).is_err());
     assert!(workspace_analysis(&robot, &[f64::NAN], &opts(16)).is_err());
 }
+
+/// `workspace_analysis` with `parallel: true` on pools of 2 and 3 threads equals the serial
+/// computation (`parallel: false`) exactly: every cell, area, bound, outline and count.
+fn assert_parallel_equals_serial(robot: &Robot, phis: &[f64], o: &WorkspaceOptions) {
+    let serial = workspace_analysis(robot, phis, &WorkspaceOptions { parallel: false, ..o.clone() }).unwrap();
+    for threads in [2, 3] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let par = pool
+            .install(|| workspace_analysis(robot, phis, &WorkspaceOptions { parallel: true, ..o.clone() }))
+            .unwrap();
+        assert!(
+            par == serial,
+            "{}: {threads} threads differ from serial (phis {phis:?}, {o:?})",
+            robot.name()
+        );
+    }
+}
+
+#[test]
+fn parallel_workspace_equals_serial_on_the_report_arm() {
+    let robot = Robot::report_arm();
+    for exploit_symmetry in [true, false] {
+        let o = WorkspaceOptions { exploit_symmetry, ..opts(48) };
+        assert_parallel_equals_serial(&robot, &[], &o);
+        assert_parallel_equals_serial(&robot, &[0.0, FRAC_PI_2], &o);
+    }
+    assert_parallel_equals_serial(&robot, &[0.3], &WorkspaceOptions::default());
+    // The 2R arm: symmetry shortcut, and the sampled dexterity (angle masks merged by OR).
+    assert_parallel_equals_serial(&two_r(1.0, 0.5), &[], &opts(64));
+    assert_parallel_equals_serial(&two_r(1.0, 0.5), &[0.0, 1.0], &opts(64));
+}
+
+/// A random planar chain: revolute joints act about z, prismatic ones slide in the plane
+/// (alpha = +-pi/2 turns the joint axis between the two, as on the report's arm); limits
+/// that do not make a full turn, so the general sweep (no shortcut) runs.
+fn planar_chain(kinds: &[bool], lengths: &[f64], spans: &[f64]) -> Robot {
+    let mut vertical = true; // the current joint axis is the base z
+    let joints = kinds
+        .iter()
+        .enumerate()
+        .map(|(i, &revolute)| {
+            let a = if i == 0 { 0.0 } else { lengths[i - 1] };
+            let alpha = match (vertical, revolute) {
+                (true, false) => FRAC_PI_2,
+                (false, true) => -FRAC_PI_2,
+                _ => 0.0,
+            };
+            vertical = revolute;
+            let (kind, lim) = if revolute {
+                (
+                    JointKind::Revolute,
+                    Limits { lower: -spans[i], upper: 0.5 * spans[i], velocity: 1.0, effort: 1.0 },
+                )
+            } else {
+                (
+                    JointKind::Prismatic,
+                    Limits { lower: 0.0, upper: 0.3 * spans[i], velocity: 1.0, effort: 1.0 },
+                )
+            };
+            Joint::new(format!("q{}", i + 1), kind, DhRow::new(alpha, a, 0.0, 0.0)).with_limits(lim)
+        })
+        .collect();
+    let tool = DhRow::new(0.0, lengths[kinds.len() - 1], 0.0, 0.0);
+    Robot::new("random planar", Convention::Modified, Vector3::zeros(), joints, tool).unwrap()
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(8))]
+
+    #[test]
+    fn parallel_workspace_equals_serial_on_random_planar_arms(
+        kinds in proptest::collection::vec(proptest::bool::ANY, 1..=4),
+        lengths in proptest::collection::vec(0.1..1.5f64, 4),
+        spans in proptest::collection::vec(0.3..3.0f64, 4),
+        phi in -3.0..3.0f64,
+        symmetric in proptest::bool::ANY,
+    ) {
+        let robot = planar_chain(&kinds, &lengths, &spans);
+        let o = WorkspaceOptions { resolution: 24, exploit_symmetry: symmetric, ..Default::default() };
+        assert_parallel_equals_serial(&robot, &[], &o);
+        assert_parallel_equals_serial(&robot, &[phi], &o);
+    }
+}
