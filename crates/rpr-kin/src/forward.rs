@@ -105,8 +105,10 @@ impl Rt {
 pub(crate) enum Twist {
     /// alpha = 0.
     Zero,
-    /// alpha = ±pi/2 (`sa` = ±1, `ca` = 0 exactly: the fl(pi/2) residue of 6e-17 is dropped).
-    Quarter(f64),
+    /// alpha = +pi/2 (`sa` = 1, `ca` = 0 exactly: the fl(pi/2) residue of 6e-17 is dropped).
+    QuarterUp,
+    /// alpha = −pi/2 (`sa` = −1, `ca` = 0 exactly).
+    QuarterDown,
     /// alpha = pi.
     Half,
     /// Any other angle, as (sin, cos).
@@ -119,7 +121,7 @@ impl Twist {
         if alpha == 0.0 {
             Twist::Zero
         } else if ca.abs() < 1e-15 {
-            Twist::Quarter(sa.signum())
+            if sa > 0.0 { Twist::QuarterUp } else { Twist::QuarterDown }
         } else if sa.abs() < 1e-15 && ca < 0.0 {
             Twist::Half
         } else {
@@ -141,12 +143,22 @@ pub(crate) struct JointConst {
     /// (sin, cos) of the theta offset (used by prismatic joints and the tool).
     pub st: f64,
     pub ct: f64,
+    /// The row turns about z: a revolute joint, or a nonzero theta offset.
+    pub turns: bool,
+    /// The row shifts along x (a != 0).
+    pub shifts_x: bool,
+    /// The row shifts along z: a prismatic joint, or a nonzero d offset.
+    pub shifts_z: bool,
 }
 
 impl JointConst {
-    fn new(kind: JointKind, modified: bool, row: &rpr_dh::DhRow) -> JointConst {
+    /// `is_joint` is false for the tool's row (no joint variable).
+    fn new(kind: JointKind, modified: bool, row: &rpr_dh::DhRow, is_joint: bool) -> JointConst {
         let (st, ct) = row.theta.sin_cos();
         JointConst {
+            turns: (is_joint && kind == JointKind::Revolute) || row.theta != 0.0,
+            shifts_x: row.a != 0.0,
+            shifts_z: (is_joint && kind == JointKind::Prismatic) || row.d != 0.0,
             kind,
             modified,
             twist: Twist::new(row.alpha),
@@ -166,13 +178,8 @@ impl Rt {
         let (y, z) = (self.y, self.z);
         match tw {
             Twist::Zero => {}
-            Twist::Quarter(s) => {
-                if s > 0.0 {
-                    (self.y, self.z) = (z, neg(y));
-                } else {
-                    (self.y, self.z) = (neg(z), y);
-                }
-            }
+            Twist::QuarterUp => (self.y, self.z) = (z, neg(y)),
+            Twist::QuarterDown => (self.y, self.z) = (neg(z), y),
             Twist::Half => (self.y, self.z) = (neg(y), neg(z)),
             Twist::General(sa, ca) => {
                 self.y = lin2(y, ca, z, sa);
@@ -192,10 +199,8 @@ impl Rt {
     /// `self · Trans(axis k, l)` (k = 0: x, 2: z).
     #[inline(always)]
     fn trans(&mut self, k: usize, l: f64) {
-        if l != 0.0 {
-            let col = if k == 0 { self.x } else { self.z };
-            self.p = [self.p[0] + col[0] * l, self.p[1] + col[1] * l, self.p[2] + col[2] * l];
-        }
+        let col = if k == 0 { self.x } else { self.z };
+        self.p = [self.p[0] + col[0] * l, self.p[1] + col[1] * l, self.p[2] + col[2] * l];
     }
 
     /// `self · T(row)` for a compiled row with joint value `q` (0 for the tool).
@@ -210,25 +215,32 @@ impl Rt {
             (true, JointKind::Prismatic) => (jc.st, jc.ct, jc.d + q),
             (false, _) => (jc.st, jc.ct, jc.d),
         };
-        let skip_rz = !is_joint || jc.kind == JointKind::Prismatic;
         if jc.modified {
             // RotX(alpha) TransX(a) | RotZ(theta) TransZ(d)
             self.rot_x(jc.twist);
-            self.trans(0, jc.a);
+            if jc.shifts_x {
+                self.trans(0, jc.a);
+            }
             let axis = Axis { z: Vector3::from(self.z), p: Vector3::from(self.p) };
-            if !(skip_rz && jc.theta == 0.0) {
+            if jc.turns {
                 self.rot_z(theta_s, theta_c);
             }
-            self.trans(2, d);
+            if jc.shifts_z {
+                self.trans(2, d);
+            }
             axis
         } else {
             // | RotZ(theta) TransZ(d) TransX(a) RotX(alpha)
             let axis = Axis { z: Vector3::from(self.z), p: Vector3::from(self.p) };
-            if !(skip_rz && jc.theta == 0.0) {
+            if jc.turns {
                 self.rot_z(theta_s, theta_c);
             }
-            self.trans(2, d);
-            self.trans(0, jc.a);
+            if jc.shifts_z {
+                self.trans(2, d);
+            }
+            if jc.shifts_x {
+                self.trans(0, jc.a);
+            }
             self.rot_x(jc.twist);
             axis
         }
@@ -252,8 +264,8 @@ fn rt_or_none(p: &nalgebra::Isometry3<f64>) -> Option<Rt> {
 /// The robot's rows in hot-path form (done once, in [`Workspace::new`]): the joints, then the tool.
 pub(crate) fn compile(robot: &Robot) -> (Vec<JointConst>, JointConst) {
     let modified = robot.convention() == rpr_dh::Convention::Modified;
-    let joints = robot.joints().iter().map(|j| JointConst::new(j.kind, modified, &j.dh)).collect();
-    (joints, JointConst::new(JointKind::Revolute, modified, robot.tool()))
+    let joints = robot.joints().iter().map(|j| JointConst::new(j.kind, modified, &j.dh, true)).collect();
+    (joints, JointConst::new(JointKind::Revolute, modified, robot.tool(), false))
 }
 
 /// The forward recursion on compiled rows. `frames` has n + 1 entries; `axes`, when
@@ -267,16 +279,17 @@ pub(crate) fn fk_core(
     mut axes: Option<&mut [Axis]>,
 ) {
     let n = joints.len();
+    let (frames, tool_frame) = frames.split_at_mut(n);
     let mut t = Rt::IDENTITY;
-    for i in 0..n {
-        let ax = t.apply_row(&joints[i], q[i], true);
+    for (i, ((jc, &qi), frame)) in joints.iter().zip(q).zip(frames).enumerate() {
+        let ax = t.apply_row(jc, qi, true);
         if let Some(a) = axes.as_deref_mut() {
             a[i] = ax;
         }
-        frames[i] = t.to_pose();
+        *frame = t.to_pose();
     }
     t.apply_row(tool, 0.0, false);
-    frames[n] = t.to_pose();
+    tool_frame[0] = t.to_pose();
 }
 
 /// Every joint frame and the tool pose, into the workspace: entry i of the returned slice
