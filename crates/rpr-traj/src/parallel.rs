@@ -45,6 +45,8 @@
 //! [`BLOCK_CHUNKS`] of each). Per block: rayon's bookkeeping. Nothing per sample, except
 //! what the caller's `fold` allocates ([`Sampler::collect_par`] clones every sample).
 
+use std::ops::ControlFlow;
+
 use rayon::prelude::*;
 
 use crate::error::TrajError;
@@ -229,7 +231,10 @@ impl<'a> Sampler<'a> {
         self.fold_chunks_par(
             || SampleBuf::new(n),
             |b, _, s| b.push(s),
-            |b| b.drain_into(&mut scratch, &mut f),
+            |b| {
+                b.drain_into(&mut scratch, &mut f);
+                ControlFlow::Continue(())
+            },
         )
     }
 
@@ -241,7 +246,14 @@ impl<'a> Sampler<'a> {
     /// The first sample that fails (see [`JointEvaluator::eval`]).
     pub fn collect_par(self) -> Result<(Vec<Sample>, LimitReport), TrajError> {
         let mut out = Vec::with_capacity(self.len());
-        let report = self.fold_chunks_par(Vec::new, |v, _, s| v.push(s.clone()), |v| out.append(v))?;
+        let report = self.fold_chunks_par(
+            Vec::new,
+            |v, _, s| v.push(s.clone()),
+            |v| {
+                out.append(v);
+                ControlFlow::Continue(())
+            },
+        )?;
         Ok((out, report))
     }
 
@@ -256,7 +268,9 @@ impl<'a> Sampler<'a> {
     ///   per-sample work such as formatting runs in parallel too;
     /// - `consume(acc)` receives each chunk's accumulator in time order, exactly once per
     ///   chunk; the accumulator is then reused for a later chunk, so `consume` must leave it
-    ///   empty (e.g. `buf.clear()`).
+    ///   empty (e.g. `buf.clear()`). It returns [`ControlFlow::Break`] to stop early (a
+    ///   reader that went away): no further chunk is computed or handed out, and the report
+    ///   returned covers the chunks handed out.
     ///
     /// The samples folded, their order within each chunk, the chunks and the report are those
     /// of the serial sampler, whatever the thread count. On an error, the chunk holding it
@@ -280,7 +294,10 @@ impl<'a> Sampler<'a> {
     ///     .fold_chunks_par(
     ///         || 0.0f64,
     ///         |peak, _, s| *peak = peak.max(s.tau[0].abs()),
-    ///         |peak| peaks.push(std::mem::take(peak)),
+    ///         |peak| {
+    ///             peaks.push(std::mem::take(peak));
+    ///             std::ops::ControlFlow::Continue(())
+    ///         },
     ///     )
     ///     .unwrap();
     /// assert_eq!(peaks.len(), 10_001usize.div_ceil(rpr_traj::SAMPLE_CHUNK));
@@ -295,7 +312,7 @@ impl<'a> Sampler<'a> {
         T: Send,
         I: Fn() -> T + Sync,
         F: Fn(&mut T, u64, &Sample) + Sync,
-        C: FnMut(&mut T),
+        C: FnMut(&mut T) -> ControlFlow<()>,
     {
         let mut report = self.limit_report().clone();
         if self.failed {
@@ -375,12 +392,14 @@ impl<'a> Sampler<'a> {
                                     fold(&mut slot.acc, slot.first + k as u64, s);
                                 }
                                 Err(e) => {
-                                    consume(&mut slot.acc);
+                                    let _ = consume(&mut slot.acc);
                                     return Err(e);
                                 }
                             }
                         }
-                        consume(&mut slot.acc);
+                        if consume(&mut slot.acc).is_break() {
+                            return Ok(report);
+                        }
                         let (h, q) = self.eval.carried();
                         have = h;
                         exact.copy_from_slice(q);
@@ -394,11 +413,12 @@ impl<'a> Sampler<'a> {
                     let r = k * n..(k + 1) * n;
                     report.record(slot.times[k].t, &slot.qd[r.clone()], &slot.tau[r]);
                 }
-                if slot.done > 0 {
-                    consume(&mut slot.acc);
-                }
+                let flow = if slot.done > 0 { consume(&mut slot.acc) } else { ControlFlow::Continue(()) };
                 if let Some(e) = slot.error.take() {
                     return Err(e);
+                }
+                if flow.is_break() {
+                    return Ok(report);
                 }
                 let (h, q) = slot.eval.carried();
                 have = h;
@@ -413,7 +433,7 @@ impl<'a> Sampler<'a> {
         mut self,
         init: impl Fn() -> T,
         fold: impl Fn(&mut T, u64, &Sample),
-        mut consume: impl FnMut(&mut T),
+        mut consume: impl FnMut(&mut T) -> ControlFlow<()>,
     ) -> Result<LimitReport, TrajError> {
         let mut acc = init();
         let (mut index, mut in_chunk) = (0u64, 0usize);
@@ -422,7 +442,7 @@ impl<'a> Sampler<'a> {
                 Ok(s) => fold(&mut acc, index, s),
                 Err(e) => {
                     if in_chunk > 0 {
-                        consume(&mut acc);
+                        let _ = consume(&mut acc);
                     }
                     return Err(e);
                 }
@@ -430,12 +450,14 @@ impl<'a> Sampler<'a> {
             index += 1;
             in_chunk += 1;
             if in_chunk == SAMPLE_CHUNK {
-                consume(&mut acc);
                 in_chunk = 0;
+                if consume(&mut acc).is_break() {
+                    return Ok(self.limit_report().clone());
+                }
             }
         }
         if in_chunk > 0 {
-            consume(&mut acc);
+            let _ = consume(&mut acc);
         }
         Ok(self.limit_report().clone())
     }

@@ -92,13 +92,57 @@ fn collect_and_fold_equal_serial() {
     let mut chunks: Vec<Vec<u64>> = Vec::new();
     Sampler::new(&s.robot, &traj)
         .unwrap()
-        .fold_chunks_par(Vec::new, |v: &mut Vec<u64>, k, _| v.push(k), |v| chunks.push(std::mem::take(v)))
+        .fold_chunks_par(
+            Vec::new,
+            |v: &mut Vec<u64>, k, _| v.push(k),
+            |v| {
+                chunks.push(std::mem::take(v));
+                std::ops::ControlFlow::Continue(())
+            },
+        )
         .unwrap();
     let total = want.samples.len() as u64;
     assert_eq!(chunks.len() as u64, total.div_ceil(SAMPLE_CHUNK as u64));
     let flat: Vec<u64> = chunks.iter().flatten().copied().collect();
     assert_eq!(flat, (0..total).collect::<Vec<_>>());
     assert!(chunks[..chunks.len() - 1].iter().all(|c| c.len() == SAMPLE_CHUNK));
+}
+
+#[test]
+fn consume_can_stop_early() {
+    let s = scenario("pick-place.toml");
+    let mut traj = s.trajectory.clone();
+    traj.dt = 1e-4;
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let (mut chunks, mut folded) = (0, 0);
+        let counted = std::sync::atomic::AtomicUsize::new(0);
+        pool.install(|| {
+            Sampler::new(&s.robot, &traj)
+                .unwrap()
+                .fold_chunks_par(
+                    || 0usize,
+                    |n, _, _| {
+                        *n += 1;
+                        counted.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    },
+                    |n| {
+                        chunks += 1;
+                        folded += std::mem::take(n);
+                        if chunks == 3 {
+                            std::ops::ControlFlow::Break(())
+                        } else {
+                            std::ops::ControlFlow::Continue(())
+                        }
+                    },
+                )
+                .unwrap();
+        });
+        assert_eq!((chunks, folded), (3, 3 * SAMPLE_CHUNK), "{threads} threads");
+        // At most the first block was computed.
+        let computed = counted.into_inner();
+        assert!(computed <= rpr_traj::BLOCK_CHUNKS * SAMPLE_CHUNK, "{computed} samples computed");
+    }
 }
 
 #[test]
