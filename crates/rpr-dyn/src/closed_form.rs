@@ -78,20 +78,20 @@ const TOL: f64 = 1e-9;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RprClosedForm {
     /// Joint offsets added to q (theta1 rad, d2 m, theta3 rad).
-    offset: Vector3<f64>,
-    l1: f64,
-    mu: f64,
-    k: f64,
-    j3: f64,
+    pub(crate) offset: Vector3<f64>,
+    pub(crate) l1: f64,
+    pub(crate) mu: f64,
+    pub(crate) k: f64,
+    pub(crate) j3: f64,
     /// J1 + J3 + mu l1²
-    c0: f64,
+    pub(crate) c0: f64,
     /// mu l1
-    mul1: f64,
+    pub(crate) mul1: f64,
     /// A = m1 r1 + mu l1
-    a: f64,
+    pub(crate) a: f64,
     /// In-plane gravity (gx, gy), m/s^2.
-    gx: f64,
-    gy: f64,
+    pub(crate) gx: f64,
+    pub(crate) gy: f64,
 }
 
 impl RprClosedForm {

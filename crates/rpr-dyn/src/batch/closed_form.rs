@@ -11,10 +11,10 @@
 //! through the same arithmetic, so it gives bit-for-bit the serial result.
 
 use rayon::prelude::*;
+use rpr_dh::trig::{SINCOS_LIMIT, mad, sin_cos_kernel};
 use rpr_dh::{Robot, check_len};
 
 use crate::{DynError, RprClosedForm};
-use rpr_dh::trig::{SINCOS_LIMIT, mad, sin_cos_kernel};
 
 /// States per rayon task in [`RprBatch::tau_par`]: large enough that the split costs
 /// nothing, small enough that 2–16 cores share 10^5 states evenly.
@@ -75,37 +75,28 @@ pub struct RprBatch {
 }
 
 impl RprBatch {
-    /// Reads the arm's lengths, masses, inertias, offsets and gravity; the structure errors
-    /// are those of [`RprClosedForm::from_robot`] ([`DynError::NotRpr`]).
+    /// Reads the arm's lengths, masses, inertias, offsets and gravity through
+    /// [`RprClosedForm::from_robot`] (whose structure errors, [`DynError::NotRpr`], it
+    /// returns) and folds the products the kernel needs.
     pub fn from_robot(robot: &Robot) -> Result<RprBatch, DynError> {
         let scalar = RprClosedForm::from_robot(robot)?;
-        let j = robot.joints();
-        let (l1, m1, m2, m3) = (j[1].dh.a, j[0].link.mass, j[1].link.mass, j[2].link.mass);
-        let (r1, r3) = (j[0].link.com.x, j[2].link.com.x);
-        let (izz1, iyy2, izz3) =
-            (j[0].link.inertia[(2, 2)], j[1].link.inertia[(1, 1)], j[2].link.inertia[(2, 2)]);
-        let mu = m2 + m3;
-        let k = m3 * r3;
-        let j1 = izz1 + m1 * r1 * r1 + iyy2;
-        let j3 = izz3 + m3 * r3 * r3;
-        let a = m1 * r1 + mu * l1;
-        let g = robot.gravity();
+        let f = &scalar;
         let c = Constants {
-            o1: j[0].dh.theta,
-            o2: j[1].dh.d,
-            o3: j[2].dh.theta,
-            mu,
-            k,
-            kl1: k * l1,
-            j3,
-            c0: j1 + j3 + mu * l1 * l1,
-            mul1: mu * l1,
-            agx: a * g.x,
-            agy: a * g.y,
-            mugx: mu * g.x,
-            mugy: mu * g.y,
-            kgx: k * g.x,
-            kgy: k * g.y,
+            o1: f.offset.x,
+            o2: f.offset.y,
+            o3: f.offset.z,
+            mu: f.mu,
+            k: f.k,
+            kl1: f.k * f.l1,
+            j3: f.j3,
+            c0: f.c0,
+            mul1: f.mul1,
+            agx: f.a * f.gx,
+            agy: f.a * f.gy,
+            mugx: f.mu * f.gx,
+            mugy: f.mu * f.gy,
+            kgx: f.k * f.gx,
+            kgy: f.k * f.gy,
         };
         Ok(RprBatch { c, scalar })
     }
