@@ -65,7 +65,8 @@ if [ "$RUN_PEERS" = 1 ]; then
   fi
 fi
 
-log "criterion benches (--warm-up-time $WARM --measurement-time $MEAS)"
+LOAD0="$(cut -d' ' -f1-3 /proc/loadavg)"
+log "criterion benches (--warm-up-time $WARM --measurement-time $MEAS); load average $LOAD0"
 # One bench binary failing must not lose the others' numbers: run each target on its own.
 FAILED=()
 for target in $(cargo metadata --format-version 1 --no-deps | python3 -c '
@@ -88,10 +89,11 @@ done
 log "done in $(( $(date +%s) - START )) s; table:"
 CPU="$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)"
 python3 - "$CRITERION_HOME" "$PEER_JSON" "$CPU" "$(date -u '+%Y-%m-%d %H:%M UTC')" \
-  "$(rustc --version)" "$(git rev-parse --short HEAD 2>/dev/null || echo '?')" "$(nproc)" "${OUT:-}" <<'PY'
+  "$(rustc --version)" "$(git rev-parse --short HEAD 2>/dev/null || echo '?')" "$(nproc)" "${OUT:-}" \
+  "$LOAD0" "$(cut -d' ' -f1-3 /proc/loadavg)" <<'PY'
 import json, os, sys
 
-crit, peer_json, cpu, date, rustc, rev, ncpu, out = sys.argv[1:9]
+crit, peer_json, cpu, date, rustc, rev, ncpu, out, load0, load1 = sys.argv[1:11]
 
 # rpr bench id -> the Pinocchio / C++ row it answers (prefix match on the peer's label).
 PEERS = {
@@ -143,7 +145,7 @@ def key(r):
     return [(0, int(p)) if p.isdigit() else (1, p) for p in parts]
 
 lines = []
-lines.append(f"rpr benchmarks, {date}; CPU: {cpu} ({ncpu} cores); {rustc}; rpr {rev}")
+lines.append(f"rpr benchmarks, {date}; CPU: {cpu} ({ncpu} cores); {rustc}; rpr {rev}; load average (1, 5, 15 min) {load0} at the start of the criterion runs, {load1} at the end")
 lines.append("medians of criterion (rpr) and of the C++ peer bench (Pinocchio 4.1, -O3 -march=native) in one sitting;")
 lines.append("ratio = rpr / peer (below 1: rpr faster). Per-state times for batch benches (Throughput::Elements).")
 lines.append("")
@@ -161,6 +163,23 @@ if peers:
     lines.append("Peer bench, all rows (ns per call or per state):")
     for k, v in peers.items():
         lines.append(f"  {k:<52} {v:9.1f}")
+# Two cores: every `X_parallel` bench beside its serial twin (`X_serial`, else `X`).
+by_id = {bid: (med, elements) for bid, med, elements in rows}
+pairs = []
+for bid, med, _ in sorted(rows, key=key):
+    if bid.endswith("_parallel"):
+        base = bid[: -len("_parallel")]
+        serial = next((c for c in (base + "_serial", base) if c in by_id), None)
+        if serial:
+            pairs.append((serial, bid, by_id[serial][0], med))
+if pairs:
+    lines.append("")
+    lines.append(f"Serial against parallel ({ncpu} cores; speed-up = serial / parallel median):")
+    lines.append("")
+    lines.append("| serial bench | median | parallel bench | median | speed-up |")
+    lines.append("|---|---:|---|---:|---:|")
+    for serial, par, ms, mp in pairs:
+        lines.append(f"| {serial} | {fmt_ns(ms)} | {par} | {fmt_ns(mp)} | {ms / mp:.2f}x |")
 text = "\n".join(lines)
 print(text)
 if out:
