@@ -243,15 +243,22 @@ impl RprArm {
         // nothing after the sqrt but one of them.
         let aw = trig::atan2(w[1], w[0]) - self.beta0;
         let sg = self.sigma * trig::atan2(r, self.l1);
-        let one = |branch: RprBranch, q2: f64, th: f64| -> RprSolution {
-            let q1 = fit_angle(self.s1 * th, &self.limits[0]);
-            let q3 = fit_angle(self.s3 * (phi - self.phi0 - th), &self.limits[2]);
-            // `&`, not `&&`: no data-dependent branches
-            let within_limits =
-                inside(&self.limits[0], q1) & inside(&self.limits[1], q2) & inside(&self.limits[2], q3);
-            RprSolution { q: [q1, q2, q3], branch, within_limits }
-        };
-        Ok([one(RprBranch::D2Plus, r - self.bu, aw - sg), one(RprBranch::D2Minus, -r - self.bu, aw + sg)])
+        Ok([
+            self.branch(RprBranch::D2Plus, phi, r - self.bu, aw - sg),
+            self.branch(RprBranch::D2Minus, phi, -r - self.bu, aw + sg),
+        ])
+    }
+
+    /// One branch's joint vector from its slide `q2` and base angle `th` (rad), wrapped and
+    /// checked against the limits.
+    #[inline(always)]
+    fn branch(&self, branch: RprBranch, phi: f64, q2: f64, th: f64) -> RprSolution {
+        let q1 = fit_angle(self.s1 * th, &self.limits[0]);
+        let q3 = fit_angle(self.s3 * (phi - self.phi0 - th), &self.limits[2]);
+        // `&`, not `&&`: no data-dependent branches
+        let within_limits =
+            inside(&self.limits[0], q1) & inside(&self.limits[1], q2) & inside(&self.limits[2], q3);
+        RprSolution { q: [q1, q2, q3], branch, within_limits }
     }
 }
 
