@@ -29,6 +29,8 @@
 //! rotation about z (revolute, rad) or a translation along z (prismatic, m).
 #![deny(missing_docs)]
 
+#[cfg(feature = "alloc-count")]
+pub mod alloc_count;
 mod angle;
 mod dh;
 mod error;

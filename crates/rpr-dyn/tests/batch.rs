@@ -1,11 +1,8 @@
 //! Batch evaluation: the vectorised sine–cosine against std, the batched closed form
 //! against the scalar one, the batched RNEA against RNEA, parallel against serial (bit for
-//! bit), length errors, and a counting allocator proving the serial batch paths allocate
+//! bit), length errors, and the shared counting allocator (rpr_dh::alloc_count) proving the serial batch paths allocate
 //! nothing (the output buffers being the caller's).
-#![allow(unsafe_code)] // the GlobalAlloc impl of the counting allocator
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::f64::consts::PI;
 
 use nalgebra::Vector3;
@@ -17,35 +14,11 @@ use rpr_dyn::batch::{
 };
 use rpr_dyn::{DynError, DynWorkspace, RprClosedForm, rnea};
 
-// ---- counting allocator (per thread, so parallel tests do not disturb each other)
-
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|a| a.set(a.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|a| a.set(a.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static ALLOC: rpr_dh::alloc_count::CountingAlloc = rpr_dh::alloc_count::CountingAlloc;
 
 fn allocations_in(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(|a| a.get());
-    f();
-    ALLOCATIONS.with(|a| a.get()) - before
+    rpr_dh::alloc_count::count(f).1
 }
 
 // ---- helpers
