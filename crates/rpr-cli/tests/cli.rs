@@ -152,6 +152,82 @@ fn traj_pick_place_csv_has_physics_torques() {
     assert!(err.contains("peak |tau|") && err.contains("effort limit"), "{err}");
 }
 
+/// `rpr traj` samples and formats on all cores; its output equals the rows of the serial
+/// library sampler (`Sampler::for_each`, one thread), byte for byte, and the same with
+/// `RAYON_NUM_THREADS=1`: CSV and JSON, 10^4 to 2 10^4 samples (many chunks).
+#[test]
+fn traj_on_all_cores_equals_the_serial_library_sampler() {
+    use rpr_cli::commands::traj::{header, push_row, row_values};
+    use rpr_cli::output::Format;
+    for file in ["configs/scenarios/pick-place.toml", "configs/scenarios/ik-circle.toml"] {
+        let scenario = rpr_traj::Scenario::from_file(root().join(file)).unwrap();
+        let mut traj = scenario.trajectory.clone();
+        traj.dt = 1e-4;
+        for (format, name) in [(Format::Csv, "csv"), (Format::Json, "json")] {
+            let mut rows = String::new();
+            let mut first = true;
+            rpr_traj::Sampler::new(&scenario.robot, &traj)
+                .unwrap()
+                .for_each(|s| {
+                    push_row(&mut rows, format, first, row_values(s));
+                    first = false;
+                })
+                .unwrap();
+            let out = rpr(&["traj", file, "--dt", "1e-4", "--format", name]);
+            assert!(out.status.success(), "{}", stderr(&out));
+            let text = String::from_utf8(out.stdout).unwrap();
+            let head = header(3);
+            let body = match format {
+                Format::Csv => text.strip_prefix(&format!("{}\n", head.join(","))).unwrap(),
+                _ => text.split_once("\"rows\": [\n").unwrap().1.strip_suffix("\n]}\n").unwrap(),
+            };
+            assert!(body == rows, "{file} {name}: rpr traj differs from the serial sampler");
+            let one = Command::new(env!("CARGO_BIN_EXE_rpr"))
+                .args(["traj", file, "--dt", "1e-4", "--format", name])
+                .env("RAYON_NUM_THREADS", "1")
+                .current_dir(root())
+                .output()
+                .unwrap();
+            assert!(
+                one.stdout == text.as_bytes() && one.stderr == out.stderr,
+                "{file} {name}: one thread differs"
+            );
+        }
+    }
+}
+
+/// `rpr workspace` splits its sweep and cell tests across cores: the numbers and the figure
+/// are the same on one thread (`RAYON_NUM_THREADS=1`, the serial path) and on all cores.
+#[test]
+fn workspace_on_all_cores_equals_one_thread() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut outputs = Vec::new();
+    for threads in ["1", "2"] {
+        let svg = dir.path().join(format!("ws{threads}.svg"));
+        let o = Command::new(env!("CARGO_BIN_EXE_rpr"))
+            .args([
+                "--robot",
+                "configs/planar-3r-standard.toml",
+                "workspace",
+                "--phi",
+                "0,0.5",
+                "--format",
+                "json",
+            ])
+            .args(["--resolution", "96", "--out", svg.to_str().unwrap()])
+            .env("RAYON_NUM_THREADS", threads)
+            .current_dir(root())
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        let mut v: Value = serde_json::from_slice(&o.stdout).unwrap();
+        v.as_object_mut().unwrap().remove("svg");
+        outputs.push((v, std::fs::read(&svg).unwrap()));
+    }
+    assert!(outputs[0] == outputs[1], "one thread and two threads differ");
+    assert!(outputs[0].0["reachable"]["cells"].as_u64().unwrap() > 100);
+}
+
 #[test]
 fn traj_json_is_arrays() {
     let v = json(&["traj", "configs/scenarios/ik-circle.toml"]);

@@ -1,7 +1,10 @@
 //! `rpr traj SCENARIO`: trajectory samples with torques, streamed.
 //!
-//! Each sample is written as soon as it is computed (rpr-traj's [`rpr_traj::Sampler`]
-//! reuses its buffers), so memory stays flat for any number of samples. Columns:
+//! Samples are computed and formatted on all cores in chunks of
+//! [`rpr_traj::SAMPLE_CHUNK`] ([`rpr_traj::Sampler::fold_chunks_par`]: the serial
+//! sampler's values bit for bit, so the output is the same on any number of threads;
+//! `RAYON_NUM_THREADS=1` runs on one) and written in time order as each block of chunks
+//! is done, so memory stays flat for any number of samples. Columns:
 //! `t,x,y,phi,q1..qN,qd1..qdN,qdd1..qddN,tau1..tauN`. At a via point where the
 //! acceleration jumps, the time appears twice (the values just before and just after).
 //! A limits summary goes to stderr: peak |tau| and |qd| per joint against the effort and
@@ -63,6 +66,26 @@ impl Peaks {
         self.samples += 1;
     }
 
+    /// Adds the peaks of `later`, samples that come after this one's: the result equals
+    /// adding those samples one by one (the earliest of equal peaks is kept).
+    pub fn merge(&mut self, later: &Peaks) {
+        for (mine, theirs) in [(&mut self.qd, &later.qd), (&mut self.tau, &later.tau)] {
+            for (p, &(v, t)) in mine.iter_mut().zip(theirs) {
+                if v.abs() > p.0.abs() {
+                    *p = (v, t);
+                }
+            }
+        }
+        self.samples += later.samples;
+    }
+
+    /// Back to no samples (keeps the buffers).
+    pub fn clear(&mut self) {
+        self.qd.fill((0.0, 0.0));
+        self.tau.fill((0.0, 0.0));
+        self.samples = 0;
+    }
+
     /// The summary: one line per joint and quantity, with the verdict.
     pub fn summary(&self, robot: &rpr_dh::Robot) -> String {
         let mut s = format!("rpr traj: {} samples; limits:\n", self.samples);
@@ -93,6 +116,16 @@ impl Peaks {
         });
         s
     }
+}
+
+/// One sample's row values in the column order of [`header`]: t, pose, q, qd, qdd, tau.
+pub fn row_values(s: &rpr_traj::Sample) -> impl Iterator<Item = f64> + '_ {
+    std::iter::once(s.t)
+        .chain(s.pose)
+        .chain(s.q.iter().copied())
+        .chain(s.qd.iter().copied())
+        .chain(s.qdd.iter().copied())
+        .chain(s.tau.iter().copied())
 }
 
 /// Appends one sample row (t, pose, q, qd, qdd, tau values) in `format`: a CSV line, a JSON
@@ -162,10 +195,9 @@ pub fn run(ctx: &mut Ctx<'_>, a: &TrajArgs) -> Result<()> {
     }
     let robot = &loaded.robot;
     let n = robot.dof();
-    let mut sampler = rpr_traj::Sampler::new(robot, &loaded.traj).map_err(traj_err)?;
+    let sampler = rpr_traj::Sampler::new(robot, &loaded.traj).map_err(traj_err)?;
     let head = header(n);
     let mut peaks = Peaks::new(n);
-    let mut buf = String::with_capacity(64 * head.len());
     let out = &mut *ctx.out;
     let w = |out: &mut dyn Write, s: &str| out.write_all(s.as_bytes()).map_err(CliError::output);
     match ctx.format {
@@ -181,27 +213,40 @@ pub fn run(ctx: &mut Ctx<'_>, a: &TrajArgs) -> Result<()> {
             w(out, &format!("{}\n", head.iter().map(|h| format!(" {h:>11}")).collect::<String>()))?
         }
     }
-    let mut first = true;
-    while let Some(s) = sampler.next_sample() {
-        let s = s.map_err(traj_err)?;
-        peaks.add(s.t, &s.qd, &s.tau);
-        buf.clear();
-        let values = std::iter::once(s.t)
-            .chain(s.pose.iter().copied())
-            .chain(s.q.iter().copied())
-            .chain(s.qd.iter().copied())
-            .chain(s.qdd.iter().copied())
-            .chain(s.tau.iter().copied());
-        push_row(&mut buf, ctx.format, first, values);
-        first = false;
-        w(out, &buf)?;
+    // Each chunk's rows are formatted on a worker into its own buffer, with the chunk's
+    // peaks; the buffers are written and the peaks merged in time order.
+    let format = ctx.format;
+    let mut write_error = None;
+    let sampled = sampler.fold_chunks_par(
+        || (String::with_capacity(24 * head.len() * rpr_traj::SAMPLE_CHUNK), Peaks::new(n)),
+        |(buf, chunk_peaks), k, s| {
+            chunk_peaks.add(s.t, &s.qd, &s.tau);
+            push_row(buf, format, k == 0, row_values(s));
+        },
+        |(buf, chunk_peaks)| {
+            peaks.merge(chunk_peaks);
+            chunk_peaks.clear();
+            let written = w(out, buf);
+            buf.clear();
+            match written {
+                Ok(()) => std::ops::ControlFlow::Continue(()),
+                Err(e) => {
+                    write_error = Some(e);
+                    std::ops::ControlFlow::Break(())
+                }
+            }
+        },
+    );
+    if let Some(e) = write_error {
+        return Err(e);
     }
+    let report = sampled.map_err(traj_err)?;
     if ctx.format == Format::Json {
         w(out, "\n]}\n")?;
     }
     out.flush().map_err(CliError::output)?;
     let mut summary = peaks.summary(robot);
-    for e in sampler.limit_report().excesses() {
+    for e in report.excesses() {
         summary.push_str(&format!("  warning: {e}\n"));
     }
     ctx.err.write_all(summary.as_bytes()).map_err(CliError::output)

@@ -104,8 +104,9 @@ pub fn collect(l: &Loaded) -> Result<MotionData> {
         ..MotionData::default()
     };
     let sampler = Sampler::new(&l.robot, &l.traj).map_err(traj_err)?;
+    // On all cores for long motions; the same samples as the serial sampler, bit for bit.
     sampler
-        .for_each(|s| {
+        .for_each_par(|s| {
             d.t.push(s.t);
             d.pose.push(s.pose);
             d.q.push(s.q.clone());
