@@ -7,8 +7,8 @@
 //! split: it depends neither on the thread count nor on the machine). Blocks of
 //! [`BLOCK_CHUNKS`] chunks are evaluated at a time on rayon's current thread pool, one
 //! [`JointEvaluator`] per chunk (created once per call and reused for every block), and
-//! handed to the caller in time order, block after block, so memory stays flat for any
-//! sample count.
+//! handed to the caller in time order on the calling thread while the pool computes the
+//! next block (two sets of chunk buffers), so memory stays flat for any sample count.
 //!
 //! # Why the result is the serial one, bit for bit
 //!
@@ -41,8 +41,8 @@
 //!
 //! # Allocation
 //!
-//! Per call: one evaluator and one chunk buffer per chunk of a block (at most
-//! [`BLOCK_CHUNKS`] of each). Per block: rayon's bookkeeping. Nothing per sample, except
+//! Per call: one evaluator and one chunk buffer per chunk of the two blocks in flight (at
+//! most 2 x [`BLOCK_CHUNKS`] of each). Per block: rayon's bookkeeping. Nothing per sample, except
 //! what the caller's `fold` allocates ([`Sampler::collect_par`] clones every sample).
 
 use std::ops::ControlFlow;
@@ -53,14 +53,15 @@ use crate::error::TrajError;
 use crate::joint_space::{JointEvaluator, Sample, Sampler};
 use crate::law::Side;
 use crate::limits::LimitReport;
-use crate::sample::SampleTime;
+use crate::sample::{SampleTime, SampleTimes};
 
 /// Samples per chunk of the parallel sampler: the unit of work of one rayon task and of
 /// one call of `consume` in [`Sampler::fold_chunks_par`] (about 0.2 ms of work for the
 /// report's arm; the last chunk may be shorter).
 pub const SAMPLE_CHUNK: usize = 512;
 
-/// Chunks evaluated at a time by the parallel sampler (memory: this many chunk buffers).
+/// Chunks evaluated at a time by the parallel sampler (memory: twice this many chunk
+/// buffers, one block handed out while the next is computed).
 pub const BLOCK_CHUNKS: usize = 16;
 
 #[cfg(test)]
@@ -146,6 +147,109 @@ impl<'a, T> Slot<'a, T> {
     }
 }
 
+/// Where the next block starts: the index of its first sample and the time before it.
+struct Cursor {
+    index: u64,
+    last: Option<SampleTime>,
+}
+
+impl Cursor {
+    /// Fills `slots` with the next chunks' times; returns how many chunks got any.
+    fn fill<T>(&mut self, times: &mut SampleTimes, slots: &mut [Slot<'_, T>]) -> usize {
+        let mut m = 0;
+        for slot in slots.iter_mut() {
+            slot.times.clear();
+            slot.times.extend(times.by_ref().take(SAMPLE_CHUNK));
+            if slot.times.is_empty() {
+                break;
+            }
+            slot.before = self.last;
+            slot.first = self.index;
+            self.index += slot.times.len() as u64;
+            self.last = slot.times.last().copied();
+            m += 1;
+        }
+        m
+    }
+}
+
+/// The seeds of a block: the first chunk's is the exact state; each later one is the state
+/// after evaluating the time just before it, chained from the exact state (`guesser` is
+/// scratch: its state and limits are overwritten).
+fn seed<T>(guesser: &mut JointEvaluator<'_>, slots: &mut [Slot<'_, T>], have: bool, exact: &[f64]) {
+    guesser.set_carried(have, exact);
+    for (c, slot) in slots.iter_mut().enumerate() {
+        if c > 0 {
+            if let Some(st) = slot.before {
+                // An error leaves the carried state as it was: the guess is the last one.
+                let _ = guesser.eval(st.t, st.side);
+            }
+        }
+        let (h, q) = guesser.carried();
+        slot.seed_have = h;
+        slot.seed_q.copy_from_slice(q);
+    }
+}
+
+/// Checks a computed block in time order against the exact state (`have`, `exact`, moved on
+/// to the block's end), recomputing with `ev` every chunk whose first sample differs. Returns
+/// how many chunks to hand out and the first error: the serial sampler's.
+fn verify<T>(
+    ev: &mut JointEvaluator<'_>,
+    slots: &mut [Slot<'_, T>],
+    init: &impl Fn() -> T,
+    fold: &impl Fn(&mut T, u64, &Sample),
+    have: &mut bool,
+    exact: &mut [f64],
+) -> (usize, Option<TrajError>) {
+    for (c, slot) in slots.iter_mut().enumerate() {
+        if c > 0 {
+            ev.set_carried(*have, exact);
+            let st = slot.times[0];
+            let s = match ev.eval(st.t, st.side) {
+                Ok(s) => s,
+                Err(e) => return (c, Some(e)),
+            };
+            if !slot.starts_with(&s.q) {
+                // Recompute the chunk serially, continuing from the exact first sample.
+                #[cfg(test)]
+                RECOMPUTED.with(|r| r.set(r.get() + 1));
+                slot.acc = init();
+                slot.qd.clear();
+                slot.tau.clear();
+                slot.error = None;
+                slot.done = 0;
+                let mut s = Ok(s);
+                for (k, st) in slot.times.iter().enumerate() {
+                    if k > 0 {
+                        s = ev.eval(st.t, st.side);
+                    }
+                    match s {
+                        Ok(s) => {
+                            slot.qd.extend_from_slice(&s.qd);
+                            slot.tau.extend_from_slice(&s.tau);
+                            fold(&mut slot.acc, slot.first + k as u64, s);
+                            slot.done += 1;
+                        }
+                        Err(e) => return (c + 1, Some(e)),
+                    }
+                }
+                let (h, q) = ev.carried();
+                *have = h;
+                exact.copy_from_slice(q);
+                continue;
+            }
+        }
+        if let Some(e) = slot.error.take() {
+            return (c + 1, Some(e));
+        }
+        let (h, q) = slot.eval.carried();
+        *have = h;
+        exact.copy_from_slice(q);
+    }
+    (slots.len(), None)
+}
+
 /// The samples of one chunk, structure of arrays (the buffer of [`Sampler::for_each_par`]).
 struct SampleBuf {
     n: usize,
@@ -206,7 +310,7 @@ impl<'a> Sampler<'a> {
     /// order, then returns the velocity and effort excesses. The samples, the report and the
     /// error are the serial ones, bit for bit (see the [module docs](crate::parallel)); `f`
     /// runs on the calling thread. Memory stays flat: at most
-    /// [`BLOCK_CHUNKS`] x [`SAMPLE_CHUNK`] samples are buffered.
+    /// 2 x [`BLOCK_CHUNKS`] x [`SAMPLE_CHUNK`] samples are buffered.
     ///
     /// # Errors
     /// The first sample that fails (see [`JointEvaluator::eval`]); `f` has seen every sample
@@ -327,103 +431,55 @@ impl<'a> Sampler<'a> {
         let (robot, traj) = self.eval.parts();
         let n = robot.dof();
         let nslots = BLOCK_CHUNKS.min(self.times.len().div_ceil(SAMPLE_CHUNK));
-        let mut slots = Vec::with_capacity(nslots);
-        for _ in 0..nslots {
-            slots.push(Slot::new(JointEvaluator::new(robot, traj)?, n, init()));
-        }
+        let make = || -> Result<Vec<Slot<'a, T>>, TrajError> {
+            (0..nslots).map(|_| Ok(Slot::new(JointEvaluator::new(robot, traj)?, n, init()))).collect()
+        };
+        // Two sets of chunks: one being handed out while the other is computed.
+        let two_blocks = self.times.len() > nslots * SAMPLE_CHUNK;
+        let mut sets = [make()?, if two_blocks { make()? } else { Vec::new() }];
         // The exact state at the start of the next chunk (the serial sampler's).
         let (mut have, mut exact) = {
             let (h, q) = self.eval.carried();
             (h, q.to_vec())
         };
-        let mut index = 0u64;
-        let mut last: Option<SampleTime> = None;
-        loop {
-            let mut m = 0;
-            for slot in slots.iter_mut() {
-                slot.times.clear();
-                slot.times.extend(self.times.by_ref().take(SAMPLE_CHUNK));
-                if slot.times.is_empty() {
-                    break;
+        let mut cursor = Cursor { index: 0, last: None };
+        let mut m = cursor.fill(&mut self.times, &mut sets[0]);
+        seed(&mut self.eval, &mut sets[0][..m], have, &exact);
+        sets[0][..m].par_iter_mut().for_each(|slot| slot.run(&fold));
+        let mut cur = 0;
+        while m > 0 {
+            let (upto, error) =
+                verify(&mut self.eval, &mut sets[cur][..m], &init, &fold, &mut have, &mut exact);
+            let [a, b] = &mut sets;
+            let (this, next) = if cur == 0 { (a, b) } else { (b, a) };
+            // Start the next block on the pool, then hand this one out on the calling thread.
+            let next_m = if error.is_none() { cursor.fill(&mut self.times, next) } else { 0 };
+            seed(&mut self.eval, &mut next[..next_m], have, &exact);
+            let mut stopped = false;
+            rayon::in_place_scope(|scope| {
+                let (next, fold) = (&mut next[..next_m], &fold);
+                if !next.is_empty() {
+                    scope.spawn(move |_| next.par_iter_mut().for_each(|slot| slot.run(fold)));
                 }
-                slot.before = last;
-                slot.first = index;
-                index += slot.times.len() as u64;
-                last = slot.times.last().copied();
-                m += 1;
-            }
-            if m == 0 {
-                break;
-            }
-            // Seeds: the first chunk's is exact; each later one is the state after evaluating
-            // the time just before it, chained from the exact start (`self.eval` is scratch).
-            self.eval.set_carried(have, &exact);
-            for (c, slot) in slots[..m].iter_mut().enumerate() {
-                if c > 0 {
-                    if let Some(st) = slot.before {
-                        // An error leaves the carried state as it was: the guess is the last one.
-                        let _ = self.eval.eval(st.t, st.side);
+                for slot in &mut this[..upto] {
+                    for k in 0..slot.done {
+                        let r = k * n..(k + 1) * n;
+                        report.record(slot.times[k].t, &slot.qd[r.clone()], &slot.tau[r]);
+                    }
+                    if slot.done > 0 && consume(&mut slot.acc).is_break() {
+                        stopped = true;
+                        break;
                     }
                 }
-                let (h, q) = self.eval.carried();
-                slot.seed_have = h;
-                slot.seed_q.copy_from_slice(q);
+            });
+            if stopped {
+                return Ok(report);
             }
-            slots[..m].par_iter_mut().for_each(|slot| slot.run(&fold));
-            // In time order: check each chunk's start against the exact state, hand it out.
-            for (c, slot) in slots[..m].iter_mut().enumerate() {
-                let kept = c == 0 || {
-                    self.eval.set_carried(have, &exact);
-                    let st = slot.times[0];
-                    let s = self.eval.eval(st.t, st.side)?;
-                    if slot.starts_with(&s.q) {
-                        true
-                    } else {
-                        // Recompute the chunk serially, continuing from the exact first sample.
-                        #[cfg(test)]
-                        RECOMPUTED.with(|r| r.set(r.get() + 1));
-                        slot.acc = init();
-                        report.record(s.t, &s.qd, &s.tau);
-                        fold(&mut slot.acc, slot.first, s);
-                        for (k, st) in slot.times.iter().enumerate().skip(1) {
-                            match self.eval.eval(st.t, st.side) {
-                                Ok(s) => {
-                                    report.record(s.t, &s.qd, &s.tau);
-                                    fold(&mut slot.acc, slot.first + k as u64, s);
-                                }
-                                Err(e) => {
-                                    let _ = consume(&mut slot.acc);
-                                    return Err(e);
-                                }
-                            }
-                        }
-                        if consume(&mut slot.acc).is_break() {
-                            return Ok(report);
-                        }
-                        let (h, q) = self.eval.carried();
-                        have = h;
-                        exact.copy_from_slice(q);
-                        false
-                    }
-                };
-                if !kept {
-                    continue;
-                }
-                for k in 0..slot.done {
-                    let r = k * n..(k + 1) * n;
-                    report.record(slot.times[k].t, &slot.qd[r.clone()], &slot.tau[r]);
-                }
-                let flow = if slot.done > 0 { consume(&mut slot.acc) } else { ControlFlow::Continue(()) };
-                if let Some(e) = slot.error.take() {
-                    return Err(e);
-                }
-                if flow.is_break() {
-                    return Ok(report);
-                }
-                let (h, q) = slot.eval.carried();
-                have = h;
-                exact.copy_from_slice(q);
+            if let Some(e) = error {
+                return Err(e);
             }
+            m = next_m;
+            cur = 1 - cur;
         }
         Ok(report)
     }

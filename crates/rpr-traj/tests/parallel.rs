@@ -139,9 +139,9 @@ fn consume_can_stop_early() {
                 .unwrap();
         });
         assert_eq!((chunks, folded), (3, 3 * SAMPLE_CHUNK), "{threads} threads");
-        // At most the first block was computed.
+        // At most the first two blocks were computed (one handed out, the next in flight).
         let computed = counted.into_inner();
-        assert!(computed <= rpr_traj::BLOCK_CHUNKS * SAMPLE_CHUNK, "{computed} samples computed");
+        assert!(computed <= 2 * rpr_traj::BLOCK_CHUNKS * SAMPLE_CHUNK, "{computed} samples computed");
     }
 }
 
