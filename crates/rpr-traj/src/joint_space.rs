@@ -474,7 +474,9 @@ impl<'a> JointEvaluator<'a> {
 }
 
 /// Streams the joint-space samples of a [`Trajectory`] one at a time (flat memory for any
-/// count; nothing allocates after [`Sampler::new`] unless a sample fails).
+/// count; nothing allocates after [`Sampler::new`] unless a sample fails). On all cores,
+/// with the same samples bit for bit: [`Sampler::for_each_par`], [`Sampler::collect_par`],
+/// [`Sampler::fold_chunks_par`] (see [`crate::parallel`]).
 ///
 /// ```
 /// use rpr_traj::{Branch, Motion, Plan, Profile, Sampler, Space, Trajectory, Via, Waypoint};

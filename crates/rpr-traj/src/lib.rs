@@ -45,11 +45,15 @@
 //! | task-space paths | [`Path`] (line, circle, arc), [`PathMotion`] (path ∘ time law, chain rule) | `path.rs` |
 //! | sample schedule | [`SampleTimes`], [`SampleTime`], [`DEFAULT_MAX_SAMPLES`] | `sample.rs` |
 //! | joint space and torques | [`Trajectory`], [`Sampler`], [`JointEvaluator`], [`Sample`], [`Branch`], [`LimitReport`] | `joint_space.rs`, `limits.rs` |
+//! | sampling on all cores | [`Sampler::for_each_par`], [`Sampler::collect_par`], [`Sampler::fold_chunks_par`], [`SAMPLE_CHUNK`] | `parallel.rs` |
 //! | scenario files | [`Scenario`] | `scenario.rs` |
 //!
 //! Every evaluation writes into caller-owned buffers ([`Derivatives`], the sampler's
 //! [`Sample`]): after [`Sampler::new`], producing samples allocates nothing (a test with a
 //! counting allocator proves it), so `rpr traj` can stream 10^7 samples in flat memory.
+//! The parallel sampler ([`parallel`]) splits the samples into fixed chunks on rayon's pool
+//! and returns the serial samples bit for bit, allocating per call and block, never per
+//! sample.
 //!
 //! ## Sampling
 //!
