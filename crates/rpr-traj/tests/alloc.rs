@@ -1,46 +1,15 @@
 //! The sampling hot path allocates nothing: after `Sampler::new`, producing every sample of
 //! the pick-and-place motion (IK, Jacobian, Jdot, RNEA) and of the circle makes no heap
-//! allocation. A counting global allocator proves it.
-#![allow(unsafe_code)] // the GlobalAlloc impl below
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+//! allocation. rpr-dh's counting global allocator (per thread) proves it.
 
 use rpr_dh::Robot;
 use rpr_traj::{Sampler, Scenario};
 
-struct Counting;
-
-thread_local! {
-    // Counted per thread: the test harness's own threads may allocate while a test runs.
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-// SAFETY: forwards to the system allocator; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static ALLOC: rpr_dh::alloc_count::CountingAlloc = rpr_dh::alloc_count::CountingAlloc;
 
 fn count_while(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(Cell::get);
-    f();
-    ALLOCATIONS.with(Cell::get) - before
+    rpr_dh::alloc_count::count(f).1
 }
 
 #[test]

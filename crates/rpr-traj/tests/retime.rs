@@ -2,7 +2,6 @@
 //! on the report's arm (limits, simulation, comparison with uniform scaling, convergence),
 //! infeasible cases; a counting allocator shows that evaluating the retimed motion at a
 //! time allocates nothing.
-#![allow(unsafe_code)] // the GlobalAlloc impl of the counting allocator
 
 use std::path::PathBuf;
 
@@ -445,34 +444,11 @@ mod random_robots {
 }
 
 mod alloc_count {
-    use std::alloc::{GlobalAlloc, Layout, System};
-    use std::cell::Cell;
-
+    use rpr_dh::alloc_count::{CountingAlloc, allocations};
     use rpr_traj::retime::{GeometricPath, RetimeOptions, Spacing, retime};
 
-    /// Counts the allocations of the current thread only (tests run in parallel).
-    struct Counting;
-
-    thread_local! {
-        static COUNT: Cell<usize> = const { Cell::new(0) };
-    }
-
-    // SAFETY: forwards to the system allocator; the counter is a const-initialised
-    // thread-local Cell, which does not allocate.
-    unsafe impl GlobalAlloc for Counting {
-        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-            let _ = COUNT.try_with(|c| c.set(c.get() + 1));
-            // SAFETY: same contract as the caller's.
-            unsafe { System.alloc(layout) }
-        }
-        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-            // SAFETY: same contract as the caller's.
-            unsafe { System.dealloc(ptr, layout) }
-        }
-    }
-
     #[global_allocator]
-    static GLOBAL: Counting = Counting;
+    static ALLOC: CountingAlloc = CountingAlloc;
 
     #[test]
     fn evaluating_the_retimed_motion_allocates_nothing() {
@@ -483,16 +459,16 @@ mod alloc_count {
                 .unwrap();
         let mut ev = r.evaluator(&sc.robot).unwrap();
         let mut sum = ev.eval(0.0).unwrap().tau[0];
-        let before = COUNT.with(Cell::get);
+        let before = allocations();
         for k in 0..=10_000 {
             sum += ev.eval(r.duration * f64::from(k) / 10_000.0).unwrap().tau[0];
         }
-        let allocations = COUNT.with(Cell::get) - before;
+        let n = allocations() - before;
         // The counter sees this thread's allocations.
-        let probe = COUNT.with(Cell::get);
+        let probe = allocations();
         let v = std::hint::black_box(vec![sum]);
-        assert_eq!(COUNT.with(Cell::get), probe + 1);
+        assert_eq!(allocations(), probe + 1);
         assert!(v[0].is_finite());
-        assert_eq!(allocations, 0, "{allocations} allocations in 10 001 evaluations");
+        assert_eq!(n, 0, "{n} allocations in 10 001 evaluations");
     }
 }
