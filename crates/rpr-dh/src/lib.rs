@@ -27,6 +27,14 @@
 //! inertia are expressed in frame i. The joint transform is
 //! `T(i-1, i)(q_i) = pre_i · Motion(q_i) · post_i` ([`Placement`]), with `Motion` a
 //! rotation about z (revolute, rad) or a translation along z (prismatic, m).
+//!
+//! ## Shared pieces
+//!
+//! [`trig`] holds the branch-free `sin_cos` and `atan2` every crate's hot paths use;
+//! [`interop`] the URDF/MJCF export and URDF import; [`toml_text`] the number and error
+//! helpers of the robot and scenario readers. Behind features, for the other crates'
+//! tests: `proptest` (`strategy`, random valid robots) and `alloc-count` (`alloc_count`,
+//! a per-thread counting global allocator).
 #![deny(missing_docs)]
 
 #[cfg(feature = "alloc-count")]
