@@ -108,6 +108,9 @@ fn run_cli(cli: cli::Cli, out: &mut dyn Write, err: &mut dyn Write, err_is_termi
         Some(path) => (rpr_dh::Robot::from_toml_file(path)?, true),
         None => (rpr_dh::Robot::report_arm(), false),
     };
+    for w in robot.warnings() {
+        let _ = writeln!(err, "rpr: {w}");
+    }
     let mut ctx = Ctx { robot, robot_given, format: cli.format, out, err, err_is_terminal };
     // Errors found while sampling a scenario name the scenario file.
     let file = match &cli.command {

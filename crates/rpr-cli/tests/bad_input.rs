@@ -51,7 +51,6 @@ const ROBOTS: &[(&str, &[&str])] = &[
     ("nan_gravity.toml", &["robots/nan_gravity.toml:1:", "gravity[1]", "NaN", "not finite"]),
     ("negative_mass.toml", &["robots/negative_mass.toml:5:", "link.mass", "-1", "negative"]),
     ("inertia_negative.toml", &["robots/inertia_negative.toml:", "link.inertia", "positive semi-definite"]),
-    ("inertia_triangle.toml", &["robots/inertia_triangle.toml:", "link.inertia", "triangle inequality"]),
     ("lower_above_upper.toml", &["robots/lower_above_upper.toml:", "limits", "lower > upper"]),
     (
         "negative_velocity_limit.toml",
@@ -261,6 +260,21 @@ fn run_all<'w>(cases: impl IntoIterator<Item = (Vec<String>, i32, Vec<&'w str>)>
     n
 }
 
+/// An inertia that breaks the triangle inequality (as published parameter sets do) loads,
+/// with one warning line naming the file, joint and field, and the command runs.
+#[test]
+fn triangle_inequality_is_a_warning() {
+    let out = rpr(&["--robot", "robots/inertia_triangle.toml", "fk", "--q", "0"], &corpus());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "{stderr}");
+    for w in ["rpr: warning:", "robots/inertia_triangle.toml:", "link.inertia", "triangle inequality"] {
+        assert!(lines[0].contains(w), "{w:?} missing from {stderr}");
+    }
+    assert!(!out.stdout.is_empty());
+}
+
 #[test]
 fn bad_robot_files() {
     let n = run_all(ROBOTS.iter().map(|(file, words)| {
@@ -275,7 +289,9 @@ fn every_corpus_file_is_in_a_table() {
     for (sub, table) in [("robots", ROBOTS), ("scenarios", SCENARIOS)] {
         for entry in std::fs::read_dir(corpus().join(sub)).unwrap() {
             let name = entry.unwrap().file_name().to_string_lossy().into_owned();
-            assert!(table.iter().any(|(f, _)| *f == name), "{sub}/{name} is not in the {sub} table");
+            // Loaded with a warning, tested by triangle_inequality_is_a_warning.
+            let warns = sub == "robots" && name == "inertia_triangle.toml";
+            assert!(warns || table.iter().any(|(f, _)| *f == name), "{sub}/{name} is not in the {sub} table");
         }
     }
     assert!(ROBOTS.len() + SCENARIOS.len() + COMMANDS.len() >= 40);

@@ -57,6 +57,11 @@ pub enum Rule {
     LowerAboveUpper,
     /// A negative velocity or effort limit.
     NegativeLimit,
+    /// A joint axis that is zero (or not finite): a moving joint needs a direction.
+    ZeroAxis,
+    /// Two ways of placing the same frame given together (DH fields and `origin`, or DH
+    /// fields and `xyz`/`rpy` in `[tool]`), or an `axis` without an `origin`.
+    ConflictingFields(String),
     /// A robot with no joints.
     EmptyChain,
     /// More joints than [`crate::MAX_JOINTS`].
@@ -100,6 +105,8 @@ impl fmt::Display for Rule {
                 "does not parse ({reason}); write a number or an expression such as \"pi/2\", \"-3*pi/4\" or \"90deg\""
             ),
             Rule::EmptyName => write!(f, "is empty; names must not be"),
+            Rule::ZeroAxis => write!(f, "is not a direction; a joint axis must be a nonzero, finite vector"),
+            Rule::ConflictingFields(why) => write!(f, "conflicts: {why}"),
         }
     }
 }

@@ -30,7 +30,8 @@ use toml::Spanned;
 use crate::angle::{parse_angle, parse_number};
 use crate::dh::{Convention, DhRow, JointKind};
 use crate::error::{DhError, Location, Rule};
-use crate::robot::{Joint, Limits, Link, Robot, Spans};
+use crate::geometry::{Geometry, Offset, Origin, Tool};
+use crate::robot::{Joint, Limits, Link, Parts, Robot, Spans};
 use crate::toml_text::{RawNum, line_col};
 
 type SNum = Spanned<RawNum>;
@@ -43,7 +44,26 @@ struct RawRobot {
     gravity: Option<Spanned<Vec<SNum>>>,
     #[serde(default, rename = "joint")]
     joints: Vec<Spanned<RawJoint>>,
-    tool: Option<Spanned<RawRow>>,
+    base: Option<Spanned<RawOffset>>,
+    tool: Option<Spanned<RawTool>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOffset {
+    xyz: Option<Spanned<Vec<SNum>>>,
+    rpy: Option<Spanned<Vec<SNum>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTool {
+    alpha: Option<SNum>,
+    a: Option<SNum>,
+    d: Option<SNum>,
+    theta: Option<SNum>,
+    xyz: Option<Spanned<Vec<SNum>>>,
+    rpy: Option<Spanned<Vec<SNum>>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -55,17 +75,10 @@ struct RawJoint {
     a: Option<SNum>,
     d: Option<SNum>,
     theta: Option<SNum>,
+    origin: Option<Spanned<RawOffset>>,
+    axis: Option<Spanned<Vec<SNum>>>,
     limits: Option<Spanned<RawLimits>>,
     link: Option<Spanned<RawLink>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawRow {
-    alpha: Option<SNum>,
-    a: Option<SNum>,
-    d: Option<SNum>,
-    theta: Option<SNum>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -214,6 +227,16 @@ impl Reader<'_> {
         field: &str,
         raw: &Spanned<Vec<SNum>>,
     ) -> Result<Vector3<f64>, DhError> {
+        self.vec3_of(joint, field, raw, NumKind::Plain)
+    }
+
+    fn vec3_of(
+        &mut self,
+        joint: Option<usize>,
+        field: &str,
+        raw: &Spanned<Vec<SNum>>,
+        kind: NumKind,
+    ) -> Result<Vector3<f64>, DhError> {
         let span = raw.span();
         self.spans.insert((joint, field.to_string()), span.clone());
         let items = raw.get_ref();
@@ -233,9 +256,36 @@ impl Reader<'_> {
         }
         let mut v = Vector3::zeros();
         for (k, item) in items.iter().enumerate() {
-            v[k] = self.num(joint, &format!("{field}[{k}]"), item, NumKind::Plain)?;
+            v[k] = self.num(joint, &format!("{field}[{k}]"), item, kind)?;
         }
         Ok(v)
+    }
+
+    fn offset(&mut self, joint: Option<usize>, prefix: &str, raw: &RawOffset) -> Result<Offset, DhError> {
+        let xyz = match &raw.xyz {
+            Some(v) => self.vec3(joint, &format!("{prefix}xyz"), v)?,
+            None => Vector3::zeros(),
+        };
+        let rpy = match &raw.rpy {
+            Some(v) => self.vec3_of(joint, &format!("{prefix}rpy"), v, NumKind::Angle)?,
+            None => Vector3::zeros(),
+        };
+        Ok(Offset::new(xyz, rpy))
+    }
+
+    fn conflict(
+        &self,
+        joint: Option<usize>,
+        field: &str,
+        span: &Range<usize>,
+        value: &str,
+        why: &str,
+    ) -> DhError {
+        DhError::Invalid {
+            at: Box::new(self.loc(joint, field, span)),
+            value: value.to_string(),
+            rule: Rule::ConflictingFields(why.to_string()),
+        }
     }
 
     fn row(
@@ -258,11 +308,12 @@ impl Reader<'_> {
 
 /// The TOML reader's message in the file's words (see [`crate::toml_text::plain_message`]).
 fn plain_message(text: &str, offset: usize, message: &str) -> String {
-    const WORDS: [(&str, &str); 7] = [
+    const WORDS: [(&str, &str); 8] = [
         crate::toml_text::NUMBER_OR_EXPRESSION,
         ("struct RawRobot", "a robot table"),
         ("struct RawJoint", "a [[joint]] table"),
-        ("struct RawRow", "a DH row table { alpha, a, d, theta }"),
+        ("struct RawTool", "a tool table { alpha, a, d, theta } or { xyz, rpy }"),
+        ("struct RawOffset", "a table { xyz = [x, y, z], rpy = [roll, pitch, yaw] }"),
         ("struct RawLimits", "a table { lower, upper, velocity, effort }"),
         ("struct RawLink", "a table { mass, com, inertia }"),
         ("struct RawInertia", "a table { ixx, iyy, izz, ixy, ixz, iyz }"),
@@ -367,7 +418,50 @@ impl Robot {
                     });
                 }
             };
-            let dh = rd.row(ji, "", &j.alpha, &j.a, &j.d, &j.theta)?;
+            let geometry = match &j.origin {
+                None => {
+                    if let Some(ax) = &j.axis {
+                        return Err(rd.conflict(
+                            ji,
+                            "axis",
+                            &ax.span(),
+                            "given",
+                            "`axis` needs `origin` (a DH joint's axis is z by definition)",
+                        ));
+                    }
+                    Geometry::Dh(rd.row(ji, "", &j.alpha, &j.a, &j.d, &j.theta)?)
+                }
+                Some(o) => {
+                    let dh_fields = [("alpha", &j.alpha), ("a", &j.a), ("d", &j.d), ("theta", &j.theta)];
+                    if let Some((f, Some(v))) = dh_fields.iter().find(|(_, v)| v.is_some()) {
+                        return Err(rd.conflict(
+                            ji,
+                            f,
+                            &v.span(),
+                            "given",
+                            "a joint is placed either by its DH row (alpha, a, d, theta) or by `origin` and `axis`, not both",
+                        ));
+                    }
+                    rd.spans.insert((ji, "origin".into()), o.span());
+                    let offset = rd.offset(ji, "origin.", o.get_ref())?;
+                    let axis = match &j.axis {
+                        None => Vector3::z(),
+                        Some(ax) => rd.vec3(ji, "axis", ax)?,
+                    };
+                    let origin = Origin { offset, axis: Vector3::z_axis() };
+                    match origin.with_axis(axis) {
+                        Some(o) => Geometry::Origin(o),
+                        None => {
+                            let span = j.axis.as_ref().map(|a| a.span()).unwrap_or_else(|| o.span());
+                            return Err(DhError::Invalid {
+                                at: Box::new(rd.loc(ji, "axis", &span)),
+                                value: format!("[{}, {}, {}]", axis.x, axis.y, axis.z),
+                                rule: Rule::ZeroAxis,
+                            });
+                        }
+                    }
+                }
+            };
             let limits = match &j.limits {
                 None => Limits::UNBOUNDED,
                 Some(l) => {
@@ -412,13 +506,36 @@ impl Robot {
                     Link { mass, com, inertia }
                 }
             };
-            joints.push(Joint { name: rd.joint_names[i].clone(), kind, dh, limits, link });
+            joints.push(Joint { name: rd.joint_names[i].clone(), kind, geometry, limits, link });
         }
+        let base = match &raw.base {
+            None => Offset::IDENTITY,
+            Some(b) => {
+                rd.spans.insert((None, "base".into()), b.span());
+                rd.offset(None, "base.", b.get_ref())?
+            }
+        };
         let tool = match &raw.tool {
-            None => DhRow::IDENTITY,
-            Some(t) => {
-                let t = t.get_ref();
-                rd.row(None, "tool.", &t.alpha, &t.a, &t.d, &t.theta)?
+            None => Tool::IDENTITY,
+            Some(st) => {
+                let t = st.get_ref();
+                let has_dh = t.alpha.is_some() || t.a.is_some() || t.d.is_some() || t.theta.is_some();
+                let has_offset = t.xyz.is_some() || t.rpy.is_some();
+                if has_dh && has_offset {
+                    return Err(rd.conflict(
+                        None,
+                        "tool",
+                        &st.span(),
+                        "given",
+                        "the tool is either a DH row (alpha, a, d, theta) or an offset (xyz, rpy), not both",
+                    ));
+                }
+                if has_offset {
+                    let raw = RawOffset { xyz: t.xyz.clone(), rpy: t.rpy.clone() };
+                    Tool::Offset(rd.offset(None, "tool.", &raw)?)
+                } else {
+                    Tool::Dh(rd.row(None, "tool.", &t.alpha, &t.a, &t.d, &t.theta)?)
+                }
             }
         };
         let lookup = |joint: Option<usize>, field: &str| -> Option<(usize, usize)> {
@@ -429,7 +546,7 @@ impl Robot {
                 .map(|s| line_col(text, s.start))
         };
         let spans = Spans { file: Some(file.to_string()), lookup: Some(&lookup) };
-        Robot::new_with_spans(name, convention, gravity, joints, tool, &spans)
+        Robot::from_parts(Parts { name, convention, gravity, joints, base, tool }, &spans)
     }
 
     /// Reads a robot file.
@@ -453,41 +570,47 @@ impl Robot {
             name: self.name(),
             convention: self.convention().as_str(),
             gravity: self.gravity().into(),
+            base: (!self.base().is_identity()).then(|| OutOffset::of(self.base())),
             joint: self
                 .joints()
                 .iter()
-                .map(|j| OutJoint {
-                    name: &j.name,
-                    kind: j.kind.as_str(),
-                    alpha: j.dh.alpha,
-                    a: j.dh.a,
-                    d: j.dh.d,
-                    theta: j.dh.theta,
-                    limits: OutLimits {
-                        lower: finite(j.limits.lower),
-                        upper: finite(j.limits.upper),
-                        velocity: finite(j.limits.velocity),
-                        effort: finite(j.limits.effort),
-                    },
-                    link: OutLink {
-                        mass: j.link.mass,
-                        com: j.link.com.into(),
-                        inertia: OutInertia {
-                            ixx: j.link.inertia[(0, 0)],
-                            iyy: j.link.inertia[(1, 1)],
-                            izz: j.link.inertia[(2, 2)],
-                            ixy: j.link.inertia[(0, 1)],
-                            ixz: j.link.inertia[(0, 2)],
-                            iyz: j.link.inertia[(1, 2)],
+                .map(|j| {
+                    let (row, origin, axis) = match &j.geometry {
+                        Geometry::Dh(r) => (Some(OutRow::of(r)), None, None),
+                        Geometry::Origin(o) => {
+                            (None, Some(OutOffset::of(&o.offset)), Some(o.axis.into_inner().into()))
+                        }
+                    };
+                    OutJoint {
+                        name: &j.name,
+                        kind: j.kind.as_str(),
+                        row,
+                        origin,
+                        axis,
+                        limits: OutLimits {
+                            lower: finite(j.limits.lower),
+                            upper: finite(j.limits.upper),
+                            velocity: finite(j.limits.velocity),
+                            effort: finite(j.limits.effort),
                         },
-                    },
+                        link: OutLink {
+                            mass: j.link.mass,
+                            com: j.link.com.into(),
+                            inertia: OutInertia {
+                                ixx: j.link.inertia[(0, 0)],
+                                iyy: j.link.inertia[(1, 1)],
+                                izz: j.link.inertia[(2, 2)],
+                                ixy: j.link.inertia[(0, 1)],
+                                ixz: j.link.inertia[(0, 2)],
+                                iyz: j.link.inertia[(1, 2)],
+                            },
+                        },
+                    }
                 })
                 .collect(),
-            tool: OutRow {
-                alpha: self.tool().alpha,
-                a: self.tool().a,
-                d: self.tool().d,
-                theta: self.tool().theta,
+            tool: match self.tool() {
+                Tool::Dh(r) => OutTool::Dh(OutRow::of(r)),
+                Tool::Offset(o) => OutTool::Offset(OutOffset::of(o)),
             },
         };
         // Serialising plain numbers and strings cannot fail.
@@ -504,18 +627,47 @@ struct OutRobot<'a> {
     name: &'a str,
     convention: &'a str,
     gravity: [f64; 3],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    base: Option<OutOffset>,
     joint: Vec<OutJoint<'a>>,
-    tool: OutRow,
+    tool: OutTool,
+}
+
+#[derive(Serialize)]
+#[serde(untagged)]
+enum OutTool {
+    Dh(OutRow),
+    Offset(OutOffset),
+}
+
+#[derive(Serialize)]
+struct OutOffset {
+    xyz: [f64; 3],
+    rpy: [f64; 3],
+}
+
+impl OutOffset {
+    fn of(o: &Offset) -> OutOffset {
+        OutOffset { xyz: o.xyz.into(), rpy: o.rpy.into() }
+    }
+}
+
+impl OutRow {
+    fn of(r: &DhRow) -> OutRow {
+        OutRow { alpha: r.alpha, a: r.a, d: r.d, theta: r.theta }
+    }
 }
 
 #[derive(Serialize)]
 struct OutJoint<'a> {
     name: &'a str,
     kind: &'a str,
-    alpha: f64,
-    a: f64,
-    d: f64,
-    theta: f64,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    row: Option<OutRow>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    origin: Option<OutOffset>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    axis: Option<[f64; 3]>,
     limits: OutLimits,
     link: OutLink,
 }

@@ -42,6 +42,7 @@ pub mod alloc_count;
 mod angle;
 mod dh;
 mod error;
+pub mod geometry;
 pub mod interop;
 mod io;
 mod robot;
@@ -53,6 +54,7 @@ pub mod trig;
 pub use angle::{AngleError, parse_angle, parse_number};
 pub use dh::{Convention, DhRow, JointKind, dh_transform, joint_motion};
 pub use error::{DhError, Location, Rule, check_len};
+pub use geometry::{Geometry, MotionChain, MotionRow, Offset, Origin, Tool, axis_rotation, rpy_rotation};
 pub use interop::{ImportError, MJCF_MIN_INERTIA, UNBOUNDED_LIMIT, from_urdf_str, to_mjcf, to_urdf};
 pub use robot::{Joint, Limits, Link, MAX_JOINTS, Placement, Robot};
 

@@ -1,9 +1,10 @@
 //! The validated robot description: joints, links, limits, gravity, tool.
 
-use nalgebra::{Isometry3, Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{Isometry3, Matrix3, SymmetricEigen, Translation3, UnitQuaternion, Vector3};
 
 use crate::dh::{Convention, DhRow, JointKind, joint_motion};
 use crate::error::{DhError, Location, Rule, check_len};
+use crate::geometry::{Geometry, MotionChain, MotionRow, Offset, Origin, Tool, is_identity};
 
 /// The most joints a robot may have. Larger chains are rejected when a robot
 /// is built, so that a typo (or a fuzzer) cannot request gigabytes of workspace.
@@ -97,15 +98,17 @@ impl Default for Link {
     }
 }
 
-/// One joint: its DH row (with the constant offsets), kind, limits, and the link it moves.
+/// One joint: where it sits (a DH row or a URDF-style origin and axis), its kind, limits,
+/// and the link it moves.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Joint {
     /// Unique name, e.g. `"theta1"`.
     pub name: String,
     /// Revolute or prismatic.
     pub kind: JointKind,
-    /// The DH row; the joint variable is added to `theta` or `d`.
-    pub dh: DhRow,
+    /// Where the joint sits on the previous link: a DH row (the joint variable is added to
+    /// `theta` or `d`) or an origin and axis.
+    pub geometry: Geometry,
     /// Position, velocity and effort limits.
     pub limits: Limits,
     /// The link the joint moves, in the joint's frame.
@@ -113,9 +116,47 @@ pub struct Joint {
 }
 
 impl Joint {
-    /// A joint with unbounded limits and a massless link.
+    /// A DH joint with unbounded limits and a massless link.
     pub fn new(name: impl Into<String>, kind: JointKind, dh: DhRow) -> Joint {
-        Joint { name: name.into(), kind, dh, limits: Limits::UNBOUNDED, link: Link::MASSLESS }
+        Joint {
+            name: name.into(),
+            kind,
+            geometry: Geometry::Dh(dh),
+            limits: Limits::UNBOUNDED,
+            link: Link::MASSLESS,
+        }
+    }
+
+    /// A joint placed by a URDF-style origin and axis, with unbounded limits and a massless link.
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use rpr_dh::{Joint, JointKind, Origin};
+    /// let o = Origin::new(Vector3::new(0.0, 0.1, 0.3), Vector3::zeros()).with_axis(Vector3::y()).unwrap();
+    /// let j = Joint::placed("shoulder", JointKind::Revolute, o);
+    /// assert!(j.dh().is_none());
+    /// ```
+    pub fn placed(name: impl Into<String>, kind: JointKind, origin: Origin) -> Joint {
+        Joint {
+            name: name.into(),
+            kind,
+            geometry: Geometry::Origin(origin),
+            limits: Limits::UNBOUNDED,
+            link: Link::MASSLESS,
+        }
+    }
+
+    /// The DH row, for a DH joint.
+    pub fn dh(&self) -> Option<&DhRow> {
+        self.geometry.dh()
+    }
+
+    /// The DH row to change, for a DH joint.
+    pub fn dh_mut(&mut self) -> Option<&mut DhRow> {
+        match &mut self.geometry {
+            Geometry::Dh(r) => Some(r),
+            Geometry::Origin(_) => None,
+        }
     }
 
     /// Sets the limits.
@@ -135,9 +176,10 @@ impl Joint {
 /// `T(i-1, i)(q) = pre · Motion(q) · post`, where `Motion` turns about or slides along z.
 ///
 /// Modified DH: `pre` is the whole row at q = 0 and `post` is the identity (the joint axis
-/// is z of frame i). Standard DH: `pre` is the identity and `post` is the whole row at
-/// q = 0 (the joint axis is z of frame i-1). Generic algorithms (RNEA, Jacobians) use this
-/// to treat both conventions alike.
+/// is z of frame i). Standard DH: `pre` is `RotZ(theta) TransZ(d)` and `post` is
+/// `TransX(a) RotX(alpha)` (the joint axis is z of frame i-1). An origin and axis:
+/// `pre = T_origin · A` and `post = Aᵀ`, with `A` a rotation taking z onto the axis
+/// ([`crate::axis_rotation`]). Generic algorithms use this to treat every joint alike.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Placement {
     /// Constant transform from frame i-1 to the joint's axis frame.
@@ -152,26 +194,44 @@ pub struct Placement {
 /// Built by [`Robot::new`] (from code) or [`Robot::from_toml_str`] /
 /// [`Robot::from_toml_file`] (from a robot file). Every algorithm of the other
 /// crates takes `&Robot`; nothing in it changes after construction.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Robot {
     name: String,
     convention: Convention,
     gravity: Vector3<f64>,
     joints: Vec<Joint>,
-    tool: DhRow,
+    base: Offset,
+    tool: Tool,
     placements: Vec<Placement>,
+    base_transform: Isometry3<f64>,
     tool_transform: Isometry3<f64>,
+    motion: MotionChain,
+    warnings: Vec<String>,
+}
+
+/// Two robots are equal when they describe the same thing (the warnings, which name the
+/// lines they came from, are not compared).
+impl PartialEq for Robot {
+    fn eq(&self, o: &Robot) -> bool {
+        self.name == o.name
+            && self.convention == o.convention
+            && self.gravity == o.gravity
+            && self.joints == o.joints
+            && self.base == o.base
+            && self.tool == o.tool
+    }
 }
 
 /// Tolerance of the inertia checks, relative to the tensor's largest entry.
 const INERTIA_RTOL: f64 = 1e-9;
 
 impl Robot {
-    /// Builds and validates a robot.
+    /// Builds and validates a robot with its base frame at the world origin.
     ///
-    /// `gravity` is the gravity *acceleration* in the base frame, m/s^2 (e.g. (0, -9.81, 0)
-    /// for an arm moving in a vertical x-y plane). `tool` is a DH row in the same
-    /// convention, from the last joint's frame to the end effector.
+    /// `gravity` is the gravity *acceleration* in the world (= base) frame, m/s^2 (e.g.
+    /// (0, -9.81, 0) for an arm moving in a vertical x-y plane). `tool` is a DH row in the
+    /// same convention, from the last joint's frame to the end effector; see
+    /// [`Robot::with_base`] and [`Robot::with_tool`] for the other forms.
     ///
     /// ```
     /// use nalgebra::Vector3;
@@ -193,32 +253,71 @@ impl Robot {
         joints: Vec<Joint>,
         tool: DhRow,
     ) -> Result<Robot, DhError> {
-        let name = name.into();
-        let robot = Robot::new_with_spans(name, convention, gravity, joints, tool, &Spans::none())?;
-        Ok(robot)
+        let parts = Parts {
+            name: name.into(),
+            convention,
+            gravity,
+            joints,
+            base: Offset::IDENTITY,
+            tool: Tool::Dh(tool),
+        };
+        Robot::from_parts(parts, &Spans::none())
     }
 
-    pub(crate) fn new_with_spans(
-        name: String,
-        convention: Convention,
-        gravity: Vector3<f64>,
-        joints: Vec<Joint>,
-        tool: DhRow,
-        spans: &Spans<'_>,
-    ) -> Result<Robot, DhError> {
-        validate(&name, &gravity, &joints, &tool, spans)?;
-        let placements = joints
-            .iter()
-            .map(|j| {
-                let row = j.dh.transform(convention);
-                match convention {
-                    Convention::Modified => Placement { pre: row, post: Isometry3::identity() },
-                    Convention::Standard => Placement { pre: Isometry3::identity(), post: row },
-                }
-            })
-            .collect();
+    /// A copy with another base frame: `T(world, frame 0)` as an `xyz`/`rpy` offset.
+    /// Gravity stays given in the world frame (as in Pinocchio).
+    pub fn with_base(&self, base: Offset) -> Result<Robot, DhError> {
+        let mut parts = self.parts();
+        parts.base = base;
+        Robot::from_parts(parts, &Spans::none())
+    }
+
+    /// A copy with another tool frame (a DH row or an `xyz`/`rpy` offset).
+    pub fn with_tool(&self, tool: Tool) -> Result<Robot, DhError> {
+        let mut parts = self.parts();
+        parts.tool = tool;
+        Robot::from_parts(parts, &Spans::none())
+    }
+
+    /// A copy with other joints (same name, convention, gravity, base and tool).
+    pub fn with_joints(&self, joints: Vec<Joint>) -> Result<Robot, DhError> {
+        let mut parts = self.parts();
+        parts.joints = joints;
+        Robot::from_parts(parts, &Spans::none())
+    }
+
+    fn parts(&self) -> Parts {
+        Parts {
+            name: self.name.clone(),
+            convention: self.convention,
+            gravity: self.gravity,
+            joints: self.joints.clone(),
+            base: self.base,
+            tool: self.tool,
+        }
+    }
+
+    pub(crate) fn from_parts(parts: Parts, spans: &Spans<'_>) -> Result<Robot, DhError> {
+        let Parts { name, convention, gravity, joints, base, tool } = parts;
+        let mut warnings = Vec::new();
+        validate(&name, &gravity, &joints, &base, &tool, spans, &mut warnings)?;
+        let placements: Vec<Placement> = joints.iter().map(|j| placement(convention, j)).collect();
+        let base_transform = base.transform();
         let tool_transform = tool.transform(convention);
-        Ok(Robot { name, convention, gravity, joints, tool, placements, tool_transform })
+        let motion = compile(convention, &joints, &placements, &base_transform, &tool_transform, &gravity);
+        Ok(Robot {
+            name,
+            convention,
+            gravity,
+            joints,
+            base,
+            tool,
+            placements,
+            base_transform,
+            tool_transform,
+            motion,
+            warnings,
+        })
     }
 
     /// The robot's name.
@@ -226,12 +325,12 @@ impl Robot {
         &self.name
     }
 
-    /// The DH convention of the table.
+    /// The DH convention of the table's DH rows (joints given by an origin ignore it).
     pub fn convention(&self) -> Convention {
         self.convention
     }
 
-    /// Gravity acceleration in the base frame, m/s^2.
+    /// Gravity acceleration in the world frame, m/s^2.
     pub fn gravity(&self) -> Vector3<f64> {
         self.gravity
     }
@@ -251,12 +350,22 @@ impl Robot {
         &self.joints[i]
     }
 
-    /// The tool row (from the last joint frame to the end effector).
-    pub fn tool(&self) -> &DhRow {
+    /// The base frame: `T(world, frame 0)` as an offset (identity unless the file has `[base]`).
+    pub fn base(&self) -> &Offset {
+        &self.base
+    }
+
+    /// The base frame as a transform.
+    pub fn base_transform(&self) -> &Isometry3<f64> {
+        &self.base_transform
+    }
+
+    /// The tool frame (from the last joint frame to the end effector).
+    pub fn tool(&self) -> &Tool {
         &self.tool
     }
 
-    /// The tool row as a transform.
+    /// The tool frame as a transform.
     pub fn tool_transform(&self) -> &Isometry3<f64> {
         &self.tool_transform
     }
@@ -266,13 +375,35 @@ impl Robot {
         &self.placements
     }
 
-    /// A copy with another gravity vector (m/s^2).
-    pub fn with_gravity(&self, gravity: Vector3<f64>) -> Result<Robot, DhError> {
-        Robot::new(self.name.clone(), self.convention, gravity, self.joints.clone(), self.tool)
+    /// The robot compiled into motion frames for the algorithms (see [`crate::geometry`]).
+    pub fn motion_chain(&self) -> &MotionChain {
+        &self.motion
     }
 
-    /// True when the arm moves in planes parallel to the base x-y plane for every joint
-    /// vector: every revolute axis is parallel to the base z axis and every prismatic axis
+    /// What validation let through but a user should know: one line each, naming the file,
+    /// joint and field (for example an inertia that breaks the triangle inequality, as
+    /// published parameter sets such as the Puma 560's do).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// True when every joint is a DH row and there is no base offset: the robot is a plain
+    /// DH table (in [`Robot::convention`]).
+    pub fn is_dh(&self) -> bool {
+        self.base.is_identity()
+            && self.joints.iter().all(|j| j.dh().is_some())
+            && matches!(self.tool, Tool::Dh(_))
+    }
+
+    /// A copy with another gravity vector (m/s^2, world frame).
+    pub fn with_gravity(&self, gravity: Vector3<f64>) -> Result<Robot, DhError> {
+        let mut parts = self.parts();
+        parts.gravity = gravity;
+        Robot::from_parts(parts, &Spans::none())
+    }
+
+    /// True when the arm moves in planes parallel to the world x-y plane for every joint
+    /// vector: every revolute axis is parallel to the world z axis and every prismatic axis
     /// is perpendicular to it. Such an arm has a planar pose (x, y, phi). The report's RPR
     /// arm is planar although two of its twists are ±pi/2 (its prismatic axis lies in the plane).
     ///
@@ -282,7 +413,7 @@ impl Robot {
         let n = self.dof();
         let probes = [0.0, 0.731, -1.917];
         probes.iter().enumerate().all(|(k, &base)| {
-            let mut t = Isometry3::identity();
+            let mut t = self.base_transform;
             (0..n).all(|i| {
                 let qi = if k == 0 { 0.0 } else { base + 0.37 * i as f64 };
                 let p = &self.placements[i];
@@ -305,9 +436,10 @@ impl Robot {
         p.pre * joint_motion(self.joints[i].kind, qi) * p.post
     }
 
-    /// The pose of every joint frame and of the tool in the base frame, into a
-    /// caller-owned buffer of length `dof() + 1`: `out[i]` is `T(0, i+1)`, the frame after
-    /// joint i+1's row, and `out[dof()]` is the tool. Allocates nothing.
+    /// The pose of every joint frame and of the tool in the world frame, into a
+    /// caller-owned buffer of length `dof() + 1`: `out[i]` is `T(world, i+1)`, the frame
+    /// after joint i+1, and `out[dof()]` is the tool. The reference implementation (full
+    /// products of [`Placement`]s); rpr-kin's `forward_kinematics` is the fast one.
     ///
     /// ```
     /// use nalgebra::Isometry3;
@@ -321,7 +453,7 @@ impl Robot {
         let n = self.dof();
         check_len("q", n, q.len())?;
         check_len("frames buffer", n + 1, out.len())?;
-        let mut t = Isometry3::identity();
+        let mut t = self.base_transform;
         for i in 0..n {
             t *= self.joint_transform(i, q[i]);
             out[i] = t;
@@ -337,10 +469,10 @@ impl Robot {
         Ok(out)
     }
 
-    /// The tool pose `T(0, tool)` in the base frame. Allocates nothing.
+    /// The tool pose `T(world, tool)`. Allocates nothing.
     pub fn tool_pose(&self, q: &[f64]) -> Result<Isometry3<f64>, DhError> {
         check_len("q", self.dof(), q.len())?;
-        let mut t = Isometry3::identity();
+        let mut t = self.base_transform;
         for (i, &qi) in q.iter().enumerate() {
             t *= self.joint_transform(i, qi);
         }
@@ -361,6 +493,97 @@ impl Robot {
     /// Total mass of the links, kg.
     pub fn total_mass(&self) -> f64 {
         self.joints.iter().map(|j| j.link.mass).sum()
+    }
+}
+
+/// What a robot is built from (before validation).
+pub(crate) struct Parts {
+    pub name: String,
+    pub convention: Convention,
+    pub gravity: Vector3<f64>,
+    pub joints: Vec<Joint>,
+    pub base: Offset,
+    pub tool: Tool,
+}
+
+fn rot_z_trans_z(theta: f64, d: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(0.0, 0.0, d),
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta),
+    )
+}
+
+fn trans_x_rot_x(a: f64, alpha: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(a, 0.0, 0.0),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), alpha),
+    )
+}
+
+fn placement(convention: Convention, j: &Joint) -> Placement {
+    match (&j.geometry, convention) {
+        (Geometry::Dh(row), Convention::Modified) => {
+            Placement { pre: row.transform(convention), post: Isometry3::identity() }
+        }
+        (Geometry::Dh(row), Convention::Standard) => {
+            Placement { pre: rot_z_trans_z(row.theta, row.d), post: trans_x_rot_x(row.a, row.alpha) }
+        }
+        (Geometry::Origin(o), _) => origin_placement(o),
+    }
+}
+
+fn origin_placement(o: &Origin) -> Placement {
+    let a = o.axis_rotation();
+    let a_iso = Isometry3::from_parts(Translation3::identity(), a);
+    Placement { pre: o.offset.transform() * a_iso, post: a_iso.inverse() }
+}
+
+/// The motion chain (see [`crate::geometry`]): `P_i = post_{i-1} · pre_i`, kept as Craig's
+/// four numbers where the DH rows give them directly (modified rows; standard rows, whose
+/// `TransX(a) RotX(alpha)` moves into the next row) and recognised where they have that
+/// form, else general.
+fn compile(
+    convention: Convention,
+    joints: &[Joint],
+    placements: &[Placement],
+    base: &Isometry3<f64>,
+    tool: &Isometry3<f64>,
+    gravity: &Vector3<f64>,
+) -> MotionChain {
+    let mut rows = Vec::with_capacity(joints.len());
+    for (i, j) in joints.iter().enumerate() {
+        // (alpha, a) of post_{i-1} when it is TransX(a) RotX(alpha) (or the identity).
+        let prev_tail = if i == 0 {
+            Some((0.0, 0.0))
+        } else {
+            match (&joints[i - 1].geometry, convention) {
+                (Geometry::Dh(r), Convention::Standard) => Some((r.alpha, r.a)),
+                _ if is_identity(&placements[i - 1].post) => Some((0.0, 0.0)),
+                _ => None,
+            }
+        };
+        let row = match (&j.geometry, prev_tail) {
+            (Geometry::Dh(r), Some(tail)) if convention == Convention::Modified && tail == (0.0, 0.0) => {
+                MotionRow::Dh { alpha: r.alpha, a: r.a, theta: r.theta, d: r.d }
+            }
+            (Geometry::Dh(r), Some((alpha, a))) if convention == Convention::Standard => {
+                MotionRow::Dh { alpha, a, theta: r.theta, d: r.d }
+            }
+            _ => {
+                let p = if i == 0 { placements[0].pre } else { placements[i - 1].post * placements[i].pre };
+                MotionRow::recognise(&p)
+            }
+        };
+        rows.push(row);
+    }
+    let to_frame = placements.iter().map(|p| (!is_identity(&p.post)).then_some(p.post)).collect();
+    let last_post = placements.last().map_or_else(Isometry3::identity, |p| p.post);
+    MotionChain {
+        base: *base,
+        gravity: base.rotation.inverse() * gravity,
+        rows,
+        to_frame,
+        tool: last_post * tool,
     }
 }
 
@@ -401,8 +624,10 @@ fn validate(
     name: &str,
     gravity: &Vector3<f64>,
     joints: &[Joint],
-    tool: &DhRow,
+    base: &Offset,
+    tool: &Tool,
     spans: &Spans<'_>,
+    warnings: &mut Vec<String>,
 ) -> Result<(), DhError> {
     if !gravity.iter().all(|g| g.is_finite()) {
         return Err(invalid(spans.at(None, "gravity"), fmt_vec(gravity.as_slice()), Rule::NotFinite));
@@ -420,12 +645,10 @@ fn validate(
             Rule::TooManyJoints,
         ));
     }
-    for (field, v) in
-        [("tool.alpha", tool.alpha), ("tool.a", tool.a), ("tool.d", tool.d), ("tool.theta", tool.theta)]
-    {
-        if !v.is_finite() {
-            return Err(invalid(spans.at(None, field), v, Rule::NotFinite));
-        }
+    validate_offset(base, "base.", None, spans)?;
+    match tool {
+        Tool::Dh(row) => validate_row(row, "tool.", None, spans)?,
+        Tool::Offset(o) => validate_offset(o, "tool.", None, spans)?,
     }
     for (i, j) in joints.iter().enumerate() {
         let who = Some((i, j.name.as_str()));
@@ -435,13 +658,52 @@ fn validate(
         if joints[..i].iter().any(|o| o.name == j.name) {
             return Err(invalid(spans.at(who, "name"), format!("{:?}", j.name), Rule::DuplicateName));
         }
-        for (field, v) in [("alpha", j.dh.alpha), ("a", j.dh.a), ("d", j.dh.d), ("theta", j.dh.theta)] {
-            if !v.is_finite() {
-                return Err(invalid(spans.at(who, field), v, Rule::NotFinite));
+        match &j.geometry {
+            Geometry::Dh(row) => validate_row(row, "", who, spans)?,
+            Geometry::Origin(o) => {
+                validate_offset(&o.offset, "origin.", who, spans)?;
+                let axis = o.axis.into_inner();
+                if !axis.iter().all(|c| c.is_finite()) || (axis.norm() - 1.0).abs() > 1e-9 {
+                    return Err(invalid(spans.at(who, "axis"), fmt_vec(axis.as_slice()), Rule::ZeroAxis));
+                }
             }
         }
         validate_limits(&j.limits, who, spans)?;
-        validate_link(&j.link, who, spans)?;
+        if let Some(w) = validate_link(&j.link, who, spans)? {
+            warnings.push(w);
+        }
+    }
+    Ok(())
+}
+
+fn validate_row(
+    row: &DhRow,
+    prefix: &str,
+    who: Option<(usize, &str)>,
+    spans: &Spans<'_>,
+) -> Result<(), DhError> {
+    for (field, v) in [("alpha", row.alpha), ("a", row.a), ("d", row.d), ("theta", row.theta)] {
+        if !v.is_finite() {
+            return Err(invalid(spans.at(who, &format!("{prefix}{field}")), v, Rule::NotFinite));
+        }
+    }
+    Ok(())
+}
+
+fn validate_offset(
+    o: &Offset,
+    prefix: &str,
+    who: Option<(usize, &str)>,
+    spans: &Spans<'_>,
+) -> Result<(), DhError> {
+    for (field, v) in [("xyz", &o.xyz), ("rpy", &o.rpy)] {
+        if !v.iter().all(|c| c.is_finite()) {
+            return Err(invalid(
+                spans.at(who, &format!("{prefix}{field}")),
+                fmt_vec(v.as_slice()),
+                Rule::NotFinite,
+            ));
+        }
     }
     Ok(())
 }
@@ -471,7 +733,13 @@ fn validate_limits(l: &Limits, who: Option<(usize, &str)>, spans: &Spans<'_>) ->
     Ok(())
 }
 
-fn validate_link(link: &Link, who: Option<(usize, &str)>, spans: &Spans<'_>) -> Result<(), DhError> {
+/// Errors for a link that is not a rigid body at all; `Ok(Some(warning))` for one whose
+/// principal moments break the triangle inequality (common in published parameter sets).
+fn validate_link(
+    link: &Link,
+    who: Option<(usize, &str)>,
+    spans: &Spans<'_>,
+) -> Result<Option<String>, DhError> {
     if !link.mass.is_finite() {
         return Err(invalid(spans.at(who, "link.mass"), link.mass, Rule::NotFinite));
     }
@@ -502,7 +770,7 @@ fn validate_link(link: &Link, who: Option<(usize, &str)>, spans: &Spans<'_>) -> 
         return Err(invalid(spans.at(who, "link.inertia"), shown(), Rule::InertiaNotSymmetric));
     }
     if scale == 0.0 {
-        return Ok(());
+        return Ok(None);
     }
     let eig = SymmetricEigen::new(*inertia).eigenvalues;
     if eig.iter().any(|&e| e < -tol) {
@@ -511,8 +779,13 @@ fn validate_link(link: &Link, who: Option<(usize, &str)>, spans: &Spans<'_>) -> 
     let d = inertia.diagonal();
     for (a, b, c) in [(0, 1, 2), (1, 2, 0), (2, 0, 1)] {
         if d[a] + d[b] < d[c] - tol || eig[a] + eig[b] < eig[c] - tol {
-            return Err(invalid(spans.at(who, "link.inertia"), shown(), Rule::InertiaTriangle));
+            let at = spans.at(who, "link.inertia");
+            return Ok(Some(format!(
+                "warning: {at}: value {} {}; loaded as given (not a real rigid body, as in many published parameter sets)",
+                shown(),
+                Rule::InertiaTriangle
+            )));
         }
     }
-    Ok(())
+    Ok(None)
 }

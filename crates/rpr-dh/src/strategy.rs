@@ -15,7 +15,7 @@ use std::f64::consts::PI;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use proptest::prelude::*;
 
-use crate::{Convention, DhRow, Joint, JointKind, Limits, Link, Robot};
+use crate::{Convention, DhRow, Geometry, Joint, JointKind, Limits, Link, Offset, Origin, Robot, Tool};
 
 /// A random inertia tensor about the COM that is physically valid: a solid box of mass
 /// `mass` with random side lengths, turned by a random rotation (so it is symmetric,
@@ -53,7 +53,7 @@ pub fn joint(index: usize) -> impl Strategy<Value = Joint> {
         .prop_map(move |(kind, alpha, a, d, theta, link, lo, hi)| Joint {
             name: format!("j{}", index + 1),
             kind,
-            dh: DhRow { alpha, a, d, theta },
+            geometry: crate::Geometry::Dh(DhRow { alpha, a, d, theta }),
             limits: Limits { lower: -lo, upper: hi, velocity: 5.0, effort: 200.0 },
             link,
         })
@@ -78,6 +78,101 @@ pub fn robots(dof: std::ops::RangeInclusive<usize>) -> impl Strategy<Value = Rob
             Robot::new("random robot", convention, g, joints, DhRow::new(ta, tb, tc, td))
                 .expect("the strategy draws valid robots")
         })
+}
+
+/// A random unit axis: half the time a signed coordinate axis (as URDFs mostly have),
+/// else any direction.
+pub fn axis() -> impl Strategy<Value = Vector3<f64>> {
+    prop_oneof![
+        (0usize..6).prop_map(|k| {
+            let mut v = Vector3::zeros();
+            v[k % 3] = if k < 3 { 1.0 } else { -1.0 };
+            v
+        }),
+        (-PI..PI, -1.0f64..1.0).prop_map(|(az, z)| {
+            let r = (1.0 - z * z).sqrt();
+            Vector3::new(r * az.cos(), r * az.sin(), z)
+        }),
+    ]
+}
+
+/// A random offset: translation within 0.6 m per axis, any roll, pitch and yaw (a quarter
+/// of them exactly zero, as in real files).
+pub fn offset() -> impl Strategy<Value = Offset> {
+    (
+        (-0.6f64..0.6, -0.6f64..0.6, -0.6f64..0.6),
+        prop_oneof![Just((0.0, 0.0, 0.0)), (-PI..PI, -1.5f64..1.5, -PI..PI)],
+    )
+        .prop_map(|((x, y, z), (r, p, w))| Offset::new(Vector3::new(x, y, z), Vector3::new(r, p, w)))
+}
+
+/// A random joint placed by an origin and an arbitrary axis, with finite limits and a
+/// random link.
+pub fn placed_joint(index: usize) -> impl Strategy<Value = Joint> {
+    (
+        prop_oneof![Just(JointKind::Revolute), Just(JointKind::Prismatic)],
+        offset(),
+        axis(),
+        link(),
+        0.5f64..3.0,
+        0.5f64..3.0,
+    )
+        .prop_map(move |(kind, offset, axis, link, lo, hi)| {
+            let origin = Origin { offset, axis: Vector3::z_axis() }.with_axis(axis).expect("unit axis");
+            Joint {
+                name: format!("j{}", index + 1),
+                kind,
+                geometry: Geometry::Origin(origin),
+                limits: Limits { lower: -lo, upper: hi, velocity: 5.0, effort: 200.0 },
+                link,
+            }
+        })
+}
+
+/// Random robots placed the URDF way: every joint an origin with an arbitrary axis, a
+/// random base offset and tool offset, gravity 9.81 m/s^2 in a random world direction.
+pub fn placed_robots(dof: std::ops::RangeInclusive<usize>) -> impl Strategy<Value = Robot> {
+    let (lo, hi) = (*dof.start(), *dof.end());
+    (lo..=hi)
+        .prop_flat_map(|n| {
+            let joints: Vec<_> = (0..n).map(placed_joint).collect();
+            (joints, offset(), offset(), (-PI..PI, 0.0f64..PI))
+        })
+        .prop_map(|(joints, base, tool, (az, el))| {
+            let g = Vector3::new(el.sin() * az.cos(), el.sin() * az.sin(), el.cos()) * 9.81;
+            Robot::new("random placed robot", Convention::Modified, g, joints, DhRow::IDENTITY)
+                .and_then(|r| r.with_base(base))
+                .and_then(|r| r.with_tool(Tool::Offset(tool)))
+                .expect("the strategy draws valid robots")
+        })
+}
+
+/// The same robot written with `origin`/`axis` joints: joint i's origin is its motion
+/// chain placement `P_i` with axis z, its link moved into the motion frame `M_i`, the tool
+/// and base offsets those of the chain. Tool poses and dynamics are those of `robot`; link
+/// frames are the motion frames (equal to `robot`'s for a modified-DH table).
+pub fn as_placed(robot: &Robot) -> Robot {
+    let chain = robot.motion_chain();
+    let joints = robot
+        .joints()
+        .iter()
+        .enumerate()
+        .map(|(i, j)| {
+            let (com, inertia) = chain.link_in_motion_frame(i, &j.link.com, &j.link.inertia);
+            let offset = Offset::from_transform(&chain.rows[i].placement());
+            Joint {
+                name: j.name.clone(),
+                kind: j.kind,
+                geometry: Geometry::Origin(Origin { offset, axis: Vector3::z_axis() }),
+                limits: j.limits,
+                link: Link { mass: j.link.mass, com, inertia: (inertia + inertia.transpose()) * 0.5 },
+            }
+        })
+        .collect();
+    Robot::new(robot.name(), Convention::Modified, robot.gravity(), joints, DhRow::IDENTITY)
+        .and_then(|r| r.with_base(Offset::from_transform(&chain.base)))
+        .and_then(|r| r.with_tool(Tool::Offset(Offset::from_transform(&chain.tool))))
+        .expect("a valid robot rewritten is valid")
 }
 
 /// The parameters of an arm with the report's RPR structure.

@@ -111,7 +111,7 @@ proptest! {
     #[test]
     fn placement_split_equals_the_row(robot in rpr_dh::strategy::robots(1..=7), q in -3.0f64..3.0) {
         for (i, j) in robot.joints().iter().enumerate() {
-            let direct = j.dh.joint_transform(robot.convention(), j.kind, q);
+            let direct = j.dh().unwrap().joint_transform(robot.convention(), j.kind, q);
             let split = robot.joint_transform(i, q);
             prop_assert!((direct.to_homogeneous() - split.to_homogeneous()).abs().max() < 1e-13);
         }

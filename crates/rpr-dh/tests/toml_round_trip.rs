@@ -71,7 +71,7 @@ fn angle_strings_in_files() {
     )
     .unwrap();
     let j = r.joint(0);
-    assert!((j.dh.alpha + std::f64::consts::FRAC_PI_4).abs() < 1e-15);
-    assert!((j.dh.theta - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+    assert!((j.dh().unwrap().alpha + std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+    assert!((j.dh().unwrap().theta - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
     assert!((j.limits.upper - 3.0 * std::f64::consts::FRAC_PI_4).abs() < 1e-15);
 }

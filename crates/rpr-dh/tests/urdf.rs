@@ -236,14 +236,14 @@ proptest! {
         }
         if robot.convention() == Convention::Modified {
             for (ja, jb) in robot.joints().iter().zip(back.joints()) {
-                for (x, y) in [(ja.dh.alpha, jb.dh.alpha), (ja.dh.a, jb.dh.a), (ja.dh.d, jb.dh.d), (ja.dh.theta, jb.dh.theta)] {
+                for (x, y) in [(ja.dh().unwrap().alpha, jb.dh().unwrap().alpha), (ja.dh().unwrap().a, jb.dh().unwrap().a), (ja.dh().unwrap().d, jb.dh().unwrap().d), (ja.dh().unwrap().theta, jb.dh().unwrap().theta)] {
                     prop_assert!((x - y).abs() < 1e-12, "{}: {} vs {}", ja.name, x, y);
                 }
                 prop_assert!((ja.link.com - jb.link.com).norm() < 1e-12);
                 prop_assert!((ja.link.inertia - jb.link.inertia).abs().max() < 1e-12);
                 prop_assert_eq!(ja.link.mass, jb.link.mass);
             }
-            let (ta, tb) = (robot.tool(), back.tool());
+            let (ta, tb) = (robot.tool().dh().unwrap(), back.tool().dh().unwrap());
             for (x, y) in [(ta.alpha, tb.alpha), (ta.a, tb.a), (ta.d, tb.d), (ta.theta, tb.theta)] {
                 prop_assert!((x - y).abs() < 1e-12, "tool: {} vs {}", x, y);
             }
@@ -481,7 +481,7 @@ fn fixed_joints_before_the_first_moving_joint_fold_into_its_row() {
     </robot>"#;
     let robot = from_urdf_str(text, "plate.urdf").unwrap();
     assert_eq!(robot.dof(), 1);
-    let dh = robot.joint(0).dh;
+    let dh = robot.joint(0).dh().unwrap();
     assert!((dh.d - 0.4).abs() < 1e-15 && (dh.theta - 0.5).abs() < 1e-15, "{dh:?}");
     let t = robot.tool_pose(&[0.25]).unwrap();
     let want = Vector3::new(0.5 * 0.75f64.cos(), 0.5 * 0.75f64.sin(), 0.4);

@@ -96,7 +96,7 @@ fn assert_invalid(
 fn the_template_is_valid() {
     let r = Robot::from_toml_str(&file(&[])).unwrap();
     assert_eq!(r.dof(), 2);
-    assert!((r.joint(1).dh.alpha - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+    assert!((r.joint(1).dh().unwrap().alpha - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
 }
 
 #[test]
@@ -214,12 +214,29 @@ fn inertia_not_positive_semidefinite() {
 }
 
 #[test]
-fn inertia_triangle_inequality() {
+fn inertia_triangle_inequality_loads_with_a_warning() {
     let bad = "inertia = { ixx = 0.001, iyy = 0.001, izz = 0.01 }";
+    let text = file(&[("inertia = { ixx = 0.001", bad)]);
+    let robot = Robot::from_toml_str_named(&text, "arm.toml").expect("published-style inertia loads");
+    assert_eq!(robot.warnings().len(), 1, "{:?}", robot.warnings());
+    let w = &robot.warnings()[0];
+    let line = line_of(&text, bad);
+    for want in
+        [&format!("arm.toml:{line}:") as &str, "joint 2 (\"slider\")", "link.inertia", "triangle inequality"]
+    {
+        assert!(w.contains(want), "{want:?} missing from {w}");
+    }
+    assert_eq!(robot.joint(1).link.inertia[(2, 2)], 0.01);
+}
+
+#[test]
+fn inertia_not_psd_stays_an_error_with_a_triangle_break() {
+    // Negative principal moment: an error, even though it also breaks the triangle.
+    let bad = "inertia = { ixx = 0.001, iyy = 0.001, izz = -0.01 }";
     let text = file(&[("inertia = { ixx = 0.001", bad)]);
     assert_invalid(
         &load(&text),
-        |r| *r == Rule::InertiaTriangle,
+        |r| *r == Rule::InertiaNotPositiveSemidefinite,
         Some((2, "slider")),
         "link.inertia",
         Some(line_of(&text, bad)),

@@ -56,7 +56,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::{Matrix3, Vector3};
 use rpr_dh::trig::sin_cos;
-use rpr_dh::{Convention, JointKind, Robot};
+use rpr_dh::{JointKind, MotionRow, Robot};
 
 use crate::DynError;
 
@@ -103,13 +103,27 @@ impl RprClosedForm {
         if robot.dof() != 3 {
             return Err(bad(format!("it has {} joints, the RPR arm has 3", robot.dof())));
         }
-        if robot.convention() != Convention::Modified {
-            return Err(bad(
-                "its DH table is in the standard convention; the closed form reads a modified (Craig) table"
-                    .into(),
-            ));
-        }
+        // The closed form reads the motion chain (rpr-dh's geometry module): Craig rows
+        // between frames whose z is each joint's axis, the links' data in those frames, and
+        // gravity in the base frame, whatever form (standard or modified DH, origin and
+        // axis) the file used.
+        let chain = robot.motion_chain();
         let j = robot.joints();
+        let mut rows = [(0.0, 0.0, 0.0, 0.0); 3];
+        let mut links = [(Vector3::zeros(), Matrix3::zeros()); 3];
+        for i in 0..3 {
+            rows[i] = match chain.rows[i] {
+                MotionRow::Dh { alpha, a, theta, d } => (alpha, a, theta, d),
+                MotionRow::General(_) => {
+                    return Err(bad(format!(
+                        "joint {} ({:?}) is not placed by a DH row from the previous joint's axis",
+                        i + 1,
+                        j[i].name
+                    )));
+                }
+            };
+            links[i] = chain.link_in_motion_frame(i, &j[i].link.com, &j[i].link.inertia);
+        }
         let kinds = [JointKind::Revolute, JointKind::Prismatic, JointKind::Revolute];
         for (i, (joint, kind)) in j.iter().zip(kinds).enumerate() {
             if joint.kind != kind {
@@ -134,28 +148,28 @@ impl RprClosedForm {
                 )))
             }
         };
-        want(0, "alpha", j[0].dh.alpha, 0.0, "the base axis is z0")?;
-        want(0, "a", j[0].dh.a, 0.0, "joint 1 on the base origin")?;
-        want(1, "alpha", j[1].dh.alpha, FRAC_PI_2, "the slide lies in the plane")?;
-        want(1, "theta", j[1].dh.theta, 0.0, "no twist of the slide")?;
-        want(2, "alpha", j[2].dh.alpha, -FRAC_PI_2, "the wrist axis parallel to z0")?;
-        want(2, "a", j[2].dh.a, 0.0, "the wrist on the slide")?;
-        let (l1, m1, m2, m3) = (j[1].dh.a, j[0].link.mass, j[1].link.mass, j[2].link.mass);
-        want(0, "link.com[1]", j[0].link.com.y, 0.0, "link 1's COM on x1")?;
-        want(1, "link.com[0]", j[1].link.com.x, 0.0, "link 2's COM on the slide axis")?;
-        want(1, "link.com[2]", j[1].link.com.z, 0.0, "link 2's COM at the slide point")?;
-        want(2, "link.com[1]", j[2].link.com.y, 0.0, "link 3's COM on x3")?;
-        let (r1, r3) = (j[0].link.com.x, j[2].link.com.x);
-        let izz1 = j[0].link.inertia[(2, 2)];
-        let iyy2 = j[1].link.inertia[(1, 1)];
-        let izz3 = j[2].link.inertia[(2, 2)];
+        want(0, "alpha", rows[0].0, 0.0, "the base axis is z0")?;
+        want(0, "a", rows[0].1, 0.0, "joint 1 on the base origin")?;
+        want(1, "alpha", rows[1].0, FRAC_PI_2, "the slide lies in the plane")?;
+        want(1, "theta", rows[1].2, 0.0, "no twist of the slide")?;
+        want(2, "alpha", rows[2].0, -FRAC_PI_2, "the wrist axis parallel to z0")?;
+        want(2, "a", rows[2].1, 0.0, "the wrist on the slide")?;
+        let (l1, m1, m2, m3) = (rows[1].1, j[0].link.mass, j[1].link.mass, j[2].link.mass);
+        want(0, "link.com[1]", links[0].0.y, 0.0, "link 1's COM on x1")?;
+        want(1, "link.com[0]", links[1].0.x, 0.0, "link 2's COM on the slide axis")?;
+        want(1, "link.com[2]", links[1].0.z, 0.0, "link 2's COM at the slide point")?;
+        want(2, "link.com[1]", links[2].0.y, 0.0, "link 3's COM on x3")?;
+        let (r1, r3) = (links[0].0.x, links[2].0.x);
+        let izz1 = links[0].1[(2, 2)];
+        let iyy2 = links[1].1[(1, 1)];
+        let izz3 = links[2].1[(2, 2)];
         let mu = m2 + m3;
         let k = m3 * r3;
         let j1 = izz1 + m1 * r1 * r1 + iyy2;
         let j3 = izz3 + m3 * r3 * r3;
-        let g = robot.gravity();
+        let g = chain.gravity;
         Ok(RprClosedForm {
-            offset: Vector3::new(j[0].dh.theta, j[1].dh.d, j[2].dh.theta),
+            offset: Vector3::new(rows[0].2, rows[1].3, rows[2].2),
             l1,
             mu,
             k,

@@ -76,7 +76,7 @@ pub(crate) fn composite(ws: &mut DynWorkspace) {
         if i == 1 {
             // Only M_11 is left: (R ci Rᵀ)_zz is the quadratic form of R's last row.
             ws.mass[(0, 0)] = if b.revolute {
-                let rz = Vector3::new(cb.sa * child.s, cb.sa * child.c, cb.ca);
+                let rz = cb.rot_row_z(child);
                 rz.dot(&(ci * rz)) + diag - 2.0 * p.z * hr.z - cm * p.z * p.z + b.io[(2, 2)]
             } else {
                 cm + b.mass
@@ -118,6 +118,17 @@ fn column(ws: &mut DynWorkspace, i: usize, cm: f64, ch: &Vector3<f64>, ci: &Matr
     }
     // Joint 1: one component of the force carried into J_1.
     let (below, bb) = (&ws.nodes[1], &ws.bodies[1]);
+    if bb.general {
+        let rf = bb.rot(below, &f);
+        let mi0 = if ws.bodies[0].revolute {
+            bb.rot_row_z(below).dot(&t) + below.p.x * rf.y - below.p.y * rf.x
+        } else {
+            rf.z
+        };
+        m[(i, 0)] = mi0;
+        m[(0, i)] = mi0;
+        return;
+    }
     let (s, c) = (below.s, below.c);
     let fx = c * f.x - s * f.y;
     let fy_ = s * f.x + c * f.y;

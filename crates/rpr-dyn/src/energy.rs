@@ -57,7 +57,14 @@ pub fn potential_energy(robot: &Robot, ws: &mut DynWorkspace, q: &[f64]) -> Resu
     check_len("q", robot.dof(), q.len())?;
     place(ws, q);
     place_world(ws);
-    Ok(potential_placed(ws, &robot.gravity()))
+    Ok(potential_world(robot, ws))
+}
+
+/// `U` with positions in the world frame: the base frame's part plus the base offset's.
+fn potential_world(robot: &Robot, ws: &DynWorkspace) -> f64 {
+    let chain = robot.motion_chain();
+    let mass: f64 = ws.bodies.iter().map(|b| b.mass).sum();
+    potential_placed(ws, &chain.gravity) - mass * robot.gravity().dot(&chain.base.translation.vector)
 }
 
 fn potential_placed(ws: &DynWorkspace, g: &Vector3<f64>) -> f64 {
@@ -89,7 +96,7 @@ pub fn energy(robot: &Robot, ws: &mut DynWorkspace, q: &[f64], qd: &[f64]) -> Re
     place(ws, q);
     place_world(ws);
     let kinetic = kinetic_placed(ws, qd);
-    let potential = potential_placed(ws, &robot.gravity());
+    let potential = potential_world(robot, ws);
     Ok(Energy { kinetic, potential, total: kinetic + potential })
 }
 

@@ -43,7 +43,7 @@ pub fn forward_dynamics<'w>(
     check_len("qd", n, qd.len())?;
     check_len("tau", n, tau.len())?;
     place(ws, q);
-    outward::<true, false>(ws, qd, qd, -robot.gravity());
+    outward::<true, false>(ws, qd, qd, -robot.motion_chain().gravity);
     inward(ws);
     composite(ws);
     // rhs = tau - b

@@ -53,7 +53,7 @@ pub fn rnea<'w>(
     qdd: &[f64],
 ) -> Result<&'w [f64], DynError> {
     check(robot, ws, q, qd, qdd)?;
-    pass::<true, true>(ws, q, qd, qdd, -robot.gravity());
+    pass::<true, true>(ws, q, qd, qdd, -robot.motion_chain().gravity);
     Ok(&ws.tau)
 }
 
@@ -69,7 +69,7 @@ pub fn rnea_alloc(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<V
 pub fn gravity<'w>(robot: &Robot, ws: &'w mut DynWorkspace, q: &[f64]) -> Result<&'w [f64], DynError> {
     ws.check(robot)?;
     check_len("q", robot.dof(), q.len())?;
-    pass::<false, false>(ws, q, q, q, -robot.gravity());
+    pass::<false, false>(ws, q, q, q, -robot.motion_chain().gravity);
     Ok(&ws.tau)
 }
 
@@ -108,7 +108,7 @@ pub fn nonlinear_effects<'w>(
     qd: &[f64],
 ) -> Result<&'w [f64], DynError> {
     check(robot, ws, q, qd, qd)?;
-    pass::<true, false>(ws, q, qd, qd, -robot.gravity());
+    pass::<true, false>(ws, q, qd, qd, -robot.motion_chain().gravity);
     Ok(&ws.tau)
 }
 

@@ -1,44 +1,49 @@
 //! The caller-owned workspace: per-body constants precomputed once, and every buffer the
 //! algorithms write into, so that repeated calls allocate nothing.
 
-use nalgebra::{DMatrix, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
-use rpr_dh::{Convention, JointKind, Robot};
+use nalgebra::{DMatrix, Matrix3, Vector3};
+use rpr_dh::{JointKind, MotionRow, Robot};
 
 use crate::DynError;
 
-/// Constant data of body i, expressed in its *motion frame* `J_i`, in which the joint
-/// axis is z and the transform from `J_{i-1}` has the canonical (Craig) form
+/// Constant data of body i, expressed in its *motion frame* `J_i` (rpr-dh's
+/// [`MotionChain`](rpr_dh::MotionChain) frame `M_i`), in which the joint axis is z and
+/// the transform from `J_{i-1}` is a constant placement followed by the joint's motion.
+/// Two forms:
 ///
 /// ```text
-/// T(J_{i-1}, J_i) = RotX(alpha) · TransX(a) · RotZ(theta) · TransZ(d)
+/// DH:       T(J_{i-1}, J_i) = RotX(alpha) · TransX(a) · RotZ(theta) · TransZ(d)
+/// general:  T(J_{i-1}, J_i) = (R0, p0) · RotZ(q) or TransZ(q)
 /// ```
 ///
-/// with the joint variable added to `theta` (revolute) or `d` (prismatic). Modified DH
-/// rows are already of this form (`J_i` = frame i). A standard row i,
-/// `RotZ(theta_i) TransZ(d_i) TransX(a_i) RotX(alpha_i)`, is brought to it by moving its
-/// `TransX(a_i) RotX(alpha_i)` into the next joint's transform (they commute with nothing,
-/// but the joint motion commutes with `RotZ` and `TransZ`): `J_i = frame_i ·
-/// (TransX(a_i) RotX(alpha_i))⁻¹`, and joint i+1's canonical `(alpha, a)` are
-/// `(alpha_i, a_i)`. Both give the same chain of rigid motions as the robot's
-/// `Placement`s (`pre · Motion(q) · post`); the link data are moved into `J_i` once.
+/// with the joint variable added to `theta` (revolute) or `d` (prismatic) in the first.
+/// Modified DH rows are of the DH form (`J_i` = frame i); a standard row's
+/// `TransX(a_i) RotX(alpha_i)` moves into the next row, so standard tables are too; so is
+/// any URDF origin that happens to have Craig's form. Rotations by the DH form cost 12
+/// flops, by the general form 21. The link data are moved into `J_i` once.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Body {
     /// Revolute (true) or prismatic (false).
     pub revolute: bool,
+    /// The placement is a general rotation `r0` (else the DH form with `sa`, `ca`).
+    pub general: bool,
+    /// The placement's rotation (general form; `RotX(alpha)` for the DH form).
+    pub r0: Matrix3<f64>,
+    /// Change of the origin of `J_i` per unit of a prismatic joint's variable, in
+    /// `J_{i-1}`: the joint axis, `R0 z`.
+    pub pz: Vector3<f64>,
     /// sin, cos of the canonical twist alpha, and its squares and product.
     pub sa: f64,
     pub ca: f64,
     pub sa2: f64,
     pub ca2: f64,
     pub sca: f64,
-    /// The canonical length a, m, and offsets theta (rad) and d (m).
-    pub a: f64,
+    /// The revolute offset theta, rad (0 in the general form).
     pub theta: f64,
-    pub d: f64,
     /// sin, cos of theta (used as is by prismatic joints).
     pub st: f64,
     pub ct: f64,
-    /// Origin of `J_i` in `J_{i-1}`, `(a, -sa d, ca d)`, for revolute joints (constant).
+    /// Origin of `J_i` in `J_{i-1}` at q = 0: `(a, -sa d, ca d)` (DH) or the placement's.
     pub p0: Vector3<f64>,
     /// Mass, kg.
     pub mass: f64,
@@ -49,35 +54,68 @@ pub(crate) struct Body {
 }
 
 impl Body {
-    /// `R v` with `R = RotX(alpha) RotZ(theta)` the rotation of `J_i` in `J_{i-1}`.
+    /// `R v` with `R` the rotation of `J_i` in `J_{i-1}`: `RotX(alpha) RotZ(theta)` (DH)
+    /// or `R0 RotZ(q)` (general).
     #[inline(always)]
     pub fn rot(&self, node: &Node, v: &Vector3<f64>) -> Vector3<f64> {
         let (s, c) = (node.s, node.c);
         let ux = c * v.x - s * v.y;
         let uy = s * v.x + c * v.y;
-        Vector3::new(ux, self.ca * uy - self.sa * v.z, self.sa * uy + self.ca * v.z)
+        if self.general {
+            self.r0 * Vector3::new(ux, uy, v.z)
+        } else {
+            Vector3::new(ux, self.ca * uy - self.sa * v.z, self.sa * uy + self.ca * v.z)
+        }
     }
 
     /// `Rᵀ v`.
     #[inline(always)]
     pub fn rot_t(&self, node: &Node, v: &Vector3<f64>) -> Vector3<f64> {
         let (s, c) = (node.s, node.c);
-        let uy = self.ca * v.y + self.sa * v.z;
-        let uz = self.ca * v.z - self.sa * v.y;
-        Vector3::new(c * v.x + s * uy, c * uy - s * v.x, uz)
+        if self.general {
+            let u = self.r0.tr_mul(v);
+            Vector3::new(c * u.x + s * u.y, c * u.y - s * u.x, u.z)
+        } else {
+            let uy = self.ca * v.y + self.sa * v.z;
+            let uz = self.ca * v.z - self.sa * v.y;
+            Vector3::new(c * v.x + s * uy, c * uy - s * v.x, uz)
+        }
+    }
+
+    /// The last row of `R` (so `(R v).z = row · v`).
+    #[inline(always)]
+    pub fn rot_row_z(&self, node: &Node) -> Vector3<f64> {
+        let (s, c) = (node.s, node.c);
+        if self.general {
+            let r = &self.r0;
+            Vector3::new(r[(2, 0)] * c + r[(2, 1)] * s, r[(2, 1)] * c - r[(2, 0)] * s, r[(2, 2)])
+        } else {
+            Vector3::new(self.sa * s, self.sa * c, self.ca)
+        }
     }
 
     /// `R` as a matrix.
     #[inline(always)]
     pub fn rot_matrix(&self, node: &Node) -> Matrix3<f64> {
         let (s, c, sa, ca) = (node.s, node.c, self.sa, self.ca);
-        Matrix3::new(c, -s, 0.0, ca * s, ca * c, -sa, sa * s, sa * c, ca)
+        let rz = Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
+        if self.general {
+            self.r0 * rz
+        } else {
+            Matrix3::new(c, -s, 0.0, ca * s, ca * c, -sa, sa * s, sa * c, ca)
+        }
     }
 
     /// `R S Rᵀ` for a symmetric `S`: a rotation about z by theta, then about x by alpha,
-    /// each acting on a 2×2 block and a 2-vector of the tensor.
+    /// each acting on a 2×2 block and a 2-vector of the tensor (DH); `M S Mᵀ` with
+    /// `M = R` (general).
     #[inline(always)]
     pub fn rot_sym(&self, node: &Node, m: &Matrix3<f64>) -> Matrix3<f64> {
+        if self.general {
+            let r = self.rot_matrix(node);
+            let out = r * m * r.transpose();
+            return (out + out.transpose()) * 0.5;
+        }
         let (s, c) = (node.s, node.c);
         let (c2, s2, cs) = (c * c, s * s, c * s);
         let (xx, yy, zz, xy, xz, yz) = (m[(0, 0)], m[(1, 1)], m[(2, 2)], m[(0, 1)], m[(0, 2)], m[(1, 2)]);
@@ -171,44 +209,40 @@ impl DynWorkspace {
     /// Precomputes the per-body constants of `robot` and allocates every buffer.
     pub fn new(robot: &Robot) -> DynWorkspace {
         let n = robot.dof();
-        let joints = robot.joints();
+        let chain = robot.motion_chain();
         let mut bodies = Vec::with_capacity(n);
-        for (i, joint) in joints.iter().enumerate() {
-            let row = &joint.dh;
-            // Canonical (alpha, a) of joint i, and the transform from frame i to J_i.
-            let (alpha, a, to_motion) = match robot.convention() {
-                Convention::Modified => (row.alpha, row.a, Isometry3::identity()),
-                Convention::Standard => {
-                    let (alpha, a) =
-                        if i == 0 { (0.0, 0.0) } else { (joints[i - 1].dh.alpha, joints[i - 1].dh.a) };
-                    // J_i = frame_i (TransX(a_i) RotX(alpha_i))^-1, so x_J = TransX(a_i) RotX(alpha_i) x_i.
-                    let post = Isometry3::from_parts(
-                        Translation3::new(row.a, 0.0, 0.0),
-                        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), row.alpha),
-                    );
-                    (alpha, a, post)
+        for (i, joint) in robot.joints().iter().enumerate() {
+            let link = &joint.link;
+            let (c, ic) = chain.link_in_motion_frame(i, &link.com, &link.inertia);
+            let io = ic + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * link.mass;
+            let revolute = joint.kind == JointKind::Revolute;
+            let (general, r0, p0, alpha, theta) = match chain.rows[i] {
+                MotionRow::Dh { alpha, a, theta, d } => {
+                    let (sa, ca) = alpha.sin_cos();
+                    let r0 = Matrix3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
+                    (false, r0, Vector3::new(a, -sa * d, ca * d), alpha, theta)
+                }
+                MotionRow::General(p) => {
+                    let r0 = *p.rotation.to_rotation_matrix().matrix();
+                    (true, r0, p.translation.vector, 0.0, 0.0)
                 }
             };
-            let r = *to_motion.rotation.to_rotation_matrix().matrix();
-            let link = &joint.link;
-            let c = r * link.com + to_motion.translation.vector;
-            let ic = r * link.inertia * r.transpose();
-            let io = ic + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * link.mass;
             let (sa, ca) = alpha.sin_cos();
-            let (st, ct) = row.theta.sin_cos();
+            let (st, ct) = theta.sin_cos();
             bodies.push(Body {
-                revolute: joint.kind == JointKind::Revolute,
+                revolute,
+                general,
+                r0,
+                pz: r0.column(2).into_owned(),
                 sa,
                 ca,
                 sa2: sa * sa,
                 ca2: ca * ca,
                 sca: sa * ca,
-                a,
-                theta: row.theta,
-                d: row.d,
+                theta,
                 st,
                 ct,
-                p0: Vector3::new(a, -sa * row.d, ca * row.d),
+                p0,
                 mass: link.mass,
                 h: c * link.mass,
                 io: (io + io.transpose()) * 0.5,
@@ -271,10 +305,9 @@ pub(crate) fn place(ws: &mut DynWorkspace, q: &[f64]) {
             node.c = c;
             node.p = b.p0;
         } else {
-            let d = b.d + qi;
             node.s = b.st;
             node.c = b.ct;
-            node.p = Vector3::new(b.a, -b.sa * d, b.ca * d);
+            node.p = b.p0 + b.pz * qi;
         }
     }
 }

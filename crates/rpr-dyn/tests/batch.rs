@@ -82,15 +82,15 @@ fn general_rpr() -> impl Strategy<Value = Robot> {
     )
         .prop_map(|(arm, (o1, o2, o3), (r1, r3, iyy2), (az, el, g))| {
             let mut joints = arm.joints().to_vec();
-            joints[0].dh.theta = o1;
-            joints[1].dh.d = o2;
-            joints[2].dh.theta = o3;
+            joints[0].dh_mut().unwrap().theta = o1;
+            joints[1].dh_mut().unwrap().d = o2;
+            joints[2].dh_mut().unwrap().theta = o3;
             joints[0].link.com.x = r1;
             joints[2].link.com.x = r3;
             joints[1].link.inertia[(1, 1)] += iyy2;
             joints[1].link.inertia[(0, 0)] += iyy2;
             let gravity = Vector3::new(el.sin() * az.cos(), el.sin() * az.sin(), el.cos()) * g;
-            Robot::new("general RPR", arm.convention(), gravity, joints, *arm.tool()).unwrap()
+            Robot::new("general RPR", arm.convention(), gravity, joints, *arm.tool().dh().unwrap()).unwrap()
         })
 }
 
@@ -260,7 +260,8 @@ fn closed_form_batch_rejects_mismatched_lengths_and_other_arms() {
     let mut joints = arm.joints().to_vec();
     joints.push(joints[2].clone());
     joints[3].name = "theta4".into();
-    let four = Robot::new("four", arm.convention(), arm.gravity(), joints, *arm.tool()).unwrap();
+    let four =
+        Robot::new("four", arm.convention(), arm.gravity(), joints, *arm.tool().dh().unwrap()).unwrap();
     assert!(matches!(RprBatch::from_robot(&four), Err(DynError::NotRpr { .. })));
 }
 
@@ -341,9 +342,14 @@ fn rnea_batch_rejects_mismatched_lengths_and_workspaces() {
     assert!(matches!(err, DynError::Robot(DhError::Dimension { expected: 9, got: 11, .. })), "{err}");
     let err = rnea_batch_par(&robot, &a, &a, &a[..3], &mut tau).unwrap_err();
     assert!(matches!(err, DynError::Robot(DhError::Dimension { what: "qdd batch", .. })), "{err}");
-    let two =
-        Robot::new("two", robot.convention(), robot.gravity(), robot.joints()[..2].to_vec(), *robot.tool())
-            .unwrap();
+    let two = Robot::new(
+        "two",
+        robot.convention(),
+        robot.gravity(),
+        robot.joints()[..2].to_vec(),
+        *robot.tool().dh().unwrap(),
+    )
+    .unwrap();
     let err = rnea_batch(&two, &mut ws, &a, &a, &a, &mut tau).unwrap_err();
     assert!(matches!(err, DynError::WorkspaceMismatch { workspace: 3, robot: 2 }), "{err}");
     let err = rnea_batch_loop(&two, &mut ws, &a, &a, &a, &mut tau).unwrap_err();

@@ -30,12 +30,12 @@ fn general_rpr() -> impl Strategy<Value = Robot> {
             j[0].link.com = Vector3::new(c1.x, 0.0, c1.z);
             j[1].link.com = Vector3::new(0.0, c2.y, 0.0);
             j[2].link.com = Vector3::new(c3.x, 0.0, c3.z);
-            j[0].dh.theta = off.x;
-            j[1].dh.d = off.y;
-            j[2].dh.theta = off.z;
-            j[0].dh.d = 0.3 * off.y;
-            j[2].dh.d = -0.7 * off.x;
-            Robot::new("general RPR", Convention::Modified, g, j, *base.tool()).unwrap()
+            j[0].dh_mut().unwrap().theta = off.x;
+            j[1].dh_mut().unwrap().d = off.y;
+            j[2].dh_mut().unwrap().theta = off.z;
+            j[0].dh_mut().unwrap().d = 0.3 * off.y;
+            j[2].dh_mut().unwrap().d = -0.7 * off.x;
+            Robot::new("general RPR", Convention::Modified, g, j, *base.tool().dh().unwrap()).unwrap()
         })
 }
 
@@ -129,11 +129,13 @@ fn other_structures_are_named_errors() {
     let report = Robot::report_arm();
     let j = report.joints().to_vec();
     let g = report.gravity();
-    let tool = *report.tool();
+    let tool = *report.tool().dh().unwrap();
     let err = |robot: Robot| RprClosedForm::from_robot(&robot).unwrap_err().to_string();
 
+    // The same numbers read as a standard table are another arm: its slide is not in the plane.
     let standard = Robot::new("std", Convention::Standard, g, j.clone(), tool).unwrap();
-    assert!(err(standard).contains("standard convention"));
+    let e = err(standard);
+    assert!(e.contains("joint "), "{e}");
 
     let two = Robot::new("two", Convention::Modified, g, j[..2].to_vec(), tool).unwrap();
     assert!(err(two).contains("it has 2 joints"));
@@ -144,7 +146,7 @@ fn other_structures_are_named_errors() {
     assert!(e.contains("joint 2 (\"d2\") is revolute"), "{e}");
 
     let mut twisted = j.clone();
-    twisted[2].dh = DhRow::new(-1.0, 0.0, 0.0, 0.0);
+    *twisted[2].dh_mut().unwrap() = DhRow::new(-1.0, 0.0, 0.0, 0.0);
     let e = err(Robot::new("twisted", Convention::Modified, g, twisted, tool).unwrap());
     assert!(e.contains("joint 3 (\"theta3\") has alpha = -1"), "{e}");
 

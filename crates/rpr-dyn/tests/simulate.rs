@@ -7,7 +7,7 @@ use rpr_dyn::*;
 fn unbounded_arm() -> Robot {
     let r = Robot::report_arm();
     let joints = r.joints().iter().cloned().map(|j| j.with_limits(Limits::UNBOUNDED)).collect();
-    Robot::new(r.name(), r.convention(), r.gravity(), joints, *r.tool()).unwrap()
+    Robot::new(r.name(), r.convention(), r.gravity(), joints, *r.tool().dh().unwrap()).unwrap()
 }
 
 fn zero(_: f64, _: &[f64], _: &[f64], tau: &mut [f64]) {
@@ -189,7 +189,7 @@ mod random {
         #[test]
         fn free_motion_conserves_energy(robot in rpr_dh::strategy::robots(1..=5), v in proptest::collection::vec(-1.0f64..1.0, 5)) {
             let joints = robot.joints().iter().cloned().map(|j| j.with_limits(Limits::UNBOUNDED)).collect();
-            let robot = Robot::new(robot.name(), robot.convention(), robot.gravity(), joints, *robot.tool()).unwrap();
+            let robot = Robot::new(robot.name(), robot.convention(), robot.gravity(), joints, *robot.tool().dh().unwrap()).unwrap();
             let n = robot.dof();
             let opts = SimOptions { t_end: 0.3, limits: LimitPolicy::Stop, record_every: 1 };
             let sim = simulate(&robot, &vec![0.2; n], &v[..n], zero, &Integrator::dormand_prince(1e-10, 1e-12), &opts).unwrap();

@@ -14,8 +14,8 @@
 //! ([`frames_into`], [`tool_pose`]) the rows come from rpr-dh's [`Placement`](rpr_dh::Placement)s as
 //! full products, a second, independent implementation the tests hold equal.
 
-use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
-use rpr_dh::{JointKind, Robot};
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Vector3};
+use rpr_dh::{JointKind, MotionRow, Robot};
 
 use crate::error::{KinError, check_vec};
 use crate::pose::{Pose, from_isometry};
@@ -130,12 +130,13 @@ impl Twist {
     }
 }
 
-/// One DH row compiled for the forward recursion: elementary factors applied in place,
-/// zero parameters skipped, the joint variable merged into theta or d.
+/// One row of the robot's motion chain (rpr-dh's geometry module) compiled for the
+/// forward recursion: a Craig row's elementary factors applied in place, zero parameters
+/// skipped, the joint variable merged into theta or d; or a general placement applied as
+/// one product, then the motion about or along z.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct JointConst {
     pub kind: JointKind,
-    pub modified: bool,
     pub twist: Twist,
     pub a: f64,
     pub d: f64,
@@ -149,24 +150,48 @@ pub(crate) struct JointConst {
     pub shifts_x: bool,
     /// The row shifts along z: a prismatic joint, or a nonzero d offset.
     pub shifts_z: bool,
+    /// A general placement, applied instead of the Craig factors.
+    pub general: Option<Rt>,
+    /// The link frame in the motion frame (`frame_i = M_i · post`), when they differ.
+    pub post: Option<Rt>,
 }
 
 impl JointConst {
     /// `is_joint` is false for the tool's row (no joint variable).
-    fn new(kind: JointKind, modified: bool, row: &rpr_dh::DhRow, is_joint: bool) -> JointConst {
-        let (st, ct) = row.theta.sin_cos();
-        JointConst {
-            turns: (is_joint && kind == JointKind::Revolute) || row.theta != 0.0,
-            shifts_x: row.a != 0.0,
-            shifts_z: (is_joint && kind == JointKind::Prismatic) || row.d != 0.0,
-            kind,
-            modified,
-            twist: Twist::new(row.alpha),
-            a: row.a,
-            d: row.d,
-            theta: row.theta,
-            st,
-            ct,
+    fn new(kind: JointKind, row: &MotionRow, is_joint: bool, post: Option<&Isometry3<f64>>) -> JointConst {
+        let post = post.map(|p| Rt::from_pose(&from_isometry(p)));
+        match *row {
+            MotionRow::Dh { alpha, a, theta, d } => {
+                let (st, ct) = theta.sin_cos();
+                JointConst {
+                    turns: (is_joint && kind == JointKind::Revolute) || theta != 0.0,
+                    shifts_x: a != 0.0,
+                    shifts_z: (is_joint && kind == JointKind::Prismatic) || d != 0.0,
+                    kind,
+                    twist: Twist::new(alpha),
+                    a,
+                    d,
+                    theta,
+                    st,
+                    ct,
+                    general: None,
+                    post,
+                }
+            }
+            MotionRow::General(p) => JointConst {
+                turns: is_joint && kind == JointKind::Revolute,
+                shifts_x: false,
+                shifts_z: is_joint && kind == JointKind::Prismatic,
+                kind,
+                twist: Twist::Zero,
+                a: 0.0,
+                d: 0.0,
+                theta: 0.0,
+                st: 0.0,
+                ct: 1.0,
+                general: Some(Rt::from_pose(&from_isometry(&p))),
+                post,
+            },
         }
     }
 }
@@ -215,34 +240,31 @@ impl Rt {
             (true, JointKind::Prismatic) => (jc.st, jc.ct, jc.d + q),
             (false, _) => (jc.st, jc.ct, jc.d),
         };
-        if jc.modified {
-            // RotX(alpha) TransX(a) | RotZ(theta) TransZ(d)
-            self.rot_x(jc.twist);
-            if jc.shifts_x {
-                self.trans(0, jc.a);
-            }
-            let axis = Axis { z: Vector3::from(self.z), p: Vector3::from(self.p) };
-            if jc.turns {
-                self.rot_z(theta_s, theta_c);
-            }
-            if jc.shifts_z {
-                self.trans(2, d);
-            }
-            axis
+        // RotX(alpha) TransX(a) | RotZ(theta) TransZ(d), or P | RotZ(q) TransZ(q)
+        if let Some(p) = &jc.general {
+            *self = self.mul(p);
         } else {
-            // | RotZ(theta) TransZ(d) TransX(a) RotX(alpha)
-            let axis = Axis { z: Vector3::from(self.z), p: Vector3::from(self.p) };
-            if jc.turns {
-                self.rot_z(theta_s, theta_c);
-            }
-            if jc.shifts_z {
-                self.trans(2, d);
-            }
+            self.rot_x(jc.twist);
             if jc.shifts_x {
                 self.trans(0, jc.a);
             }
-            self.rot_x(jc.twist);
-            axis
+        }
+        let axis = Axis { z: Vector3::from(self.z), p: Vector3::from(self.p) };
+        if jc.turns {
+            self.rot_z(theta_s, theta_c);
+        }
+        if jc.shifts_z {
+            self.trans(2, d);
+        }
+        axis
+    }
+
+    /// The link frame of a compiled row whose motion frame is `self`.
+    #[inline(always)]
+    pub(crate) fn link_frame(&self, jc: &JointConst) -> Pose {
+        match &jc.post {
+            Some(post) => self.mul(post).to_pose(),
+            None => self.to_pose(),
         }
     }
 }
@@ -261,11 +283,29 @@ fn rt_or_none(p: &nalgebra::Isometry3<f64>) -> Option<Rt> {
     if is_id { None } else { Some(Rt::from_pose(&from_isometry(p))) }
 }
 
-/// The robot's rows in hot-path form (done once, in [`Workspace::new`]): the joints, then the tool.
+/// The robot's motion chain in hot-path form (done once, in [`Workspace::new`]): the
+/// joints, then the tool. The base transform is folded into the first joint's placement.
 pub(crate) fn compile(robot: &Robot) -> (Vec<JointConst>, JointConst) {
-    let modified = robot.convention() == rpr_dh::Convention::Modified;
-    let joints = robot.joints().iter().map(|j| JointConst::new(j.kind, modified, &j.dh, true)).collect();
-    (joints, JointConst::new(JointKind::Revolute, modified, robot.tool(), false))
+    let chain = robot.motion_chain();
+    let joints = robot
+        .joints()
+        .iter()
+        .enumerate()
+        .map(|(i, j)| {
+            let row = if i == 0 && !is_identity(&chain.base) {
+                MotionRow::General(chain.base * chain.rows[0].placement())
+            } else {
+                chain.rows[i]
+            };
+            JointConst::new(j.kind, &row, true, chain.to_frame[i].as_ref())
+        })
+        .collect();
+    let tool = JointConst::new(JointKind::Revolute, &MotionRow::recognise(&chain.tool), false, None);
+    (joints, tool)
+}
+
+fn is_identity(p: &Isometry3<f64>) -> bool {
+    rt_or_none(p).is_none()
 }
 
 /// The forward recursion on compiled rows. `frames` has n + 1 entries; `axes`, when
@@ -286,7 +326,7 @@ pub(crate) fn fk_core(
         if let Some(a) = axes.as_deref_mut() {
             a[i] = ax;
         }
-        *frame = t.to_pose();
+        *frame = t.link_frame(jc);
     }
     t.apply_row(tool, 0.0, false);
     tool_frame[0] = t.to_pose();
@@ -352,7 +392,7 @@ pub fn frames_into(robot: &Robot, q: &[f64], out: &mut [Pose]) -> Result<(), Kin
     let n = robot.dof();
     check_vec("q", n, q)?;
     crate::error::check_len("frames buffer", n + 1, out.len())?;
-    let mut t = Rt::IDENTITY;
+    let mut t = Rt::from_pose(&from_isometry(robot.base_transform()));
     for (i, (j, p)) in robot.joints().iter().zip(robot.placements()).enumerate() {
         let mut a = match rt_or_none(&p.pre) {
             Some(pre) => t.mul(&pre),
@@ -386,7 +426,7 @@ pub fn frames(robot: &Robot, q: &[f64]) -> Result<Vec<Pose>, KinError> {
 pub fn tool_pose(robot: &Robot, q: &[f64]) -> Result<Pose, KinError> {
     let n = robot.dof();
     check_vec("q", n, q)?;
-    let mut t = Rt::IDENTITY;
+    let mut t = Rt::from_pose(&from_isometry(robot.base_transform()));
     for (i, (j, p)) in robot.joints().iter().zip(robot.placements()).enumerate() {
         let mut a = match rt_or_none(&p.pre) {
             Some(pre) => t.mul(&pre),

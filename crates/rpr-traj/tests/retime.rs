@@ -269,7 +269,8 @@ fn pick_place_simulated_with_its_own_torques_stays_on_the_path() {
 fn with_limits(robot: &Robot, joint: usize, f: impl Fn(&mut Limits)) -> Robot {
     let mut joints = robot.joints().to_vec();
     f(&mut joints[joint].limits);
-    Robot::new(robot.name(), robot.convention(), robot.gravity(), joints, *robot.tool()).unwrap()
+    Robot::new(robot.name(), robot.convention(), robot.gravity(), joints, *robot.tool().dh().unwrap())
+        .unwrap()
 }
 
 #[test]
@@ -400,7 +401,8 @@ mod random_robots {
         for (i, j) in joints.iter_mut().enumerate() {
             j.limits = Limits { velocity: velocity[i], effort: 2.0 * gmax[i] + 1.0, ..Limits::UNBOUNDED };
         }
-        Robot::new(robot.name(), robot.convention(), robot.gravity(), joints, *robot.tool()).unwrap()
+        Robot::new(robot.name(), robot.convention(), robot.gravity(), joints, *robot.tool().dh().unwrap())
+            .unwrap()
     }
 
     proptest! {

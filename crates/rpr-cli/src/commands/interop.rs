@@ -49,6 +49,9 @@ pub fn run_import(ctx: &mut Ctx<'_>, a: &ImportArgs) -> Result<()> {
     })?;
     let robot = rpr_dh::from_urdf_str(&text, &a.file.display().to_string())
         .map_err(|e| CliError::BadArgument(e.to_string()))?;
+    for w in robot.warnings() {
+        let _ = writeln!(ctx.err, "rpr: {w}");
+    }
     let toml = robot.to_toml_string();
     write_text(ctx, a.out.as_deref(), &toml)
 }

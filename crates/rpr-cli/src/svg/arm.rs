@@ -7,7 +7,7 @@
 //! prismatic joint's travel is the segment after its sleeve.
 
 use nalgebra::{Isometry3, Point3, Vector3};
-use rpr_dh::{Convention, JointKind, Robot};
+use rpr_dh::{Convention, JointKind, Robot, Tool};
 
 use super::plot::{AnimFrame, Shape};
 use crate::error::Result;
@@ -31,10 +31,11 @@ pub struct ArmGeometry {
 pub fn geometry(robot: &Robot, q: &[f64]) -> Result<ArmGeometry> {
     let frames = robot.frames(q)?;
     let n = robot.dof();
-    let mut chain = vec![Vector3::zeros()];
+    let base = *robot.base_transform();
+    let mut chain = vec![base.translation.vector];
     let mut joints = Vec::with_capacity(n);
     let mut coms = Vec::new();
-    let mut prev = Isometry3::identity();
+    let mut prev = base;
     let push = |chain: &mut Vec<Vector3<f64>>, p: Vector3<f64>| {
         if chain.last().is_none_or(|l: &Vector3<f64>| (l - p).norm() > 1e-12) {
             chain.push(p);
@@ -44,12 +45,14 @@ pub fn geometry(robot: &Robot, q: &[f64]) -> Result<ArmGeometry> {
         let joint = robot.joint(i);
         let axis = prev * robot.placements()[i].pre;
         joints.push((axis.translation.vector, joint.kind));
-        let d_total = joint.dh.d + if joint.kind == JointKind::Prismatic { q[i] } else { 0.0 };
-        let mid = match robot.convention() {
-            Convention::Modified => prev * Point3::new(joint.dh.a, 0.0, 0.0),
-            Convention::Standard => {
+        let mid = match (joint.dh(), robot.convention()) {
+            (Some(row), Convention::Modified) => prev * Point3::new(row.a, 0.0, 0.0),
+            (Some(row), Convention::Standard) => {
+                let d_total = row.d + if joint.kind == JointKind::Prismatic { q[i] } else { 0.0 };
                 Point3::from(prev.translation.vector + prev.rotation * Vector3::new(0.0, 0.0, d_total))
             }
+            // An origin: the link runs straight to the joint frame.
+            (None, _) => Point3::from(axis.translation.vector),
         };
         push(&mut chain, mid.coords);
         push(&mut chain, frames[i].translation.vector);
@@ -58,17 +61,17 @@ pub fn geometry(robot: &Robot, q: &[f64]) -> Result<ArmGeometry> {
         }
         prev = frames[i];
     }
-    let tool_row = robot.tool();
-    let mid = match robot.convention() {
-        Convention::Modified => prev * Point3::new(tool_row.a, 0.0, 0.0),
-        Convention::Standard => {
-            Point3::from(prev.translation.vector + prev.rotation * Vector3::new(0.0, 0.0, tool_row.d))
+    let mid = match (robot.tool(), robot.convention()) {
+        (Tool::Dh(row), Convention::Modified) => prev * Point3::new(row.a, 0.0, 0.0),
+        (Tool::Dh(row), Convention::Standard) => {
+            Point3::from(prev.translation.vector + prev.rotation * Vector3::new(0.0, 0.0, row.d))
         }
+        (Tool::Offset(_), _) => Point3::from(prev.translation.vector),
     };
     push(&mut chain, mid.coords);
     let tool = frames[n].translation.vector;
     push(&mut chain, tool);
-    let mut all = vec![Isometry3::identity()];
+    let mut all = vec![base];
     all.extend(frames.iter().copied());
     Ok(ArmGeometry { chain, joints, frames: all, coms, tool })
 }

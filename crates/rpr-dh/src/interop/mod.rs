@@ -11,7 +11,7 @@
 //! // Importing the export gives the same robot back (the arm is in modified DH).
 //! let again = from_urdf_str(&urdf, "rpr.urdf").unwrap();
 //! assert_eq!(again.dof(), 3);
-//! assert!((again.joint(1).dh.a - 0.8).abs() < 1e-12);
+//! assert!((again.joint(1).dh().unwrap().a - 0.8).abs() < 1e-12);
 //! ```
 //!
 //! ## How the DH chain maps to URDF links

@@ -233,7 +233,7 @@ const URDF_GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
 /// </robot>"#;
 /// let robot = rpr_dh::from_urdf_str(urdf, "two.urdf").unwrap();
 /// assert_eq!(robot.dof(), 2);
-/// assert_eq!(robot.joint(1).dh.a, 0.5);
+/// assert_eq!(robot.joint(1).dh().unwrap().a, 0.5);
 /// assert!(robot.joint(1).limits.upper.is_infinite());
 ///
 /// let err = rpr_dh::from_urdf_str(&urdf.replace("continuous", "planar"), "two.urdf").unwrap_err();
@@ -727,7 +727,7 @@ impl Ctx<'_> {
             joints.push(Joint {
                 name: m.joint.name.to_string(),
                 kind,
-                dh,
+                geometry: crate::Geometry::Dh(dh),
                 limits: self.limits(&m.joint)?,
                 link,
             });

@@ -96,7 +96,7 @@ pub fn rnea_batch(
 ) -> Result<(), DynError> {
     let n = check(robot, q, qd, qdd, tau)?;
     ws.check(robot)?;
-    ws.lanes.run(robot.gravity(), (q, qd, qdd), n, (0, n), tau, n, 0);
+    ws.lanes.run(robot.motion_chain().gravity, (q, qd, qdd), n, (0, n), tau, n, 0);
     Ok(())
 }
 
@@ -115,7 +115,7 @@ pub fn rnea_batch_par(
         return Ok(());
     }
     let dof = robot.dof();
-    let gravity = robot.gravity();
+    let gravity = robot.motion_chain().gravity;
     // Each task owns, for every joint row j, the sub-slice of that row over its states.
     let mut rows: Vec<std::slice::ChunksMut<'_, f64>> =
         tau.chunks_mut(n).map(|row| row.chunks_mut(RNEA_PAR_CHUNK)).collect();
