@@ -147,6 +147,12 @@ pub fn placed_robots(dof: std::ops::RangeInclusive<usize>) -> impl Strategy<Valu
         })
 }
 
+/// Random robots of either form, half DH tables ([`robots`]) and half placed the URDF way
+/// ([`placed_robots`]): what the algorithms' property tests draw.
+pub fn any_robots(dof: std::ops::RangeInclusive<usize>) -> impl Strategy<Value = Robot> {
+    prop_oneof![robots(dof.clone()), placed_robots(dof)]
+}
+
 /// The same robot written with `origin`/`axis` joints: joint i's origin is its motion
 /// chain placement `P_i` with axis z, its link moved into the motion frame `M_i`, the tool
 /// and base offsets those of the chain. Tool poses and dynamics are those of `robot`; link

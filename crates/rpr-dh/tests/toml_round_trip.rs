@@ -7,7 +7,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(96))]
 
     #[test]
-    fn random_robots_round_trip(robot in rpr_dh::strategy::robots(1..=7)) {
+    fn random_robots_round_trip(robot in rpr_dh::strategy::any_robots(1..=7)) {
         let text = robot.to_toml_string();
         let again = Robot::from_toml_str(&text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
         prop_assert_eq!(&robot, &again);

@@ -28,7 +28,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
-    fn rnea_equals_m_qdd_plus_c_qd_plus_g(robot in rpr_dh::strategy::robots(1..=7), seed in any::<u64>()) {
+    fn rnea_equals_m_qdd_plus_c_qd_plus_g(robot in rpr_dh::strategy::any_robots(1..=7), seed in any::<u64>()) {
         let (q, qd, qdd) = state(&robot, seed);
         let mut ws = DynWorkspace::new(&robot);
         let tau = rnea(&robot, &mut ws, &q, &qd, &qdd).unwrap().to_vec();
@@ -47,7 +47,7 @@ proptest! {
     }
 
     #[test]
-    fn crba_columns_are_rnea_of_unit_accelerations(robot in rpr_dh::strategy::robots(1..=7), seed in any::<u64>()) {
+    fn crba_columns_are_rnea_of_unit_accelerations(robot in rpr_dh::strategy::any_robots(1..=7), seed in any::<u64>()) {
         let (q, _, _) = state(&robot, seed);
         let n = robot.dof();
         let mut ws = DynWorkspace::new(&robot);
@@ -64,7 +64,7 @@ proptest! {
     }
 
     #[test]
-    fn mass_matrix_is_symmetric_positive_definite(robot in rpr_dh::strategy::robots(1..=7), seed in any::<u64>()) {
+    fn mass_matrix_is_symmetric_positive_definite(robot in rpr_dh::strategy::any_robots(1..=7), seed in any::<u64>()) {
         let (q, _, _) = state(&robot, seed);
         let m = crba_alloc(&robot, &q).unwrap();
         prop_assert!((&m - m.transpose()).abs().max() == 0.0);
@@ -73,7 +73,7 @@ proptest! {
     }
 
     #[test]
-    fn mdot_minus_2c_is_skew(robot in rpr_dh::strategy::robots(1..=7), seed in any::<u64>()) {
+    fn mdot_minus_2c_is_skew(robot in rpr_dh::strategy::any_robots(1..=7), seed in any::<u64>()) {
         let (q, qd, _) = state(&robot, seed);
         let n = robot.dof();
         // Mdot along q(t) = q + t qd, by central differences (test only).
@@ -93,7 +93,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
-    fn forward_inverts_inverse(robot in rpr_dh::strategy::robots(1..=7), seed in any::<u64>()) {
+    fn forward_inverts_inverse(robot in rpr_dh::strategy::any_robots(1..=7), seed in any::<u64>()) {
         let (q, qd, qdd) = state(&robot, seed);
         let mut ws = DynWorkspace::new(&robot);
         let tau = rnea(&robot, &mut ws, &q, &qd, &qdd).unwrap().to_vec();
@@ -150,7 +150,7 @@ proptest! {
     /// own frames (`Robot::frames_into`), in both conventions: the internal canonical motion
     /// frames place every link where the robot description does.
     #[test]
-    fn energies_agree_with_rpr_dh_frames_and_the_mass_matrix(robot in rpr_dh::strategy::robots(1..=7), seed in any::<u64>()) {
+    fn energies_agree_with_rpr_dh_frames_and_the_mass_matrix(robot in rpr_dh::strategy::any_robots(1..=7), seed in any::<u64>()) {
         let (q, qd, _) = state(&robot, seed);
         let n = robot.dof();
         let frames = robot.frames(&q).unwrap();
@@ -173,7 +173,7 @@ proptest! {
     /// The Coriolis matrix is the Christoffel one, `C_ij = Σ_k ½ (∂k M_ij + ∂j M_ik − ∂i M_jk) qd_k`
     /// (dM/dq_k by central differences of the CRBA here, in the test only).
     #[test]
-    fn coriolis_is_the_christoffel_matrix(robot in rpr_dh::strategy::robots(1..=7), seed in any::<u64>()) {
+    fn coriolis_is_the_christoffel_matrix(robot in rpr_dh::strategy::any_robots(1..=7), seed in any::<u64>()) {
         let (q, qd, _) = state(&robot, seed);
         let n = robot.dof();
         let h = 1e-6;

@@ -282,7 +282,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(32))]
 
     #[test]
-    fn rnea_batch_equals_rnea(robot in rpr_dh::strategy::robots(1..=7), seed in any::<u64>(), n in 0usize..40) {
+    fn rnea_batch_equals_rnea(robot in rpr_dh::strategy::any_robots(1..=7), seed in any::<u64>(), n in 0usize..40) {
         let dof = robot.dof();
         let [mut q, qd, qdd] = random_states(dof, n, seed);
         // Beyond the vectorised sine's range: that lane group uses std's. (At 1e6 rad the
@@ -314,7 +314,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(6))]
 
     #[test]
-    fn parallel_rnea_equals_serial_bit_for_bit(robot in rpr_dh::strategy::robots(1..=7), seed in any::<u64>()) {
+    fn parallel_rnea_equals_serial_bit_for_bit(robot in rpr_dh::strategy::any_robots(1..=7), seed in any::<u64>()) {
         let dof = robot.dof();
         let n = 2 * RNEA_PAR_CHUNK + 7;
         let [q, qd, qdd] = random_states(dof, n, seed);

@@ -7,7 +7,7 @@ use rpr_dyn::*;
 fn unbounded_arm() -> Robot {
     let r = Robot::report_arm();
     let joints = r.joints().iter().cloned().map(|j| j.with_limits(Limits::UNBOUNDED)).collect();
-    Robot::new(r.name(), r.convention(), r.gravity(), joints, *r.tool().dh().unwrap()).unwrap()
+    r.with_joints(joints).unwrap()
 }
 
 fn zero(_: f64, _: &[f64], _: &[f64], tau: &mut [f64]) {
@@ -187,9 +187,9 @@ mod random {
         /// Free motion conserves energy on random robots of both conventions (exercises forward
         /// dynamics and energy everywhere, not only on the report's arm).
         #[test]
-        fn free_motion_conserves_energy(robot in rpr_dh::strategy::robots(1..=5), v in proptest::collection::vec(-1.0f64..1.0, 5)) {
+        fn free_motion_conserves_energy(robot in rpr_dh::strategy::any_robots(1..=5), v in proptest::collection::vec(-1.0f64..1.0, 5)) {
             let joints = robot.joints().iter().cloned().map(|j| j.with_limits(Limits::UNBOUNDED)).collect();
-            let robot = Robot::new(robot.name(), robot.convention(), robot.gravity(), joints, *robot.tool().dh().unwrap()).unwrap();
+            let robot = robot.with_joints(joints).unwrap();
             let n = robot.dof();
             let opts = SimOptions { t_end: 0.3, limits: LimitPolicy::Stop, record_every: 1 };
             let sim = simulate(&robot, &vec![0.2; n], &v[..n], zero, &Integrator::dormand_prince(1e-10, 1e-12), &opts).unwrap();

@@ -11,7 +11,7 @@ use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::TestRunner;
 use rpr_dh::Robot;
-use rpr_dh::strategy::robots;
+use rpr_dh::strategy::any_robots as robots;
 use rpr_kin::*;
 
 fn pose_error(a: &Pose, b: &Pose) -> f64 {

@@ -7,7 +7,7 @@ use common::*;
 use nalgebra::{Matrix3xX, Matrix6xX, Vector3};
 use proptest::prelude::*;
 use rpr_dh::Robot;
-use rpr_dh::strategy::{robots, rpr_arms};
+use rpr_dh::strategy::{any_robots as robots, rpr_arms};
 use rpr_kin::*;
 
 #[test]

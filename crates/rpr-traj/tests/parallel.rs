@@ -225,7 +225,7 @@ proptest! {
     /// Joint-space quintic motions on random chains of 1 to 7 joints.
     #[test]
     fn random_robots_in_joint_space_equal_serial(
-        robot in rpr_dh::strategy::robots(1..=7),
+        robot in rpr_dh::strategy::any_robots(1..=7),
         seed in 0u64..1000,
     ) {
         let n = robot.dof();

@@ -2,7 +2,7 @@
 //! RPR arms, joint-space sampling on random chains.
 
 use proptest::prelude::*;
-use rpr_dh::strategy::{robots, rpr_params};
+use rpr_dh::strategy::{any_robots as robots, rpr_params};
 use rpr_kin::{Workspace, planar_pose};
 use rpr_traj::{
     Branch, JointEvaluator, Motion, Path, PathMotion, Plan, Profile, Sampler, Side, Space, Trajectory, Via,

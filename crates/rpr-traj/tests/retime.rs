@@ -269,8 +269,7 @@ fn pick_place_simulated_with_its_own_torques_stays_on_the_path() {
 fn with_limits(robot: &Robot, joint: usize, f: impl Fn(&mut Limits)) -> Robot {
     let mut joints = robot.joints().to_vec();
     f(&mut joints[joint].limits);
-    Robot::new(robot.name(), robot.convention(), robot.gravity(), joints, *robot.tool().dh().unwrap())
-        .unwrap()
+    robot.with_joints(joints).unwrap()
 }
 
 #[test]
@@ -376,7 +375,7 @@ fn bad_options_are_rejected() {
 
 mod random_robots {
     use proptest::prelude::*;
-    use rpr_dh::strategy::robots;
+    use rpr_dh::strategy::any_robots as robots;
     use rpr_dh::{Limits, Robot};
     use rpr_traj::retime::{GeometricPath, RetimeOptions, Spacing, retime, uniform_time_scaling};
     use rpr_traj::{Motion, Plan, Profile, Space, Trajectory, Via, Waypoint};
@@ -401,8 +400,7 @@ mod random_robots {
         for (i, j) in joints.iter_mut().enumerate() {
             j.limits = Limits { velocity: velocity[i], effort: 2.0 * gmax[i] + 1.0, ..Limits::UNBOUNDED };
         }
-        Robot::new(robot.name(), robot.convention(), robot.gravity(), joints, *robot.tool().dh().unwrap())
-            .unwrap()
+        robot.with_joints(joints).unwrap()
     }
 
     proptest! {
