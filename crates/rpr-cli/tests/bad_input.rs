@@ -153,6 +153,11 @@ const COMMANDS: &[Case] = &[
     c(&["forward", "--q", "0,2,0", "--tau", "1,2,3,4,5"], 2, &["--tau has 5 values but 3"]),
     c(&["jacobian", "--q", "0,2"], 2, &["--q has 2 values but 3"]),
     c(
+        &["--robot", "models/massless_wrist.toml", "forward", "--q", "0,0", "--tau", "1,1"],
+        2,
+        &["mass matrix is singular", "joint 2 (\"wrist\")", "no mass or inertia"],
+    ),
+    c(
         &["ik", "--pose", "100,0,0"],
         2,
         &["[100.0,0.0,0.0]", "only outside the joint position limits", "joint 2 (\"d2\")", "[0, 6]"],

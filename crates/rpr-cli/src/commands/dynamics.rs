@@ -11,10 +11,17 @@ use crate::cli::{DynamicsArgs, ForwardArgs};
 use crate::error::{CliError, Result};
 use crate::output::{emit, mat_json, vec_json};
 
-/// Maps a dynamics error to the command line's error.
+/// Maps a dynamics error to the command line's error. A singular mass matrix is the
+/// input's fault (links without mass or inertia that a joint could move, as in published
+/// models that leave the wrist's inertia out), so it exits 2 and names the joint.
 pub fn dyn_err(e: rpr_dyn::DynError) -> CliError {
     match e {
         rpr_dyn::DynError::Robot(d) => CliError::Robot(d),
+        rpr_dyn::DynError::NotPositiveDefinite { index, joint, pivot } => CliError::BadArgument(format!(
+            "the mass matrix is singular at joint {} ({joint:?}) (Cholesky pivot {pivot}): the links that joint moves \
+             have no mass or inertia along its motion, so forward dynamics is undefined; give those links inertia",
+            index + 1
+        )),
         other => CliError::Library(other.to_string()),
     }
 }
