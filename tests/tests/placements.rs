@@ -6,6 +6,7 @@
 use nalgebra::{DVector, Isometry3, Vector3};
 use proptest::prelude::*;
 use rpr_dh::strategy::{as_placed, placed_robots, robots};
+use rpr_dh::strategy::{reference_frames, reference_tool_pose};
 use rpr_dh::{Offset, Robot};
 use rpr_dyn::{DynWorkspace, RprClosedForm, crba, gravity, rnea};
 use rpr_kin::{RprArm, Workspace, forward_kinematics, jacobian, to_isometry};
@@ -39,11 +40,11 @@ fn gap(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
 }
 
+/// Tool pose, Jacobian, tau, M and G.
+type Everything = (Isometry3<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// Tool pose, Jacobian, tau, M and G of a robot at a state.
-fn everything(
-    robot: &Robot,
-    [q, qd, qdd]: &[Vec<f64>; 3],
-) -> (Isometry3<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+fn everything(robot: &Robot, [q, qd, qdd]: &[Vec<f64>; 3]) -> Everything {
     let mut kw = Workspace::new(robot);
     let tool = to_isometry(&forward_kinematics(robot, &mut kw, q).unwrap()[robot.dof()]);
     let j = jacobian(robot, &mut kw, q).unwrap().as_slice().to_vec();
@@ -78,7 +79,7 @@ proptest! {
     #[test]
     fn fast_fk_equals_placement_products(robot in placed_robots(1..=7), seed in any::<u64>()) {
         let [q, _, _] = state(robot.dof(), seed);
-        let reference = robot.frames(&q).unwrap();
+        let reference = reference_frames(&robot, &q).unwrap();
         let mut ws = Workspace::new(&robot);
         let fast = forward_kinematics(&robot, &mut ws, &q).unwrap();
         for (i, (a, b)) in reference.iter().zip(fast).enumerate() {
@@ -151,7 +152,7 @@ fn origin_axis_base_and_tool_fields_mean_what_they_say() {
     //   tool: + R Rx(pi/2) (0, 0, 0.1) = R (0, -0.1, 0) = (0, -0.1, 0): tool at (0, -0.1, -0.3) in frame 0.
     //   world: base Rz(pi/2) (x, y, z) = (-y, x, z), plus (1, 0, 0.5): (1.1, 0, 0.2).
     let q = [std::f64::consts::FRAC_PI_2, 0.2];
-    let tool = robot.tool_pose(&q).unwrap().translation.vector;
+    let tool = reference_tool_pose(&robot, &q).unwrap().translation.vector;
     assert!((tool - Vector3::new(1.1, 0.0, 0.2)).norm() < 1e-12, "{tool}");
     let mut ws = Workspace::new(&robot);
     let fast = forward_kinematics(&robot, &mut ws, &q).unwrap()[2].translation.vector;

@@ -56,8 +56,8 @@ fn export_then_import_keeps_the_kinematics() {
     let again = rpr_dh::Robot::from_toml_file(&toml).unwrap();
     assert_eq!(again.dof(), 3);
     for q in [[0.0, 2.0, 0.0], [0.3, 1.2, -0.7], [-2.5, 4.0, 1.9], [1.815985, 1.746425, -0.245189]] {
-        let a = original.tool_pose(&q).unwrap().to_homogeneous();
-        let b = again.tool_pose(&q).unwrap().to_homogeneous();
+        let a = rpr_kin::tool_pose_alloc(&original, &q).unwrap().to_homogeneous();
+        let b = rpr_kin::tool_pose_alloc(&again, &q).unwrap().to_homogeneous();
         assert!((a - b).abs().max() < 1e-12, "q = {q:?}:\n{a}\n{b}");
     }
     // To stdout, the same robot file.

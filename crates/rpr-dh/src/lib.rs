@@ -12,9 +12,12 @@
 //! // The ME-452 report's RPR arm, built in (identical to configs/rpr.toml).
 //! let robot = Robot::report_arm();
 //! assert_eq!(robot.dof(), 3);
-//! // T(0, tool) at q = (theta1, d2, theta3) = (0, 2 m, 0): position (1.6, -2.0, 0).
-//! let t = robot.tool_pose(&[0.0, 2.0, 0.0]).unwrap();
-//! assert!((t.translation.vector - nalgebra::Vector3::new(1.6, -2.0, 0.0)).norm() < 1e-12);
+//! // Joint 2 (the slide d2) at 2 m: T(1, 2) = RotX(pi/2) TransX(0.8) TransZ(2).
+//! let t12 = robot.joint_transform(1, 2.0);
+//! assert!((t12.translation.vector - nalgebra::Vector3::new(0.8, -2.0, 0.0)).norm() < 1e-12);
+//! // Every robot compiles into motion frames for the algorithms (rpr-kin, rpr-dyn):
+//! // the report's table is already in Craig's form.
+//! assert!(matches!(robot.motion_chain().rows[1], rpr_dh::MotionRow::Dh { a: 0.8, .. }));
 //!
 //! // A misspelt key is an error that names the line.
 //! let err = Robot::from_toml_str("[[joint]]\nkind = \"revolute\"\nalpah = 0.0\n").unwrap_err();
@@ -23,10 +26,13 @@
 //!
 //! ## Frames
 //!
-//! Frame i is the frame reached after joint i's whole DH row; link i's COM and
-//! inertia are expressed in frame i. The joint transform is
-//! `T(i-1, i)(q_i) = pre_i · Motion(q_i) · post_i` ([`Placement`]), with `Motion` a
-//! rotation about z (revolute, rad) or a translation along z (prismatic, m).
+//! Frame i is the frame reached after joint i (its whole DH row, or its origin and
+//! motion about its axis); link i's COM and inertia are expressed in frame i. The joint
+//! transform is `T(i-1, i)(q_i) = pre_i · Motion(q_i) · post_i` ([`Placement`]), with
+//! `Motion` a rotation about z (revolute, rad) or a translation along z (prismatic, m);
+//! the world sees frame 0 through the base offset. [`geometry`] has the joint forms and
+//! the [`MotionChain`] they compile into. Forward kinematics itself is rpr-kin's
+//! (`rpr_kin::forward_kinematics`).
 //!
 //! ## Shared pieces
 //!

@@ -3,7 +3,7 @@
 use nalgebra::{Isometry3, Matrix3, SymmetricEigen, Translation3, UnitQuaternion, Vector3};
 
 use crate::dh::{Convention, DhRow, JointKind, joint_motion};
-use crate::error::{DhError, Location, Rule, check_len};
+use crate::error::{DhError, Location, Rule};
 use crate::geometry::{Geometry, MotionChain, MotionRow, Offset, Origin, Tool, is_identity};
 
 /// The most joints a robot may have. Larger chains are rejected when a robot
@@ -434,49 +434,6 @@ impl Robot {
     pub fn joint_transform(&self, i: usize, qi: f64) -> Isometry3<f64> {
         let p = &self.placements[i];
         p.pre * joint_motion(self.joints[i].kind, qi) * p.post
-    }
-
-    /// The pose of every joint frame and of the tool in the world frame, into a
-    /// caller-owned buffer of length `dof() + 1`: `out[i]` is `T(world, i+1)`, the frame
-    /// after joint i+1, and `out[dof()]` is the tool. The reference implementation (full
-    /// products of [`Placement`]s); rpr-kin's `forward_kinematics` is the fast one.
-    ///
-    /// ```
-    /// use nalgebra::Isometry3;
-    /// let robot = rpr_dh::Robot::report_arm();
-    /// let mut frames = [Isometry3::identity(); 4];
-    /// robot.frames_into(&[0.0, 2.0, 0.0], &mut frames).unwrap();
-    /// let p = frames[3].translation.vector;
-    /// assert!((p.x - 1.6).abs() < 1e-12 && (p.y + 2.0).abs() < 1e-12);
-    /// ```
-    pub fn frames_into(&self, q: &[f64], out: &mut [Isometry3<f64>]) -> Result<(), DhError> {
-        let n = self.dof();
-        check_len("q", n, q.len())?;
-        check_len("frames buffer", n + 1, out.len())?;
-        let mut t = self.base_transform;
-        for i in 0..n {
-            t *= self.joint_transform(i, q[i]);
-            out[i] = t;
-        }
-        out[n] = t * self.tool_transform;
-        Ok(())
-    }
-
-    /// The allocating twin of [`Robot::frames_into`].
-    pub fn frames(&self, q: &[f64]) -> Result<Vec<Isometry3<f64>>, DhError> {
-        let mut out = vec![Isometry3::identity(); self.dof() + 1];
-        self.frames_into(q, &mut out)?;
-        Ok(out)
-    }
-
-    /// The tool pose `T(world, tool)`. Allocates nothing.
-    pub fn tool_pose(&self, q: &[f64]) -> Result<Isometry3<f64>, DhError> {
-        check_len("q", self.dof(), q.len())?;
-        let mut t = self.base_transform;
-        for (i, &qi) in q.iter().enumerate() {
-            t *= self.joint_transform(i, qi);
-        }
-        Ok(t * self.tool_transform)
     }
 
     /// Checks a joint vector against the position limits; the first joint out of range

@@ -181,6 +181,28 @@ pub fn as_placed(robot: &Robot) -> Robot {
         .expect("a valid robot rewritten is valid")
 }
 
+/// The test witness of forward kinematics: every link frame and the tool (last) in the
+/// world frame, as full products of the robot's [`crate::Placement`]s,
+/// `T(world, i) = base · Π (pre_k · Motion(q_k) · post_k)`. A second, independent
+/// implementation that the fast FK of rpr-kin (on the compiled motion chain) is tested
+/// against; use `rpr_kin::forward_kinematics` in real code.
+pub fn reference_frames(robot: &Robot, q: &[f64]) -> Result<Vec<nalgebra::Isometry3<f64>>, crate::DhError> {
+    crate::check_len("q", robot.dof(), q.len())?;
+    let mut t = *robot.base_transform();
+    let mut out = Vec::with_capacity(robot.dof() + 1);
+    for (i, &qi) in q.iter().enumerate() {
+        t *= robot.joint_transform(i, qi);
+        out.push(t);
+    }
+    out.push(t * robot.tool_transform());
+    Ok(out)
+}
+
+/// The tool pose of [`reference_frames`].
+pub fn reference_tool_pose(robot: &Robot, q: &[f64]) -> Result<nalgebra::Isometry3<f64>, crate::DhError> {
+    Ok(*reference_frames(robot, q)?.last().expect("the tool frame"))
+}
+
 /// The parameters of an arm with the report's RPR structure.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RprParams {

@@ -4,6 +4,7 @@ use std::f64::consts::PI;
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
+use rpr_dh::strategy::reference_tool_pose;
 use rpr_dh::{Convention, DhRow, Joint, JointKind, Robot};
 
 /// A standard-DH chain with rows (theta_i, d_i, a_i, alpha_i) is the modified-DH chain with
@@ -36,8 +37,8 @@ fn planar_3r_textbook_arm() {
     let s = Robot::new("s", Convention::Standard, g, standard, DhRow::IDENTITY).unwrap();
     let m = Robot::new("m", Convention::Modified, g, modified, tool).unwrap();
     for q in [[0.3, -0.7, 1.1], [PI, PI / 2.0, -PI / 3.0], [0.0, 0.0, 0.0]] {
-        let ts = s.tool_pose(&q).unwrap();
-        let tm = m.tool_pose(&q).unwrap();
+        let ts = reference_tool_pose(&s, &q).unwrap();
+        let tm = reference_tool_pose(&m, &q).unwrap();
         let want = Vector3::new(
             a1 * q[0].cos() + a2 * (q[0] + q[1]).cos() + a3 * (q[0] + q[1] + q[2]).cos(),
             a1 * q[0].sin() + a2 * (q[0] + q[1]).sin() + a3 * (q[0] + q[1] + q[2]).sin(),
@@ -55,7 +56,9 @@ fn planar_3r_textbook_arm() {
     assert!(file.is_planar());
     let q = [0.3, -0.7, 1.1];
     assert!(
-        (file.tool_pose(&q).unwrap().translation.vector - s.tool_pose(&q).unwrap().translation.vector).norm()
+        (reference_tool_pose(&file, &q).unwrap().translation.vector
+            - reference_tool_pose(&s, &q).unwrap().translation.vector)
+            .norm()
             < 1e-12
     );
 }
@@ -74,7 +77,7 @@ fn puma_like_spatial_arm() {
     let m = Robot::new("m", Convention::Modified, g, modified, tool).unwrap();
     assert!(!s.is_planar());
     let q = [0.4, -1.2, 0.25];
-    let (ts, tm) = (s.tool_pose(&q).unwrap(), m.tool_pose(&q).unwrap());
+    let (ts, tm) = (reference_tool_pose(&s, &q).unwrap(), reference_tool_pose(&m, &q).unwrap());
     assert!((ts.translation.vector - tm.translation.vector).norm() < 1e-12);
     assert!(ts.rotation.angle_to(&tm.rotation) < 1e-12);
 }
@@ -103,7 +106,7 @@ proptest! {
         let s = Robot::new("s", Convention::Standard, g, standard, DhRow::IDENTITY).unwrap();
         let m = Robot::new("m", Convention::Modified, g, modified, tool).unwrap();
         let q = &seed[..rows.len()];
-        let (ts, tm) = (s.tool_pose(q).unwrap(), m.tool_pose(q).unwrap());
+        let (ts, tm) = (reference_tool_pose(&s, q).unwrap(), reference_tool_pose(&m, q).unwrap());
         prop_assert!((ts.translation.vector - tm.translation.vector).norm() < 1e-12);
         prop_assert!(ts.rotation.angle_to(&tm.rotation) < 1e-12);
     }

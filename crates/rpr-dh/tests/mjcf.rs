@@ -5,6 +5,7 @@ mod xml_tree;
 
 use nalgebra::{Isometry3, Matrix3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
+use rpr_dh::strategy::reference_frames;
 use rpr_dh::strategy::robots;
 use rpr_dh::{JointKind, Robot, to_mjcf};
 use xml_tree::{El, diff, parse, turn};
@@ -80,7 +81,7 @@ proptest! {
         prop_assert!((doc.kid("option").unwrap().v3("gravity") - robot.gravity()).norm() == 0.0);
         let b = bodies(&doc);
         prop_assert_eq!(b.len(), robot.dof());
-        let frames = robot.frames(&q).unwrap();
+        let frames = reference_frames(&robot, &q).unwrap();
         let mut t = Isometry3::identity();
         for (i, (body, j)) in b.iter().zip(robot.joints()).enumerate() {
             let joint = body.kid("joint").unwrap();

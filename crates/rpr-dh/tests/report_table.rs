@@ -3,6 +3,7 @@
 use nalgebra::{Matrix4, Vector3};
 use proptest::prelude::*;
 use rpr_dh::Robot;
+use rpr_dh::strategy::{reference_frames, reference_tool_pose};
 
 fn report_t01(t1: f64) -> Matrix4<f64> {
     let (s1, c1) = t1.sin_cos();
@@ -63,7 +64,7 @@ proptest! {
         prop_assert!(max_diff(&robot.joint_transform(1, d2).to_homogeneous(), &report_t12(l1, d2)) < 1e-14);
         prop_assert!(max_diff(&robot.joint_transform(2, t3).to_homogeneous(), &report_t23(t3)) < 1e-14);
         prop_assert!(max_diff(&robot.tool_transform().to_homogeneous(), &report_t34(l3)) < 1e-15);
-        let t04 = robot.tool_pose(&[t1, d2, t3]).unwrap().to_homogeneous();
+        let t04 = reference_tool_pose(&robot, &[t1, d2, t3]).unwrap().to_homogeneous();
         prop_assert!(max_diff(&t04, &report_t04(l1, l3, t1, d2, t3)) < 1e-12);
         let product = report_t01(t1) * report_t12(l1, d2) * report_t23(t3) * report_t34(l3);
         prop_assert!(max_diff(&t04, &product) < 1e-12);
@@ -74,7 +75,7 @@ proptest! {
 fn t04_at_the_reports_home_pose() {
     // q = (0, 2, 0): the report's Fig. 2, position (1.6, -2.0), phi = 0.
     let robot = Robot::report_arm();
-    let frames = robot.frames(&[0.0, 2.0, 0.0]).unwrap();
+    let frames = reference_frames(&robot, &[0.0, 2.0, 0.0]).unwrap();
     assert_eq!(frames.len(), 4);
     let p = frames[3].translation.vector;
     assert!((p - Vector3::new(1.6, -2.0, 0.0)).norm() < 1e-12, "{p}");

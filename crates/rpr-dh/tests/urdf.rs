@@ -8,6 +8,7 @@ use std::f64::consts::PI;
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use rpr_dh::strategy::robots;
+use rpr_dh::strategy::{reference_frames, reference_tool_pose};
 use rpr_dh::{Convention, ImportError, JointKind, Robot, UNBOUNDED_LIMIT, from_urdf_str, to_urdf};
 use xml_tree::{El, diff, origin, parse, turn};
 
@@ -197,7 +198,7 @@ proptest! {
         let q = q_at(&robot, &u);
         let doc = parse(&to_urdf(&robot));
         let (links, tool) = urdf_fk(&doc, &q);
-        let frames = robot.frames(&q).unwrap();
+        let frames = reference_frames(&robot, &q).unwrap();
         prop_assert!(diff(&tool, &frames[robot.dof()]) < 1e-12);
         for i in 0..robot.dof() {
             // URDF link i is the moved axis frame; DH frame i = link frame · post_i.
@@ -220,7 +221,7 @@ proptest! {
         prop_assert_eq!(back.name(), robot.name());
         prop_assert!((back.gravity() - robot.gravity()).norm() < 1e-12);
         let q = q_at(&robot, &u);
-        let (a, b) = (robot.frames(&q).unwrap(), back.frames(&q).unwrap());
+        let (a, b) = (reference_frames(&robot, &q).unwrap(), reference_frames(&back, &q).unwrap());
         prop_assert!(diff(&a[robot.dof()], &b[robot.dof()]) < 1e-12);
         // The frames differ between conventions but the bodies they carry do not.
         let (wa, wb) = (world_inertia(&robot, &a), world_inertia(&back, &b));
@@ -296,7 +297,7 @@ proptest! {
         let q: Vec<f64> = u.iter().take(n).map(|u| -2.0 + 4.0 * u).collect();
         let doc = parse(&s);
         let (links, tool) = urdf_fk(&doc, &q);
-        let rf = robot.frames(&q).unwrap();
+        let rf = reference_frames(&robot, &q).unwrap();
         prop_assert!(diff(&tool, &rf[n]) < 1e-12, "{}", diff(&tool, &rf[n]));
         // Total spatial inertia of each moving body (its link plus the links fixed to it), in the base frame.
         let body_of = |name: &str| -> usize { name[1..].parse().unwrap() };
@@ -483,7 +484,7 @@ fn fixed_joints_before_the_first_moving_joint_fold_into_its_row() {
     assert_eq!(robot.dof(), 1);
     let dh = robot.joint(0).dh().unwrap();
     assert!((dh.d - 0.4).abs() < 1e-15 && (dh.theta - 0.5).abs() < 1e-15, "{dh:?}");
-    let t = robot.tool_pose(&[0.25]).unwrap();
+    let t = reference_tool_pose(&robot, &[0.25]).unwrap();
     let want = Vector3::new(0.5 * 0.75f64.cos(), 0.5 * 0.75f64.sin(), 0.4);
     assert!((t.translation.vector - want).norm() < 1e-15);
 }

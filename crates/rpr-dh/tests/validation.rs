@@ -2,6 +2,7 @@
 //! and (for robots read from text) the line and column.
 
 use nalgebra::{Matrix3, Vector3};
+use rpr_dh::strategy::{reference_frames, reference_tool_pose};
 use rpr_dh::{Convention, DhError, DhRow, Joint, JointKind, Link, Robot, Rule};
 
 /// A valid two-joint robot file; `patch` replaces one line (matched by its start) or appends.
@@ -351,10 +352,9 @@ fn wrong_length_vectors() {
     let msg = load(&text).to_string();
     assert!(msg.contains("gravity") && msg.contains("3"), "{msg}");
     let robot = Robot::report_arm();
-    let err = robot.tool_pose(&[0.0, 1.0]).unwrap_err();
+    let err = reference_tool_pose(&robot, &[0.0, 1.0]).unwrap_err();
     assert!(matches!(err, DhError::Dimension { expected: 3, got: 2, .. }), "{err}");
-    let mut buf = vec![nalgebra::Isometry3::identity(); 3];
-    assert!(robot.frames_into(&[0.0; 3], &mut buf).is_err());
+    assert!(reference_frames(&robot, &[0.0; 4]).is_err());
 }
 
 #[test]

@@ -3,6 +3,7 @@
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use rpr_dh::Robot;
+use rpr_dh::strategy::reference_frames;
 use rpr_dyn::*;
 
 fn state(robot: &Robot, seed: u64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
@@ -153,7 +154,7 @@ proptest! {
     fn energies_agree_with_rpr_dh_frames_and_the_mass_matrix(robot in rpr_dh::strategy::any_robots(1..=7), seed in any::<u64>()) {
         let (q, qd, _) = state(&robot, seed);
         let n = robot.dof();
-        let frames = robot.frames(&q).unwrap();
+        let frames = reference_frames(&robot, &q).unwrap();
         let g = robot.gravity();
         let u: f64 = (0..n).map(|i| -robot.joints()[i].link.mass * g.dot(&(frames[i] * nalgebra::Point3::from(robot.joints()[i].link.com)).coords)).sum();
         let mut ws = DynWorkspace::new(&robot);

@@ -47,21 +47,10 @@ fn kinematics(c: &mut Criterion) {
             black_box(forward_kinematics(&robot, &mut ws, black_box(&qs[i])).unwrap()[3].translation.x)
         })
     });
-    let mut frames = [Pose::identity(); 4];
-    g.bench_function("fk_into_buffer", |b| {
+    g.bench_function("tool_pose", |b| {
         b.iter(|| {
             i = (i + 1) & (N - 1);
-            frames_into(&robot, black_box(&qs[i]), &mut frames).unwrap();
-            black_box(frames[3].translation.x)
-        })
-    });
-    // Reference on the same machine: rpr-dh's own frames (unit quaternions, full products).
-    let mut iso = [nalgebra::Isometry3::identity(); 4];
-    g.bench_function("fk_rpr_dh_reference", |b| {
-        b.iter(|| {
-            i = (i + 1) & (N - 1);
-            robot.frames_into(black_box(&qs[i]), &mut iso).unwrap();
-            black_box(iso[3].translation.x)
+            black_box(tool_pose(&robot, &mut ws, black_box(&qs[i])).unwrap().translation.x)
         })
     });
     g.bench_function("planar_pose", |b| {

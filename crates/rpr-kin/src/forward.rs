@@ -1,18 +1,25 @@
-//! Forward kinematics: every joint frame and the tool pose of any serial chain.
+//! Forward kinematics: every link frame and the tool pose of any serial chain.
 //!
-//! Frame i is reached after joint i's whole DH row (rpr-dh's convention):
-//! `T(0, i) = T(0, i-1) · pre_i · Motion(q_i) · post_i`, with `Motion` a rotation about z by
-//! `q_i` rad (revolute) or a translation along z by `q_i` m (prismatic), and the tool pose
-//! `T(0, tool) = T(0, n) · T_tool`. The joint axis of joint i is the z axis of the *axis
-//! frame* `T(0, i-1) · pre_i` (frame i in modified DH, frame i-1 in standard DH).
+//! Link frame i is reached after joint i (rpr-dh's convention):
+//! `T(world, i) = base · Π_{k <= i} pre_k · Motion(q_k) · post_k`, with `Motion` a
+//! rotation about z by `q_k` rad (revolute) or a translation along z by `q_k` m
+//! (prismatic), and the tool pose `T(world, tool) = T(world, n) · T_tool`. The joint axis of
+//! joint i is the z axis of its *axis frame* `T(world, i-1) · pre_i` (frame i in modified
+//! DH, frame i-1 in standard DH, the URDF joint frame turned so that z is the axis for
+//! an origin/axis joint).
 //!
-//! With a workspace, each DH row is applied as its elementary factors in place on the
+//! The recursion runs on rpr-dh's [`MotionChain`](rpr_dh::MotionChain), compiled once in
+//! [`Workspace::new`]: each Craig row is applied as its elementary factors in place on the
 //! rotation's columns (RotX: two columns, free for alpha = ±pi/2 or pi; TransX/TransZ: one
-//! column, skipped when zero; RotZ(theta + q): two columns), the joint variable merged into
-//! theta or d. One `sin_cos` per revolute joint is the only transcendental work; the
-//! constant rows are compiled once in [`Workspace::new`]. Without a workspace
-//! ([`frames_into`], [`tool_pose`]) the rows come from rpr-dh's [`Placement`](rpr_dh::Placement)s as
-//! full products, a second, independent implementation the tests hold equal.
+//! column, skipped when zero; RotZ(theta + q): two columns), the joint variable merged
+//! into theta or d; a general placement is one product. One `sin_cos` per revolute joint
+//! is the only transcendental work. Link frames that differ from the motion frames
+//! (standard DH, origin/axis joints with an axis other than z) cost one product more.
+//!
+//! Entry points, by the rule of every rpr crate: [`forward_kinematics`] and [`tool_pose`]
+//! compute into a caller-owned [`Workspace`] and allocate nothing;
+//! [`forward_kinematics_alloc`] and [`tool_pose_alloc`] are their one-off twins. The
+//! test witness is `rpr_dh::strategy::reference_frames` (full products of placements).
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Vector3};
 use rpr_dh::{JointKind, MotionRow, Robot};
@@ -83,18 +90,6 @@ impl Rt {
             y: self.rotate(o.y),
             z: self.rotate(o.z),
             p: [q[0] + self.p[0], q[1] + self.p[1], q[2] + self.p[2]],
-        }
-    }
-
-    /// `self · Motion(q)`.
-    #[inline(always)]
-    fn apply_motion(&mut self, kind: JointKind, q: f64) {
-        match kind {
-            JointKind::Revolute => {
-                let (s, c) = trig::sin_cos(q);
-                self.rot_z(s, c);
-            }
-            JointKind::Prismatic => self.trans(2, q),
         }
     }
 }
@@ -277,12 +272,6 @@ pub(crate) struct Axis {
     pub p: Vector3<f64>,
 }
 
-fn rt_or_none(p: &nalgebra::Isometry3<f64>) -> Option<Rt> {
-    let is_id = p.translation.vector == Vector3::zeros()
-        && p.rotation.coords == nalgebra::Vector4::new(0.0, 0.0, 0.0, 1.0);
-    if is_id { None } else { Some(Rt::from_pose(&from_isometry(p))) }
-}
-
 /// The robot's motion chain in hot-path form (done once, in [`Workspace::new`]): the
 /// joints, then the tool. The base transform is folded into the first joint's placement.
 pub(crate) fn compile(robot: &Robot) -> (Vec<JointConst>, JointConst) {
@@ -305,7 +294,8 @@ pub(crate) fn compile(robot: &Robot) -> (Vec<JointConst>, JointConst) {
 }
 
 fn is_identity(p: &Isometry3<f64>) -> bool {
-    rt_or_none(p).is_none()
+    p.translation.vector == Vector3::zeros()
+        && p.rotation.coords == nalgebra::Vector4::new(0.0, 0.0, 0.0, 1.0)
 }
 
 /// The forward recursion on compiled rows. `frames` has n + 1 entries; `axes`, when
@@ -355,88 +345,35 @@ pub fn forward_kinematics<'w>(
     Ok(&ws.frames)
 }
 
-/// Every joint frame and the tool pose into a caller-owned buffer of `dof() + 1` poses
-/// (layout as [`forward_kinematics`]). Allocates nothing.
-pub fn forward_kinematics_into(
-    robot: &Robot,
-    ws: &mut Workspace,
-    q: &[f64],
-    out: &mut [Pose],
-) -> Result<(), KinError> {
-    ws.check(robot);
-    check_vec("q", ws.dof, q)?;
-    crate::error::check_len("frames buffer", ws.dof + 1, out.len())?;
-    fk_core(&ws.joints, &ws.tool, q, out, None);
-    Ok(())
+/// The allocating twin of [`forward_kinematics`], for one-off calls: builds a workspace
+/// and returns the frames (every joint frame, then the tool).
+///
+/// ```
+/// let robot = rpr_dh::Robot::report_arm();
+/// let frames = rpr_kin::forward_kinematics_alloc(&robot, &[0.0, 2.0, 0.0]).unwrap();
+/// assert!((frames[3].translation.vector.x - 1.6).abs() < 1e-12);
+/// ```
+pub fn forward_kinematics_alloc(robot: &Robot, q: &[f64]) -> Result<Vec<Pose>, KinError> {
+    Ok(forward_kinematics(robot, &mut Workspace::new(robot), q)?.to_vec())
 }
 
-/// The tool pose `T(0, tool)`. Allocates nothing.
-pub fn tool_pose_ws(robot: &Robot, ws: &mut Workspace, q: &[f64]) -> Result<Pose, KinError> {
+/// The tool pose `T(world, tool)`, with the workspace's buffers. Allocates nothing.
+///
+/// ```
+/// use rpr_kin::{Workspace, tool_pose};
+/// let robot = rpr_dh::Robot::report_arm();
+/// let mut ws = Workspace::new(&robot);
+/// let t = tool_pose(&robot, &mut ws, &[0.0, 2.0, 0.0]).unwrap();
+/// assert!((t.translation.vector.y + 2.0).abs() < 1e-12);
+/// ```
+pub fn tool_pose(robot: &Robot, ws: &mut Workspace, q: &[f64]) -> Result<Pose, KinError> {
     ws.check(robot);
     check_vec("q", ws.dof, q)?;
     ws.run_fk(q, false);
     Ok(ws.frames[ws.dof])
 }
 
-/// Every joint frame and the tool pose into a caller-owned buffer of `dof() + 1` poses,
-/// without a workspace (the constant factors are converted on the fly, so this is a little
-/// slower than [`forward_kinematics_into`]). Allocates nothing.
-///
-/// ```
-/// let robot = rpr_dh::Robot::report_arm();
-/// let mut frames = [rpr_kin::Pose::identity(); 4];
-/// rpr_kin::frames_into(&robot, &[0.0, 2.0, 0.0], &mut frames).unwrap();
-/// assert!((frames[3].translation.vector.x - 1.6).abs() < 1e-12);
-/// ```
-pub fn frames_into(robot: &Robot, q: &[f64], out: &mut [Pose]) -> Result<(), KinError> {
-    let n = robot.dof();
-    check_vec("q", n, q)?;
-    crate::error::check_len("frames buffer", n + 1, out.len())?;
-    let mut t = Rt::from_pose(&from_isometry(robot.base_transform()));
-    for (i, (j, p)) in robot.joints().iter().zip(robot.placements()).enumerate() {
-        let mut a = match rt_or_none(&p.pre) {
-            Some(pre) => t.mul(&pre),
-            None => t,
-        };
-        a.apply_motion(j.kind, q[i]);
-        t = match rt_or_none(&p.post) {
-            Some(post) => a.mul(&post),
-            None => a,
-        };
-        out[i] = t.to_pose();
-    }
-    out[n] = t.mul(&Rt::from_pose(&from_isometry(robot.tool_transform()))).to_pose();
-    Ok(())
-}
-
-/// The allocating twin of [`frames_into`].
-pub fn frames(robot: &Robot, q: &[f64]) -> Result<Vec<Pose>, KinError> {
-    let mut out = vec![Pose::identity(); robot.dof() + 1];
-    frames_into(robot, q, &mut out)?;
-    Ok(out)
-}
-
-/// The tool pose `T(0, tool)` without a workspace. Allocates nothing.
-///
-/// ```
-/// let robot = rpr_dh::Robot::report_arm();
-/// let t = rpr_kin::tool_pose(&robot, &[0.0, 2.0, 0.0]).unwrap();
-/// assert!((t.translation.vector.y + 2.0).abs() < 1e-12);
-/// ```
-pub fn tool_pose(robot: &Robot, q: &[f64]) -> Result<Pose, KinError> {
-    let n = robot.dof();
-    check_vec("q", n, q)?;
-    let mut t = Rt::from_pose(&from_isometry(robot.base_transform()));
-    for (i, (j, p)) in robot.joints().iter().zip(robot.placements()).enumerate() {
-        let mut a = match rt_or_none(&p.pre) {
-            Some(pre) => t.mul(&pre),
-            None => t,
-        };
-        a.apply_motion(j.kind, q[i]);
-        t = match rt_or_none(&p.post) {
-            Some(post) => a.mul(&post),
-            None => a,
-        };
-    }
-    Ok(t.mul(&Rt::from_pose(&from_isometry(robot.tool_transform()))).to_pose())
+/// The allocating twin of [`tool_pose`], for one-off calls.
+pub fn tool_pose_alloc(robot: &Robot, q: &[f64]) -> Result<Pose, KinError> {
+    tool_pose(robot, &mut Workspace::new(robot), q)
 }

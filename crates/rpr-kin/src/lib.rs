@@ -7,8 +7,8 @@
 //! revolute and prismatic joints described by an [`rpr_dh::Robot`].
 //!
 //! The robot is immutable; the hot paths take a caller-owned [`Workspace`] built once per
-//! robot and allocate nothing (as Pinocchio's `Model` / `Data`); [`once`] has allocating
-//! twins for one-off calls. Units: m, rad, s.
+//! robot and allocate nothing (as Pinocchio's `Model` / `Data`); each `X` has an allocating
+//! twin `X_alloc` for one-off calls (the rule of every rpr crate). Units: m, rad, s.
 //!
 //! ```
 //! use std::f64::consts::FRAC_PI_2;
@@ -61,7 +61,7 @@ mod forward;
 pub mod ik;
 mod jacobian;
 mod jdot;
-pub mod once;
+mod once;
 mod planar;
 mod pose;
 mod reachable;
@@ -70,14 +70,16 @@ mod singularity;
 mod workspace;
 
 pub use error::KinError;
-pub use forward::{
-    forward_kinematics, forward_kinematics_into, frames, frames_into, tool_pose, tool_pose_ws,
-};
+pub use forward::{forward_kinematics, forward_kinematics_alloc, tool_pose, tool_pose_alloc};
 pub use ik::numeric::{IkTarget, NumericIkOptions, NumericIkReport, NumericSolution, ik_numeric};
 pub use ik::rpr::{RprArm, RprBranch, RprSolution, ik_closed_form};
 pub use ik::{Branch, IkMethod, IkResult, IkSolution, solve_ik};
 pub use jacobian::{jacobian, planar_jacobian};
 pub use jdot::{jacobian_and_dot, jacobian_dot, planar_jacobian_and_dot, planar_jacobian_dot};
+pub use once::{
+    ik_closed_form_alloc, jacobian_alloc, jacobian_dot_alloc, planar_jacobian_alloc,
+    planar_jacobian_dot_alloc, planar_pose_alloc,
+};
 pub use planar::planar_pose;
 pub use pose::{PlanarPose, Pose, from_isometry, to_isometry, wrap_angle};
 pub use reachable::{DexterityMethod, Region, WorkspaceAnalysis, WorkspaceOptions, workspace_analysis};

@@ -18,7 +18,6 @@ fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
 fn hot_paths_allocate_nothing() {
     let robot = Robot::report_arm();
     let mut ws = Workspace::new(&robot);
-    let mut buf = [Pose::identity(); 4];
     let q = [0.4, 2.1, -0.3];
     let qd = [0.5, -0.2, 1.0];
     let target = PlanarPose::new(1.5, 2.0, FRAC_PI_2);
@@ -29,10 +28,7 @@ fn hot_paths_allocate_nothing() {
     let (n, _) = allocations(|| {
         for _ in 0..10 {
             forward_kinematics(&robot, &mut ws, &q).unwrap();
-            forward_kinematics_into(&robot, &mut ws, &q, &mut buf).unwrap();
-            frames_into(&robot, &q, &mut buf).unwrap();
-            tool_pose(&robot, &q).unwrap();
-            tool_pose_ws(&robot, &mut ws, &q).unwrap();
+            tool_pose(&robot, &mut ws, &q).unwrap();
             planar_pose(&robot, &ws, &q).unwrap();
             jacobian(&robot, &mut ws, &q).unwrap();
             jacobian_dot(&robot, &mut ws, &q, &qd).unwrap();

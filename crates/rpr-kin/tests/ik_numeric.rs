@@ -30,7 +30,7 @@ proptest! {
         let n = robot.dof();
         let q = q_in_limits(&robot, &u[..n]);
         let mut ws = Workspace::new(&robot);
-        let goal = tool_pose(&robot, &q).unwrap();
+        let goal = tool_pose_alloc(&robot, &q).unwrap();
         for target in [IkTarget::Position(goal.translation.vector), IkTarget::Pose(goal)] {
             let near: Vec<f64> = q.iter().map(|v| v + 1e-3).collect();
             let opts = NumericIkOptions { initial: Some(near), attempts: 4, ..Default::default() };
@@ -38,7 +38,7 @@ proptest! {
             prop_assert!(!report.solutions.is_empty(), "best {:?}", report.best);
             for s in &report.solutions {
                 prop_assert!(s.converged && s.residual <= 1e-10);
-                let got = tool_pose(&robot, &s.q).unwrap();
+                let got = tool_pose_alloc(&robot, &s.q).unwrap();
                 match target {
                     IkTarget::Position(p) => prop_assert!((got.translation.vector - p).norm() < 1e-9),
                     IkTarget::Pose(p) => prop_assert!(pose_error(&got, &p) < 1e-9),
@@ -104,7 +104,7 @@ fn convergence_rate_on_random_robots() {
         let u: Vec<f64> = (0..n).map(|i| ((k * 7 + i * 13) % 17) as f64 / 17.0 * 0.9 + 0.05).collect();
         let q = q_in_limits(&robot, &u);
         let mut ws = Workspace::new(&robot);
-        let goal = IkTarget::Position(tool_pose(&robot, &q).unwrap().translation.vector);
+        let goal = IkTarget::Position(tool_pose_alloc(&robot, &q).unwrap().translation.vector);
         let r =
             ik_numeric(&robot, &mut ws, &goal, &NumericIkOptions { max_solutions: 1, ..Default::default() })
                 .unwrap();
@@ -130,7 +130,7 @@ fn solve_ik_says_which_solver_it_used() {
     assert_eq!(r.method, IkMethod::Numeric);
     assert!(!r.solutions.is_empty());
     for s in &r.solutions {
-        let p = tool_pose(&robot, &s.q).unwrap().translation.vector;
+        let p = tool_pose_alloc(&robot, &s.q).unwrap().translation.vector;
         assert!((p - Vector3::new(1.0, 2.0, 0.0)).norm() < 1e-9);
         assert!(matches!(s.branch, Branch::Start(_)));
     }

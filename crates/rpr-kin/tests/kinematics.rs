@@ -41,8 +41,8 @@ fn wrong_inputs_are_errors() {
         planar_pose(&robot, &ws, &[0.0, f64::NAN, 0.0]),
         Err(KinError::NotFinite { index: 1, .. })
     ));
-    let mut buf = [Pose::identity(); 3];
-    assert!(frames_into(&robot, &[0.0; 3], &mut buf).is_err());
+    assert!(forward_kinematics_alloc(&robot, &[0.0; 4]).is_err());
+    assert!(tool_pose(&robot, &mut ws, &[0.0, f64::INFINITY, 0.0]).is_err());
     assert!(jacobian_dot(&robot, &mut ws, &[0.0; 3], &[0.0; 4]).is_err());
 }
 
@@ -75,7 +75,7 @@ fn fd_jacobian(robot: &Robot, q: &[f64], h: f64) -> Matrix6xX<f64> {
         let (mut qp, mut qm) = (q.to_vec(), q.to_vec());
         qp[i] += h;
         qm[i] -= h;
-        let (tp, tm) = (tool_pose(robot, &qp).unwrap(), tool_pose(robot, &qm).unwrap());
+        let (tp, tm) = (tool_pose_alloc(robot, &qp).unwrap(), tool_pose_alloc(robot, &qm).unwrap());
         let v = (tp.translation.vector - tm.translation.vector) / (2.0 * h);
         // vee of the skew part of R+ R-^T = exp([w] 2h): sin(|w| 2h) ~ |w| 2h to O(h^3).
         let d = (tp.rotation * tm.rotation.inverse()).into_inner();
@@ -125,18 +125,18 @@ proptest! {
     #[test]
     fn frames_match_rpr_dh((robot, u, _) in robot_and_states()) {
         let q = q_in_limits(&robot, &u);
-        let want = robot.frames(&q).unwrap();
+        let want = rpr_dh::strategy::reference_frames(&robot, &q).unwrap();
         let mut ws = Workspace::new(&robot);
         let got = forward_kinematics(&robot, &mut ws, &q).unwrap().to_vec();
-        let free = frames(&robot, &q).unwrap();
-        for ((g, f), w) in got.iter().zip(&free).zip(&want) {
+        let once = forward_kinematics_alloc(&robot, &q).unwrap();
+        prop_assert_eq!(&got, &once);
+        for (g, w) in got.iter().zip(&want) {
             let w = from_isometry(w);
             prop_assert!((g.to_homogeneous() - w.to_homogeneous()).abs().max() < 1e-12);
-            prop_assert!((f.to_homogeneous() - w.to_homogeneous()).abs().max() < 1e-12);
         }
-        let t = tool_pose(&robot, &q).unwrap();
+        let t = tool_pose_alloc(&robot, &q).unwrap();
         prop_assert!((t.to_homogeneous() - got[robot.dof()].to_homogeneous()).abs().max() < 1e-12);
-        let t2 = tool_pose_ws(&robot, &mut ws, &q).unwrap();
+        let t2 = tool_pose(&robot, &mut ws, &q).unwrap();
         prop_assert!((t.to_homogeneous() - t2.to_homogeneous()).abs().max() < 1e-12);
     }
 
@@ -170,7 +170,7 @@ proptest! {
         let q = q_in_limits(&robot, &u);
         let ws = Workspace::new(&robot);
         let p = planar_pose(&robot, &ws, &q).unwrap();
-        let t = tool_pose(&robot, &q).unwrap();
+        let t = tool_pose_alloc(&robot, &q).unwrap();
         prop_assert!((p.x - t.translation.vector.x).abs() < 1e-12);
         prop_assert!((p.y - t.translation.vector.y).abs() < 1e-12);
         let r = t.rotation.matrix();
@@ -261,19 +261,19 @@ fn allocating_twins_agree() {
     let robot = Robot::report_arm();
     let mut ws = Workspace::new(&robot);
     let (q, qd) = ([0.3, 1.5, -0.2], [0.4, -0.1, 0.7]);
-    assert_eq!(once::planar_pose(&robot, &q).unwrap(), planar_pose(&robot, &ws, &q).unwrap());
-    assert_eq!(&once::jacobian(&robot, &q).unwrap(), jacobian(&robot, &mut ws, &q).unwrap());
+    assert_eq!(planar_pose_alloc(&robot, &q).unwrap(), planar_pose(&robot, &ws, &q).unwrap());
+    assert_eq!(&jacobian_alloc(&robot, &q).unwrap(), jacobian(&robot, &mut ws, &q).unwrap());
     assert_eq!(
-        &once::jacobian_dot(&robot, &q, &qd).unwrap(),
+        &jacobian_dot_alloc(&robot, &q, &qd).unwrap(),
         jacobian_dot(&robot, &mut ws, &q, &qd).unwrap()
     );
-    assert_eq!(&once::planar_jacobian(&robot, &q).unwrap(), planar_jacobian(&robot, &mut ws, &q).unwrap());
-    let pj = once::planar_jacobian_dot(&robot, &q, &qd).unwrap();
+    assert_eq!(&planar_jacobian_alloc(&robot, &q).unwrap(), planar_jacobian(&robot, &mut ws, &q).unwrap());
+    let pj = planar_jacobian_dot_alloc(&robot, &q, &qd).unwrap();
     assert_eq!(&pj, planar_jacobian_dot(&robot, &mut ws, &q, &qd).unwrap());
     assert_eq!(
-        once::forward_kinematics(&robot, &q).unwrap(),
+        forward_kinematics_alloc(&robot, &q).unwrap(),
         forward_kinematics(&robot, &mut ws, &q).unwrap()
     );
     let t = PlanarPose::new(1.5, 2.0, 1.0);
-    assert_eq!(once::ik_closed_form(&robot, t).unwrap(), ik_closed_form(&robot, &ws, t).unwrap());
+    assert_eq!(ik_closed_form_alloc(&robot, t).unwrap(), ik_closed_form(&robot, &ws, t).unwrap());
 }

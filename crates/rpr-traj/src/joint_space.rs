@@ -459,11 +459,8 @@ impl<'a> JointEvaluator<'a> {
             }
             s.det_j = if self.planar3 { j.fixed_view::<3, 3>(0, 0).determinant() } else { f64::NAN };
         } else {
-            let tp = self
-                .robot
-                .tool_pose(&s.q)
-                .map_err(|e| TrajError::Kinematics { t, source: KinError::Robot(e.to_string()) })?;
-            let m = tp.rotation.to_rotation_matrix();
+            let tp = rpr_kin::tool_pose(self.robot, &mut self.kin, &s.q).map_err(kin(t))?;
+            let m = tp.rotation;
             s.pose = [tp.translation.x, tp.translation.y, m[(1, 0)].atan2(m[(0, 0)])];
             s.pose_vel = [f64::NAN; 3];
             s.pose_acc = [f64::NAN; 3];

@@ -152,7 +152,11 @@ fn states(robot: &Robot, n: usize, rng: &mut Rng, with_links: bool) -> Result<Ve
             .collect();
         let qd: Vec<f64> = (0..dof).map(|_| rng.uniform(-2.0, 2.0)).collect();
         let qdd: Vec<f64> = (0..dof).map(|_| rng.uniform(-2.0, 2.0)).collect();
-        let frames = robot.frames(&q).map_err(|e| e.to_string())?;
+        let frames: Vec<nalgebra::Isometry3<f64>> = rpr_kin::forward_kinematics_alloc(robot, &q)
+            .map_err(|e| e.to_string())?
+            .iter()
+            .map(rpr_kin::to_isometry)
+            .collect();
         // URDF link i (MJCF body i) is the moved axis frame: DH frame i · post_i^-1.
         let links: Vec<Value> = if with_links {
             (0..dof).map(|i| mat4(&(frames[i] * robot.placements()[i].post.inverse()))).collect()

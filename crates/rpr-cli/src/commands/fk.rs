@@ -15,7 +15,11 @@ pub fn rpy(t: &nalgebra::Isometry3<f64>) -> [f64; 3] {
 
 /// The JSON of `rpr fk`: `q`, `position`, `phi` (planar arms), `rpy`, `T`, `frames`.
 pub fn fk_json(robot: &rpr_dh::Robot, q: &[f64]) -> Result<Value> {
-    let frames = robot.frames(q)?;
+    let frames: Vec<nalgebra::Isometry3<f64>> = rpr_kin::forward_kinematics_alloc(robot, q)
+        .map_err(super::ik::kin_err)?
+        .iter()
+        .map(rpr_kin::to_isometry)
+        .collect();
     let tool = frames[robot.dof()];
     let p = tool.translation.vector;
     let mut v = json!({

@@ -216,7 +216,7 @@ pub fn errata(robot: &rpr_dh::Robot, pick: Option<&MotionData>) -> Result<Vec<Er
     });
     // 3. Table 3.
     let table3 = [1.5017, 1.7464, 0.0691];
-    let reached = robot.tool_pose(&table3)?;
+    let reached = rpr_kin::tool_pose_alloc(robot, &table3).map_err(crate::commands::ik::kin_err)?;
     let (rx, ry) = (reached.translation.vector.x, reached.translation.vector.y);
     out.push(Erratum {
         number: "3".into(),

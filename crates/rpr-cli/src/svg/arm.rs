@@ -1,7 +1,7 @@
 //! Drawing an arm: links, joints, coordinate frames and centres of mass, projected
 //! on the base x-y plane (the plane of a planar arm; a top view of a spatial one).
 //!
-//! The geometry comes from the robot description alone ([`rpr_dh::Robot::frames`]),
+//! The geometry comes from the robot description alone (its frames by [`rpr_kin::forward_kinematics_alloc`]),
 //! so the drawing shows what the DH table says: each DH row's `a` (modified
 //! convention) or `d` (standard) offset is a segment of the link polyline, a
 //! prismatic joint's travel is the segment after its sleeve.
@@ -29,7 +29,11 @@ pub struct ArmGeometry {
 
 /// Computes the [`ArmGeometry`] of `robot` at `q` (checked length).
 pub fn geometry(robot: &Robot, q: &[f64]) -> Result<ArmGeometry> {
-    let frames = robot.frames(q)?;
+    let frames: Vec<Isometry3<f64>> = rpr_kin::forward_kinematics_alloc(robot, q)
+        .map_err(crate::commands::ik::kin_err)?
+        .iter()
+        .map(rpr_kin::to_isometry)
+        .collect();
     let n = robot.dof();
     let base = *robot.base_transform();
     let mut chain = vec![base.translation.vector];

@@ -353,14 +353,14 @@ fn same_solution(robot: &Robot, a: &[f64], b: &[f64], tol: f64) -> bool {
 ///
 /// ```
 /// use nalgebra::Vector3;
-/// use rpr_kin::{IkTarget, NumericIkOptions, Workspace, ik_numeric, tool_pose};
+/// use rpr_kin::{IkTarget, NumericIkOptions, Workspace, ik_numeric, tool_pose_alloc};
 /// let robot = rpr_dh::Robot::report_arm();
 /// let mut ws = Workspace::new(&robot);
 /// let goal = Vector3::new(1.2, 2.4, 0.0);
 /// let report = ik_numeric(&robot, &mut ws, &IkTarget::Position(goal), &NumericIkOptions::default()).unwrap();
 /// assert!(!report.solutions.is_empty());
 /// for s in &report.solutions {
-///     assert!(s.converged && (tool_pose(&robot, &s.q).unwrap().translation.vector - goal).norm() < 1e-9);
+///     assert!(s.converged && (tool_pose_alloc(&robot, &s.q).unwrap().translation.vector - goal).norm() < 1e-9);
 /// }
 /// ```
 pub fn ik_numeric(
