@@ -145,20 +145,36 @@ pub(crate) struct JointConst {
     pub shifts_x: bool,
     /// The row shifts along z: a prismatic joint, or a nonzero d offset.
     pub shifts_z: bool,
-    /// A general placement, applied instead of the Craig factors.
-    pub general: Option<Rt>,
-    /// The link frame in the motion frame (`frame_i = M_i · post`), when they differ.
-    pub post: Option<Rt>,
+    /// The placement is general: `Extra::placement` is applied instead of the Craig factors.
+    pub general: bool,
+    /// The link frame differs from the motion frame: `frame_i = M_i · Extra::post`.
+    pub has_post: bool,
+}
+
+/// The rarely used parts of a compiled row, kept beside the rows (not in them) so that
+/// the rows of a plain DH table stay small.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Extra {
+    /// The general placement `P` (identity for a Craig row).
+    pub placement: Rt,
+    /// `post`: the link frame in the motion frame (identity when they coincide).
+    pub post: Rt,
 }
 
 impl JointConst {
     /// `is_joint` is false for the tool's row (no joint variable).
-    fn new(kind: JointKind, row: &MotionRow, is_joint: bool, post: Option<&Isometry3<f64>>) -> JointConst {
-        let post = post.map(|p| Rt::from_pose(&from_isometry(p)));
-        match *row {
+    fn new(
+        kind: JointKind,
+        row: &MotionRow,
+        is_joint: bool,
+        post: Option<&Isometry3<f64>>,
+    ) -> (JointConst, Extra) {
+        let has_post = post.is_some();
+        let post = post.map_or(Rt::IDENTITY, |p| Rt::from_pose(&from_isometry(p)));
+        let (jc, placement) = match *row {
             MotionRow::Dh { alpha, a, theta, d } => {
                 let (st, ct) = theta.sin_cos();
-                JointConst {
+                let jc = JointConst {
                     turns: (is_joint && kind == JointKind::Revolute) || theta != 0.0,
                     shifts_x: a != 0.0,
                     shifts_z: (is_joint && kind == JointKind::Prismatic) || d != 0.0,
@@ -169,25 +185,30 @@ impl JointConst {
                     theta,
                     st,
                     ct,
-                    general: None,
-                    post,
-                }
+                    general: false,
+                    has_post,
+                };
+                (jc, Rt::IDENTITY)
             }
-            MotionRow::General(p) => JointConst {
-                turns: is_joint && kind == JointKind::Revolute,
-                shifts_x: false,
-                shifts_z: is_joint && kind == JointKind::Prismatic,
-                kind,
-                twist: Twist::Zero,
-                a: 0.0,
-                d: 0.0,
-                theta: 0.0,
-                st: 0.0,
-                ct: 1.0,
-                general: Some(Rt::from_pose(&from_isometry(&p))),
-                post,
-            },
-        }
+            MotionRow::General(p) => (
+                JointConst {
+                    turns: is_joint && kind == JointKind::Revolute,
+                    shifts_x: false,
+                    shifts_z: is_joint && kind == JointKind::Prismatic,
+                    kind,
+                    twist: Twist::Zero,
+                    a: 0.0,
+                    d: 0.0,
+                    theta: 0.0,
+                    st: 0.0,
+                    ct: 1.0,
+                    general: true,
+                    has_post,
+                },
+                Rt::from_pose(&from_isometry(&p)),
+            ),
+        };
+        (jc, Extra { placement, post })
     }
 }
 
@@ -224,9 +245,16 @@ impl Rt {
     }
 
     /// `self · T(row)` for a compiled row with joint value `q` (0 for the tool).
-    /// Returns the joint's axis frame (z, origin) before the motion.
+    /// Returns the joint's axis frame (z, origin) before the motion. `PLAIN`: the row is
+    /// known to be a Craig row (no general placement is checked for).
     #[inline(always)]
-    pub(crate) fn apply_row(&mut self, jc: &JointConst, q: f64, is_joint: bool) -> Axis {
+    pub(crate) fn apply_row<const PLAIN: bool>(
+        &mut self,
+        jc: &JointConst,
+        ex: &Extra,
+        q: f64,
+        is_joint: bool,
+    ) -> Axis {
         let (theta_s, theta_c, d) = match (is_joint, jc.kind) {
             (true, JointKind::Revolute) => {
                 let (s, c) = trig::sin_cos(jc.theta + q);
@@ -236,8 +264,8 @@ impl Rt {
             (false, _) => (jc.st, jc.ct, jc.d),
         };
         // RotX(alpha) TransX(a) | RotZ(theta) TransZ(d), or P | RotZ(q) TransZ(q)
-        if let Some(p) = &jc.general {
-            *self = self.mul(p);
+        if !PLAIN && jc.general {
+            *self = self.mul(&ex.placement);
         } else {
             self.rot_x(jc.twist);
             if jc.shifts_x {
@@ -254,13 +282,11 @@ impl Rt {
         axis
     }
 
-    /// The link frame of a compiled row whose motion frame is `self`.
+    /// The link frame of a compiled row whose motion frame is `self` (`PLAIN`: known to
+    /// be the same frame).
     #[inline(always)]
-    pub(crate) fn link_frame(&self, jc: &JointConst) -> Pose {
-        match &jc.post {
-            Some(post) => self.mul(post).to_pose(),
-            None => self.to_pose(),
-        }
+    pub(crate) fn link_frame<const PLAIN: bool>(&self, jc: &JointConst, ex: &Extra) -> Pose {
+        if !PLAIN && jc.has_post { self.mul(&ex.post).to_pose() } else { self.to_pose() }
     }
 }
 
@@ -274,7 +300,7 @@ pub(crate) struct Axis {
 
 /// The robot's motion chain in hot-path form (done once, in [`Workspace::new`]): the
 /// joints, then the tool. The base transform is folded into the first joint's placement.
-pub(crate) fn compile(robot: &Robot) -> (Vec<JointConst>, JointConst) {
+pub(crate) fn compile(robot: &Robot) -> Compiled {
     let chain = robot.motion_chain();
     let joints = robot
         .joints()
@@ -288,9 +314,27 @@ pub(crate) fn compile(robot: &Robot) -> (Vec<JointConst>, JointConst) {
             };
             JointConst::new(j.kind, &row, true, chain.to_frame[i].as_ref())
         })
-        .collect();
-    let tool = JointConst::new(JointKind::Revolute, &MotionRow::recognise(&chain.tool), false, None);
-    (joints, tool)
+        .collect::<Vec<_>>();
+    let (tool, tool_extra) =
+        JointConst::new(JointKind::Revolute, &MotionRow::recognise(&chain.tool), false, None);
+    let mut extras: Vec<Extra> = joints.iter().map(|(_, e)| *e).collect();
+    extras.push(tool_extra);
+    let joints: Vec<JointConst> = joints.into_iter().map(|(j, _)| j).collect();
+    let plain = joints.iter().all(|j| !j.general && !j.has_post) && !tool.general;
+    Compiled { joints, tool, extras, plain }
+}
+
+const NO_EXTRA: Extra = Extra { placement: Rt::IDENTITY, post: Rt::IDENTITY };
+
+/// A robot's rows in hot-path form; `extras` has one entry per joint, then the tool's.
+#[derive(Debug, Clone)]
+pub(crate) struct Compiled {
+    pub joints: Vec<JointConst>,
+    pub tool: JointConst,
+    pub extras: Vec<Extra>,
+    /// Every row a Craig row whose link frame is its motion frame: [`fk_core`] runs its
+    /// `PLAIN` form, with no per-row checks.
+    pub plain: bool,
 }
 
 fn is_identity(p: &Isometry3<f64>) -> bool {
@@ -299,26 +343,28 @@ fn is_identity(p: &Isometry3<f64>) -> bool {
 }
 
 /// The forward recursion on compiled rows. `frames` has n + 1 entries; `axes`, when
-/// given, n entries.
+/// given, n entries. `PLAIN` must be [`Compiled::plain`] of the rows.
 #[inline(always)]
-pub(crate) fn fk_core(
-    joints: &[JointConst],
-    tool: &JointConst,
+pub(crate) fn fk_core<const PLAIN: bool>(
+    c: &Compiled,
     q: &[f64],
     frames: &mut [Pose],
     mut axes: Option<&mut [Axis]>,
 ) {
-    let n = joints.len();
+    let n = c.joints.len();
     let (frames, tool_frame) = frames.split_at_mut(n);
     let mut t = Rt::IDENTITY;
-    for (i, ((jc, &qi), frame)) in joints.iter().zip(q).zip(frames).enumerate() {
-        let ax = t.apply_row(jc, qi, true);
+    for (i, ((jc, &qi), frame)) in c.joints.iter().zip(q).zip(frames).enumerate() {
+        // A plain chain never reads its extras.
+        let ex = if PLAIN { &NO_EXTRA } else { &c.extras[i] };
+        let ax = t.apply_row::<PLAIN>(jc, ex, qi, true);
         if let Some(a) = axes.as_deref_mut() {
             a[i] = ax;
         }
-        *frame = t.link_frame(jc);
+        *frame = t.link_frame::<PLAIN>(jc, ex);
     }
-    t.apply_row(tool, 0.0, false);
+    let ex = if PLAIN { &NO_EXTRA } else { &c.extras[n] };
+    t.apply_row::<PLAIN>(&c.tool, ex, 0.0, false);
     tool_frame[0] = t.to_pose();
 }
 

@@ -54,7 +54,7 @@ pub(crate) fn fill_jacobian(ws: &mut Workspace, q: &[f64]) {
     for i in 0..ws.dof {
         let ax = ws.axes[i];
         let mut col = ws.j6.column_mut(i);
-        match ws.joints[i].kind {
+        match ws.rows.joints[i].kind {
             JointKind::Revolute => {
                 let v = ax.z.cross(&(pe - ax.p));
                 col.fixed_rows_mut::<3>(0).copy_from(&v);

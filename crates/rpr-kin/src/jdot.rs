@@ -71,7 +71,7 @@ pub fn jacobian_and_dot<'w>(
         let ax = ws.axes[i];
         ws.zdot[i] = w.cross(&ax.z);
         ws.pdot[i] = v0 + w.cross(&ax.p);
-        match ws.joints[i].kind {
+        match ws.rows.joints[i].kind {
             JointKind::Revolute => {
                 w += ax.z * qdi;
                 v0 += ax.p.cross(&ax.z) * qdi;
@@ -85,7 +85,7 @@ pub fn jacobian_and_dot<'w>(
         let ax = ws.axes[i];
         let zd = ws.zdot[i];
         let mut col = ws.j6dot.column_mut(i);
-        match ws.joints[i].kind {
+        match ws.rows.joints[i].kind {
             JointKind::Revolute => {
                 let v = zd.cross(&(pe - ax.p)) + ax.z.cross(&(pedot - ws.pdot[i]));
                 col.fixed_rows_mut::<3>(0).copy_from(&v);

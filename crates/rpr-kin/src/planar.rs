@@ -60,11 +60,11 @@ impl PlanarModel {
     pub(crate) fn new(robot: &Robot) -> Result<PlanarModel, KinError> {
         let not_planar = |reason: String| KinError::NotPlanar { robot: robot.name().to_string(), reason };
         let n = robot.dof();
-        let (consts, tool) = compile(robot);
+        let rows = compile(robot);
         let mut rts = vec![crate::Pose::identity(); n + 1];
         let mut axes = vec![Axis::default(); n];
         let q0 = vec![0.0; n];
-        fk_core(&consts, &tool, &q0, &mut rts, Some(&mut axes));
+        fk_core::<false>(&rows, &q0, &mut rts, Some(&mut axes));
         let mut joints = Vec::with_capacity(n);
         for (i, (j, ax)) in robot.joints().iter().zip(&axes).enumerate() {
             let z = ax.z;

@@ -3,7 +3,7 @@
 use nalgebra::{Matrix3xX, Matrix6xX, Vector3};
 use rpr_dh::Robot;
 
-use crate::forward::{Axis, JointConst, compile, fk_core};
+use crate::forward::{Axis, Compiled, compile, fk_core};
 use crate::ik::rpr::RprArm;
 use crate::planar::PlanarModel;
 use crate::pose::Pose;
@@ -25,8 +25,8 @@ use crate::pose::Pose;
 pub struct Workspace {
     pub(crate) dof: usize,
     pub(crate) name: String,
-    pub(crate) joints: Vec<JointConst>,
-    pub(crate) tool: JointConst,
+    /// The motion chain's rows in hot-path form.
+    pub(crate) rows: Compiled,
     /// Planar model, or why the arm is not planar.
     pub(crate) planar: Result<PlanarModel, String>,
     /// Recognised RPR structure, or why not.
@@ -46,12 +46,19 @@ pub struct Workspace {
     placements: Vec<rpr_dh::Placement>,
 }
 
+/// The plain form of the recursion as a function of its own, so that the general form's
+/// code does not share (and crowd) its registers.
+#[inline(never)]
+fn fk_plain(rows: &Compiled, q: &[f64], frames: &mut [crate::Pose], axes: Option<&mut [Axis]>) {
+    fk_core::<true>(rows, q, frames, axes);
+}
+
 impl Workspace {
     /// Allocates every buffer for `robot` and precomputes its constant factors, its planar
     /// model (when [`Robot::is_planar`]) and its closed-form IK structure (when it is an RPR arm).
     pub fn new(robot: &Robot) -> Workspace {
         let n = robot.dof();
-        let (joints, tool) = compile(robot);
+        let rows = compile(robot);
         let planar = PlanarModel::new(robot).map_err(|e| match e {
             crate::KinError::NotPlanar { reason, .. } => reason,
             other => other.to_string(),
@@ -63,8 +70,7 @@ impl Workspace {
         Workspace {
             dof: n,
             name: robot.name().to_string(),
-            joints,
-            tool,
+            rows,
             planar,
             rpr,
             frames: vec![Pose::identity(); n + 1],
@@ -136,7 +142,11 @@ impl Workspace {
     #[inline(always)]
     pub(crate) fn run_fk(&mut self, q: &[f64], with_axes: bool) {
         let axes = if with_axes { Some(self.axes.as_mut_slice()) } else { None };
-        fk_core(&self.joints, &self.tool, q, &mut self.frames, axes);
+        if self.rows.plain {
+            fk_plain(&self.rows, q, &mut self.frames, axes);
+        } else {
+            fk_core::<false>(&self.rows, q, &mut self.frames, axes);
+        }
     }
 
     pub(crate) fn planar_model(&self) -> Result<&PlanarModel, crate::KinError> {
