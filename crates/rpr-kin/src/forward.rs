@@ -302,24 +302,21 @@ pub(crate) struct Axis {
 /// joints, then the tool. The base transform is folded into the first joint's placement.
 pub(crate) fn compile(robot: &Robot) -> Compiled {
     let chain = robot.motion_chain();
-    let joints = robot
-        .joints()
-        .iter()
-        .enumerate()
-        .map(|(i, j)| {
-            let row = if i == 0 && !is_identity(&chain.base) {
-                MotionRow::General(chain.base * chain.rows[0].placement())
-            } else {
-                chain.rows[i]
-            };
-            JointConst::new(j.kind, &row, true, chain.to_frame[i].as_ref())
-        })
-        .collect::<Vec<_>>();
+    let n = robot.dof();
+    let (mut joints, mut extras) = (Vec::with_capacity(n), Vec::with_capacity(n + 1));
+    for (i, j) in robot.joints().iter().enumerate() {
+        let row = if i == 0 && !is_identity(&chain.base) {
+            MotionRow::General(chain.base * chain.rows[0].placement())
+        } else {
+            chain.rows[i]
+        };
+        let (jc, ex) = JointConst::new(j.kind, &row, true, chain.to_frame[i].as_ref());
+        joints.push(jc);
+        extras.push(ex);
+    }
     let (tool, tool_extra) =
         JointConst::new(JointKind::Revolute, &MotionRow::recognise(&chain.tool), false, None);
-    let mut extras: Vec<Extra> = joints.iter().map(|(_, e)| *e).collect();
     extras.push(tool_extra);
-    let joints: Vec<JointConst> = joints.into_iter().map(|(j, _)| j).collect();
     let plain = joints.iter().all(|j| !j.general && !j.has_post) && !tool.general;
     Compiled { joints, tool, extras, plain }
 }

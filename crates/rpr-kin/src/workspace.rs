@@ -59,12 +59,13 @@ impl Workspace {
     pub fn new(robot: &Robot) -> Workspace {
         let n = robot.dof();
         let rows = compile(robot);
-        let planar = PlanarModel::new(robot).map_err(|e| match e {
-            crate::KinError::NotPlanar { reason, .. } => reason,
+        let planar = PlanarModel::new(robot);
+        let rpr = RprArm::recognise_with(robot, &planar).map_err(|e| match e {
+            crate::KinError::NotRpr { reason, .. } => reason,
             other => other.to_string(),
         });
-        let rpr = RprArm::recognise(robot).map_err(|e| match e {
-            crate::KinError::NotRpr { reason, .. } => reason,
+        let planar = planar.map_err(|e| match e {
+            crate::KinError::NotPlanar { reason, .. } => reason,
             other => other.to_string(),
         });
         Workspace {

@@ -131,6 +131,15 @@ impl RprArm {
     /// assert!((arm.l1() - 0.8).abs() < 1e-15 && (arm.l3() - 0.8).abs() < 1e-15);
     /// ```
     pub fn recognise(robot: &Robot) -> Result<RprArm, KinError> {
+        RprArm::recognise_with(robot, &PlanarModel::new(robot))
+    }
+
+    /// [`RprArm::recognise`] given the robot's planar model (or why it has none), so that a
+    /// workspace builds that model once.
+    pub(crate) fn recognise_with(
+        robot: &Robot,
+        planar: &Result<PlanarModel, KinError>,
+    ) -> Result<RprArm, KinError> {
         let no = |reason: String| KinError::NotRpr { robot: robot.name().to_string(), reason };
         if robot.dof() != 3 {
             return Err(no(format!(
@@ -146,9 +155,9 @@ impl RprArm {
                 k.join(", ")
             )));
         }
-        let model = PlanarModel::new(robot).map_err(|e| match e {
+        let model = planar.as_ref().map_err(|e| match e {
             KinError::NotPlanar { reason, .. } => no(format!("it is not planar ({reason})")),
-            other => other,
+            other => other.clone(),
         })?;
         let [j1, j2, j3] = [model.joints[0], model.joints[1], model.joints[2]];
         let (c1, u, c3) = (j1.v, j2.v, j3.v);
