@@ -473,3 +473,29 @@ fn report_works_from_any_directory_and_on_a_user_scenario() {
         assert!(o.join(f).is_file(), "missing {f}");
     }
 }
+
+/// A scenario naming a robot file whose inertia breaks the triangle inequality (as
+/// published parameter sets do) runs, with the robot file's warning on stderr once.
+#[test]
+fn scenario_robot_warnings_are_printed() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("arm.toml"),
+        "[[joint]]\nname = \"q1\"\nkind = \"revolute\"\n[joint.link]\nmass = 1.0\ncom = [0.5, 0.0, 0.0]\n\
+         inertia = { ixx = 0.01, iyy = 0.01, izz = 1.0 }\n",
+    )
+    .unwrap();
+    let scenario = dir.path().join("swing.toml");
+    std::fs::write(
+        &scenario,
+        "robot = \"arm.toml\"\ndt = 0.1\n[motion]\nspace = \"joint\"\nprofile = \"cubic\"\n\
+         [[motion.waypoint]]\nt = 0.0\nat = [0.0]\n[[motion.waypoint]]\nt = 1.0\nat = [1.0]\n",
+    )
+    .unwrap();
+    let out = rpr(&["traj", scenario.to_str().unwrap(), "--format", "csv"]);
+    let err = stderr(&out);
+    assert!(out.status.success(), "{err}");
+    let warnings: Vec<&str> = err.lines().filter(|l| l.starts_with("rpr: warning:")).collect();
+    assert_eq!(warnings.len(), 1, "{err}");
+    assert!(warnings[0].contains("arm.toml:7:") && warnings[0].contains("triangle inequality"), "{err}");
+}

@@ -184,7 +184,7 @@ pub fn run(ctx: &mut Ctx<'_>, a: &RetimeArgs) -> Result<()> {
     if a.stages < 2 {
         return Err(CliError::BadArgument(format!("--stages {}: at least 2 stages are needed", a.stages)));
     }
-    let loaded = motions::load_file(&a.scenario, &ctx.robot, ctx.robot_given)?;
+    let loaded = motions::load_file(&a.scenario, &ctx.robot, ctx.robot_given, ctx.err)?;
     let robot = &loaded.robot;
     let r = optimal(robot, &loaded.traj, a.stages, loaded.traj.dt)?;
     let original = loaded.traj.motion.end() - loaded.traj.motion.start();

@@ -128,7 +128,7 @@ pub fn track(
 
 /// Runs `rpr simulate`.
 pub fn run(ctx: &mut Ctx<'_>, a: &SimulateArgs) -> Result<()> {
-    let loaded = motions::load_file(&a.scenario, &ctx.robot, ctx.robot_given)?;
+    let loaded = motions::load_file(&a.scenario, &ctx.robot, ctx.robot_given, ctx.err)?;
     let robot = &loaded.robot;
     let n = robot.dof();
     let tr = track(robot, &loaded.traj, a.controller, a.kp, a.kd, a.step)?;

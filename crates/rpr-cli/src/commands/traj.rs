@@ -184,7 +184,7 @@ pub fn push_json_num(buf: &mut String, x: f64) {
 
 /// Runs `rpr traj`.
 pub fn run(ctx: &mut Ctx<'_>, a: &TrajArgs) -> Result<()> {
-    let mut loaded = motions::load_file(&a.scenario, &ctx.robot, ctx.robot_given)?;
+    let mut loaded = motions::load_file(&a.scenario, &ctx.robot, ctx.robot_given, ctx.err)?;
     if let Some(dt) = a.dt {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(CliError::BadArgument(format!(

@@ -50,6 +50,8 @@ pub struct Report {
     pub summary_md: String,
     /// The page (HTML).
     pub index_html: String,
+    /// The warnings of the robot files the scenarios named (`rpr: warning: ...` lines).
+    pub warnings: String,
 }
 
 struct Progress(Option<indicatif::ProgressBar>);
@@ -86,6 +88,7 @@ impl Progress {
 pub fn build(ctx: &Ctx<'_>, args: &ReportArgs, progress: &dyn Fn(&str)) -> Result<Report> {
     let default_run = args.scenarios.is_empty();
     let mut loaded = Vec::new();
+    let mut warnings = Vec::new();
     if default_run {
         for (name, text) in motions::BUILTIN {
             let file = format!("configs/scenarios/{name}.toml (built in)");
@@ -95,7 +98,7 @@ pub fn build(ctx: &Ctx<'_>, args: &ReportArgs, progress: &dyn Fn(&str)) -> Resul
         }
     } else {
         for p in &args.scenarios {
-            loaded.push(motions::load_file(p, &ctx.robot, ctx.robot_given)?);
+            loaded.push(motions::load_file(p, &ctx.robot, ctx.robot_given, &mut warnings)?);
         }
     }
     let mut data = Vec::new();
@@ -134,7 +137,14 @@ pub fn build(ctx: &Ctx<'_>, args: &ReportArgs, progress: &dyn Fn(&str)) -> Resul
     }
     let summary_md = page::blocks_md(&blocks);
     let index_html = page::index_html(robot, &figs, &blocks);
-    Ok(Report { robot_name: robot.name().to_string(), figures: figs, motions: data, summary_md, index_html })
+    Ok(Report {
+        robot_name: robot.name().to_string(),
+        figures: figs,
+        motions: data,
+        summary_md,
+        index_html,
+        warnings: String::from_utf8_lossy(&warnings).into_owned(),
+    })
 }
 
 /// Writes the report's files into `dir` (atomically) and updates the manifest: files of an
@@ -231,6 +241,7 @@ pub fn run(ctx: &mut Ctx<'_>, args: &ReportArgs) -> Result<()> {
     let steps = 4 + 3 * args.scenarios.len().max(3) as u64;
     let bar = Progress::new(ctx.err_is_terminal, steps);
     let report = build(ctx, args, &|m| bar.step(m))?;
+    ctx.err.write_all(report.warnings.as_bytes()).map_err(CliError::output)?;
     bar.step("writing");
     let written = write(&args.out, &report)?;
     bar.done();

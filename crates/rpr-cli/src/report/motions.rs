@@ -78,15 +78,27 @@ pub fn load_str(text: &str, file: &str, base: &Path, robot: &Robot, force_robot:
     Ok(Loaded { name, title: sc.name.clone(), robot, traj: sc.trajectory })
 }
 
-/// Loads a scenario file.
-pub fn load_file(path: &Path, robot: &Robot, force_robot: bool) -> Result<Loaded> {
+/// Loads a scenario file; the warnings of the robot file it names (see
+/// [`rpr_dh::Robot::warnings`]) go to `warn`, one `rpr: warning: ...` line each.
+pub fn load_file(
+    path: &Path,
+    robot: &Robot,
+    force_robot: bool,
+    warn: &mut dyn std::io::Write,
+) -> Result<Loaded> {
     let text = std::fs::read_to_string(path).map_err(|source| CliError::ReadFile {
         what: "scenario file",
         path: path.to_path_buf(),
         source,
     })?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    load_str(&text, &path.display().to_string(), &base, robot, force_robot)
+    let loaded = load_str(&text, &path.display().to_string(), &base, robot, force_robot)?;
+    if !force_robot {
+        for w in loaded.robot.warnings() {
+            let _ = writeln!(warn, "rpr: {w}");
+        }
+    }
+    Ok(loaded)
 }
 
 /// Samples a loaded scenario into memory (the report's motions are short; `rpr traj`
