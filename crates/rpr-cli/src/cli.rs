@@ -17,7 +17,7 @@ Examples:
   rpr --robot my_arm.toml workspace --out ws.svg
   rpr retime configs/scenarios/pick-place.toml  the time-optimal motion along the same path
   rpr export urdf > rpr.urdf                  the arm for ROS / Pinocchio (mjcf: MuJoCo)
-  rpr import urdf arm.urdf > arm.toml         a serial-chain URDF as a robot file
+  rpr import urdf arm.urdf > arm.toml         a URDF chain (--tip LINK in a tree) as a robot file
 
 Angles accept expressions: pi/2, -3*pi/4, 90deg. Exit status: 0 success, 2 bad input, 1 other errors.";
 
@@ -87,9 +87,9 @@ pub enum Command {
         after_help = "Examples:\n  rpr export urdf > rpr.urdf                    the built-in arm as URDF\n  rpr --robot my_arm.toml export mjcf --out my_arm.xml\n\nURDF has no gravity: the robot's gravity goes into an <rpr gravity=\"...\"/> element that URDF\nreaders ignore (set it in your tool); MJCF carries it in <option gravity=\"...\"/>. See docs/interop.md."
     )]
     Export(ExportArgs),
-    /// A serial-chain URDF as an rpr robot file (TOML).
+    /// A URDF chain (of a serial arm or of a tree, to a tip link) as an rpr robot file (TOML).
     #[command(
-        after_help = "Examples:\n  rpr import urdf arm.urdf > arm.toml\n  rpr import urdf arm.urdf --out arm.toml && rpr --robot arm.toml fk --q 0,2,0\n\nThe URDF must be one unbranched chain of revolute, continuous, prismatic and fixed joints\nwhose axes DH can describe; otherwise the error names the joint or link (exit status 2)."
+        after_help = "Examples:\n  rpr import urdf arm.urdf > arm.toml\n  rpr import urdf panda.urdf --tip panda_hand --out panda.toml && rpr --robot panda.toml fk --q 0,0,0,-1.5,0,1.5,0.8\n\nThe chain runs from the root link to --tip (default: the chain with the most movable joints;\nwhen several tie, the error lists the candidate tips). Joints off the chain are locked at 0 and\ntheir links' mass is added to the chain link they hang from; fixed joints are merged. The joints\nare DH rows when the chain is a DH chain, else origin/axis joints with the URDF's numbers.\nA summary goes to stderr. Bad input exits with status 2, naming the file, line and joint.\nSee docs/interop.md."
     )]
     Import(ImportArgs),
     /// The time-optimal motion along a scenario's path (TOPP-RA) within the effort and velocity limits.
@@ -122,7 +122,7 @@ pub struct ExportArgs {
 /// The formats `rpr import` reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ImportFormat {
-    /// URDF: a serial chain of revolute, continuous, prismatic and fixed joints.
+    /// URDF: a tree of revolute, continuous, prismatic and fixed joints (one chain is imported).
     Urdf,
 }
 
@@ -134,6 +134,10 @@ pub struct ImportArgs {
     pub model: ImportFormat,
     /// The model file.
     pub file: PathBuf,
+    /// The link that ends the chain (its frame is the tool); default: the end of the chain
+    /// with the most movable joints.
+    #[arg(long, value_name = "LINK")]
+    pub tip: Option<String>,
     /// Write the robot file (TOML) here (atomically) instead of standard output.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,

@@ -61,7 +61,9 @@ pub use angle::{AngleError, parse_angle, parse_number};
 pub use dh::{Convention, DhRow, JointKind, dh_transform, joint_motion};
 pub use error::{DhError, Location, Rule, check_len};
 pub use geometry::{Geometry, MotionChain, MotionRow, Offset, Origin, Tool, axis_rotation, rpy_rotation};
-pub use interop::{ImportError, MJCF_MIN_INERTIA, UNBOUNDED_LIMIT, from_urdf_str, to_mjcf, to_urdf};
+pub use interop::{
+    ImportError, MJCF_MIN_INERTIA, UNBOUNDED_LIMIT, UrdfImport, from_urdf_str, import_urdf, to_mjcf, to_urdf,
+};
 pub use robot::{Joint, Limits, Link, MAX_JOINTS, Placement, Robot};
 
 /// The robot file of the ME-452 report's RPR arm (`configs/rpr.toml`), built in.

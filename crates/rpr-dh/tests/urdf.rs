@@ -270,9 +270,11 @@ proptest! {
              <inertia ixx=\"0.3\" iyy=\"0.2\" izz=\"0.25\" ixy=\"0.01\" ixz=\"-0.02\" iyz=\"0.03\"/></inertial>",
             c[0], c[1], c[2], r[0], r[1], r[2]);
         for (i, (xyz, r, axis, prismatic, fixed_after, m, c, ir)) in params.iter().take(n).enumerate() {
-            // The first joint must be reachable by a DH row: its axis is the base z, origin on it.
-            let (xyz, r) = if i == 0 { ([0.0, 0.0, xyz[2]], [0.0, 0.0, r[2]]) } else { (*xyz, *r) };
-            let axis = if i == 0 { [0.0, 0.0, 1.0] } else { *axis };
+            // Half the chains start with a joint that a DH row reaches (axis: the base z, origin
+            // on it), so that both output forms are drawn.
+            let reachable = *prismatic ^ *fixed_after;
+            let (xyz, r) = if i == 0 && reachable { ([0.0, 0.0, xyz[2]], [0.0, 0.0, r[2]]) } else { (*xyz, *r) };
+            let axis = if i == 0 && reachable { [0.0, 0.0, 1.0] } else { *axis };
             let kind = if *prismatic { "prismatic" } else { "revolute" };
             s += &format!(
                 "<joint name=\"j{i}\" type=\"{kind}\"><parent link=\"{parent}\"/><child link=\"m{i}\"/>\
@@ -345,36 +347,40 @@ fn joint(name: &str, kind: &str, parent: &str, child: &str, extra: &str) -> Stri
 }
 
 #[test]
-fn a_branching_tree_is_an_error_naming_the_link_and_joints() {
+fn a_tree_whose_chains_tie_is_an_error_listing_the_candidate_tips() {
     let text = format!(
         "{HEAD3}{}{}</robot>",
         joint("left", "revolute", "a", "b", "<axis xyz=\"0 0 1\"/>"),
         joint("right", "revolute", "a", "c", "<axis xyz=\"0 0 1\"/>")
     );
     let e = import_err(&text);
-    assert!(matches!(e, ImportError::Branching { .. }), "{e:?}");
+    assert!(matches!(&e, ImportError::AmbiguousChain { movable: 1, candidates, .. } if candidates == &["b", "c"]), "{e:?}");
     let msg = e.to_string();
-    assert!(msg.contains("bad.urdf:2: link \"a\" has 2 child joints (\"left\", \"right\")"), "{msg}");
+    assert_eq!(msg, "bad.urdf: the URDF has several chains with 1 movable joints; choose one with --tip: b, c");
+    // With a tip, the other branch is locked.
+    let i = rpr_dh::import_urdf(&text, "tree.urdf", Some("c")).unwrap();
+    assert_eq!((i.robot.dof(), i.robot.joint(0).name.as_str()), (1, "right"));
+    assert_eq!(i.locked, ["left"]);
 }
 
 #[test]
-fn a_first_joint_not_reachable_by_a_dh_row_is_an_error_naming_it() {
-    // Axis tilted towards the base x axis.
-    let text = format!(
-        "{HEAD}{}</robot>",
-        joint("tilted", "revolute", "a", "b", "<origin rpy=\"0 1.0 0\"/><axis xyz=\"0 0 1\"/>")
-    );
-    let msg = import_err(&text).to_string();
-    assert!(msg.contains("joint \"tilted\": its axis in the base link's frame"), "{msg}");
-    assert!(msg.contains("is not perpendicular to the base x axis"), "{msg}");
-    // Origin off the plane of base x and the axis.
-    let text = format!(
-        "{HEAD}{}</robot>",
-        joint("offset", "revolute", "a", "b", "<origin xyz=\"0 0.5 0\"/><axis xyz=\"0 0 1\"/>")
-    );
-    let e = import_err(&text);
-    assert!(matches!(&e, ImportError::NotDh { joint, .. } if joint == "offset"), "{e:?}");
-    assert!(e.to_string().contains("is off the plane of the base x axis and the joint axis"), "{e}");
+fn a_first_joint_that_no_dh_row_reaches_imports_as_origin_and_axis_joints() {
+    // Axis tilted towards the base x axis, then an origin off the plane of base x and the axis:
+    // once refused, now origin/axis joints with the file's numbers and the same kinematics.
+    for extra in ["<origin rpy=\"0 1.0 0\"/><axis xyz=\"0 0 1\"/>", "<origin xyz=\"0 0.5 0\"/><axis xyz=\"0 0 1\"/>"] {
+        let text = format!("{HEAD}{}</robot>", joint("j", "revolute", "a", "b", extra));
+        let i = rpr_dh::import_urdf(&text, "first.urdf", None).unwrap();
+        assert!(!i.dh, "{text}");
+        let o = i.robot.joint(0).geometry.origin().copied().unwrap();
+        let doc = parse(&text);
+        let want = origin(doc.all("joint").next().unwrap());
+        assert!(diff(&o.offset.transform(), &want) < 1e-15);
+        assert_eq!(o.axis.into_inner(), Vector3::z());
+        for q in [0.0, 0.7, -2.0] {
+            let t = i.robot.tool_pose(&[q]).unwrap();
+            assert!(diff(&t, &(want * Isometry3::rotation(Vector3::z() * q))) < 1e-15);
+        }
+    }
 }
 
 #[test]

@@ -40,18 +40,55 @@ pub fn run_export(ctx: &mut Ctx<'_>, a: &ExportArgs) -> Result<()> {
     write_text(ctx, a.out.as_deref(), &text)
 }
 
-/// Runs `rpr import urdf FILE`: the robot file (TOML) of a serial-chain URDF.
+/// Runs `rpr import urdf FILE [--tip LINK]`: the robot file (TOML) of the URDF's chain from
+/// the root link to the tip. A one-line summary (the chain, the form, what was locked or
+/// dropped) and the load warnings go to stderr.
 pub fn run_import(ctx: &mut Ctx<'_>, a: &ImportArgs) -> Result<()> {
     let text = std::fs::read_to_string(&a.file).map_err(|source| CliError::ReadFile {
         what: "URDF file",
         path: a.file.clone(),
         source,
     })?;
-    let robot = rpr_dh::from_urdf_str(&text, &a.file.display().to_string())
+    let import = rpr_dh::import_urdf(&text, &a.file.display().to_string(), a.tip.as_deref())
         .map_err(|e| CliError::BadArgument(e.to_string()))?;
-    for w in robot.warnings() {
+    let _ = writeln!(ctx.err, "rpr: {}", import_summary(&import));
+    for w in import.robot.warnings() {
         let _ = writeln!(ctx.err, "rpr: {w}");
     }
-    let toml = robot.to_toml_string();
+    let toml = import.robot.to_toml_string();
     write_text(ctx, a.out.as_deref(), &toml)
+}
+
+/// One line on what an import took from the URDF.
+///
+/// ```
+/// let urdf = r#"<robot name="r"><link name="a"/><link name="b"/>
+///   <joint name="j" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint></robot>"#;
+/// let import = rpr_dh::import_urdf(urdf, "r.urdf", None).unwrap();
+/// assert_eq!(
+///     rpr_cli::commands::interop::import_summary(&import),
+///     "imported the chain from link \"a\" to link \"b\": 1 joint, as DH rows"
+/// );
+/// ```
+pub fn import_summary(import: &rpr_dh::UrdfImport) -> String {
+    let n = import.robot.dof();
+    let mut s = format!(
+        "imported the chain from link {:?} to link {:?}: {n} joint{}, as {}",
+        import.root,
+        import.tip,
+        if n == 1 { "" } else { "s" },
+        if import.dh { "DH rows" } else { "origin/axis joints (the chain is not a DH chain)" }
+    );
+    let list = |names: &[String]| {
+        let shown: Vec<String> = names.iter().take(10).map(|n| format!("{n:?}")).collect();
+        let more = names.len().saturating_sub(10);
+        if more > 0 { format!("{} and {more} more", shown.join(", ")) } else { shown.join(", ") }
+    };
+    if !import.locked.is_empty() {
+        s += &format!("; locked at 0 off the chain: {}", list(&import.locked));
+    }
+    if !import.dropped.is_empty() {
+        s += &format!("; dropped (fixed to the root, they never move): {}", list(&import.dropped));
+    }
+    s
 }

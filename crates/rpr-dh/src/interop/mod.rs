@@ -56,34 +56,75 @@ mod xml;
 
 pub use mjcf::{MJCF_MIN_INERTIA, to_mjcf};
 pub use urdf::to_urdf;
-pub use urdf_import::{ImportError, from_urdf_str};
+pub use urdf_import::{ImportError, UrdfImport, from_urdf_str, import_urdf};
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
+use crate::geometry::{Geometry, Offset, Tool, is_identity};
 use crate::{JointKind, Robot};
 
 /// How an infinite limit is written where URDF needs a finite number: `1e16`
 /// (rad, m, rad/s, m/s, N m or N). On import, any magnitude at least this large is infinite.
 pub const UNBOUNDED_LIMIT: f64 = 1e16;
 
-/// One URDF link of the exported chain, derived from a joint's [`crate::Placement`].
+/// One URDF link of the exported chain, derived from a joint's [`crate::Placement`] or origin.
 #[derive(Debug, Clone)]
 pub(crate) struct ChainLink {
-    /// The joint's origin in the parent link's frame: `post_{i-1} · pre_i`.
+    /// The joint's origin in the parent link's frame (see the module docs).
     pub origin: Isometry3<f64>,
-    /// DH frame i (where the link's inertia is given) in this link's frame: `post_i`.
+    /// The same as `xyz`/`rpy`: the robot file's own numbers for an `origin` joint that
+    /// follows an `origin` joint (or the base), else those of `origin`.
+    pub offset: Offset,
+    /// The joint's unit axis in the joint frame: z for DH joints.
+    pub axis: Vector3<f64>,
+    /// Frame i (where the link's inertia is given) in this link's frame: `post_i` for a DH
+    /// joint, the identity for an `origin` joint.
     pub inertia_frame: Isometry3<f64>,
 }
 
+/// The exported chain: the URDF link frames, and the tool's pose in the last link frame.
+#[derive(Debug, Clone)]
+pub(crate) struct Chain {
+    /// One per joint.
+    pub links: Vec<ChainLink>,
+    /// The tool in the last link's frame.
+    pub tool: Isometry3<f64>,
+    /// The same as `xyz`/`rpy` (the robot file's own numbers for an `xyz`/`rpy` tool after an
+    /// `origin` joint).
+    pub tool_offset: Offset,
+}
+
+/// A transform as `xyz`/`rpy`.
+pub(crate) fn offset_of(t: &Isometry3<f64>) -> Offset {
+    Offset::new(t.translation.vector, rpy(&t.rotation))
+}
+
 /// The URDF link frames of `robot` (see the module docs) and the tool's pose in the last link frame.
-pub(crate) fn chain(robot: &Robot) -> (Vec<ChainLink>, Isometry3<f64>) {
-    let mut prev_post = Isometry3::identity();
+pub(crate) fn chain(robot: &Robot) -> Chain {
+    // Frame i-1 in URDF link i-1's frame (the base frame is base_link's).
+    let mut prev = Isometry3::identity();
     let mut links = Vec::with_capacity(robot.dof());
-    for p in robot.placements() {
-        links.push(ChainLink { origin: prev_post * p.pre, inertia_frame: p.post });
-        prev_post = p.post;
+    for (j, p) in robot.joints().iter().zip(robot.placements()) {
+        let link = match &j.geometry {
+            Geometry::Dh(_) => {
+                let origin = prev * p.pre;
+                ChainLink { origin, offset: offset_of(&origin), axis: Vector3::z(), inertia_frame: p.post }
+            }
+            Geometry::Origin(o) => {
+                let origin = prev * o.offset.transform();
+                let offset = if is_identity(&prev) { o.offset } else { offset_of(&origin) };
+                ChainLink { origin, offset, axis: o.axis.into_inner(), inertia_frame: Isometry3::identity() }
+            }
+        };
+        prev = link.inertia_frame;
+        links.push(link);
     }
-    (links, prev_post * robot.tool_transform())
+    let tool = prev * robot.tool_transform();
+    let tool_offset = match robot.tool() {
+        Tool::Offset(o) if is_identity(&prev) => *o,
+        _ => offset_of(&tool),
+    };
+    Chain { links, tool, tool_offset }
 }
 
 /// URDF roll, pitch, yaw of a rotation: `R = Rz(yaw) · Ry(pitch) · Rx(roll)`.
@@ -106,6 +147,7 @@ pub(crate) fn rpy(rot: &UnitQuaternion<f64>) -> Vector3<f64> {
 }
 
 /// The rotation of URDF roll, pitch, yaw: `Rz(yaw) · Ry(pitch) · Rx(roll)`.
+#[cfg(test)]
 pub(crate) fn from_rpy(rpy: &Vector3<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::from_euler_angles(rpy.x, rpy.y, rpy.z)
 }
@@ -161,37 +203,51 @@ pub(crate) fn z_onto(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
 }
 
 /// Radius of the viewer's capsules: 2 % of the chain's reach at q = 0, at least 1 cm.
-pub(crate) fn capsule_radius(links: &[ChainLink], tool: &Isometry3<f64>) -> f64 {
-    let reach: f64 = links.iter().map(|l| l.origin.translation.vector.norm()).sum::<f64>()
-        + tool.translation.vector.norm();
+pub(crate) fn capsule_radius(chain: &Chain) -> f64 {
+    let reach: f64 = chain.links.iter().map(|l| l.origin.translation.vector.norm()).sum::<f64>()
+        + chain.tool.translation.vector.norm();
     (0.02 * reach).max(0.01)
 }
 
-/// Unique link names: `base_link`, `<joint>_link` for each joint, `tool`; a name that
-/// clashes with an earlier one gets `_` appended until it is unique.
-pub(crate) fn link_names(robot: &Robot) -> (String, Vec<String>, String) {
-    let mut used: Vec<String> = Vec::with_capacity(robot.dof() + 2);
-    let take = |want: String, used: &mut Vec<String>| {
+/// The names of the exported elements, each unique among its kind.
+#[derive(Debug, Clone)]
+pub(crate) struct Names {
+    /// The URDF root link when the robot has a base offset (`world`).
+    pub world: String,
+    /// The fixed joint from `world` to the base link (`base_joint`).
+    pub base_joint: String,
+    /// The base link (`base_link`): frame 0.
+    pub base: String,
+    /// `<joint>_link` for each joint.
+    pub links: Vec<String>,
+    /// The tool link and MJCF site (`tool`).
+    pub tool: String,
+    /// The tool's fixed joint (`tool_joint`).
+    pub tool_joint: String,
+}
+
+/// Unique names: links `world`, `base_link`, `<joint>_link` for each joint, `tool`; joints
+/// `base_joint` and `tool_joint` besides the robot's. A name that clashes with an earlier
+/// one gets `_` appended until it is unique. Hash sets keep this linear in the joint count.
+pub(crate) fn names(robot: &Robot) -> Names {
+    use std::collections::HashSet;
+    let mut used: HashSet<String> = HashSet::with_capacity(robot.dof() + 3);
+    let take = |want: String, used: &mut HashSet<String>| {
         let mut name = want;
         while used.contains(&name) {
             name.push('_');
         }
-        used.push(name.clone());
+        used.insert(name.clone());
         name
     };
+    let world = take("world".to_string(), &mut used);
     let base = take("base_link".to_string(), &mut used);
     let links = robot.joints().iter().map(|j| take(format!("{}_link", j.name), &mut used)).collect();
     let tool = take("tool".to_string(), &mut used);
-    (base, links, tool)
-}
-
-/// A joint name for the tool's fixed joint that no rpr joint uses.
-pub(crate) fn tool_joint_name(robot: &Robot) -> String {
-    let mut name = "tool_joint".to_string();
-    while robot.joints().iter().any(|j| j.name == name) {
-        name.push('_');
-    }
-    name
+    let mut joints: HashSet<String> = robot.joints().iter().map(|j| j.name.clone()).collect();
+    let base_joint = take("base_joint".to_string(), &mut joints);
+    let tool_joint = take("tool_joint".to_string(), &mut joints);
+    Names { world, base_joint, base, links, tool, tool_joint }
 }
 
 /// Text that can sit inside an XML comment (`--` is not allowed there).

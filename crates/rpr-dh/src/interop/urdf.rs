@@ -7,26 +7,31 @@ use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesText, Event};
 
 use super::{
-    UNBOUNDED_LIMIT, capsule_radius, chain, comment_safe, finite_limit, kind_words, link_names, num, rpy,
-    tool_joint_name, vec3, z_onto,
+    UNBOUNDED_LIMIT, capsule_radius, chain, comment_safe, finite_limit, kind_words, names, num, offset_of, vec3,
+    z_onto,
 };
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use crate::{JointKind, Link, Robot};
+use crate::{JointKind, Link, Offset, Robot};
 
 /// The robot as a URDF document.
 ///
-/// One `<joint>` per rpr joint (same name, `revolute`, `continuous` or `prismatic`, axis z,
-/// origin `post_{i-1} · pre_i`), one `<link>` per joint (`<name>_link`, with the link's
-/// mass, COM and inertia tensor about the COM), a `base_link`, and a `fixed` joint to a
-/// massless link `tool` at the tool row. See the [module docs](crate::interop) for frames,
-/// gravity (which URDF lacks: consumers must set it) and unbounded limits.
+/// One `<joint>` per rpr joint (same name, `revolute`, `continuous` or `prismatic`), one
+/// `<link>` per joint (`<name>_link`, with the link's mass, COM and inertia tensor about
+/// the COM), a `base_link` (frame 0), and a `fixed` joint `tool_joint` to a massless link
+/// `tool` at the tool frame. A joint given by an origin and axis keeps its `xyz`, `rpy` and
+/// axis, and its link frame is the robot file's; a DH joint has axis z and origin
+/// `post_{i-1} · pre_i`. A base offset becomes a root link `world` and a fixed joint
+/// `base_joint` to `base_link` (none when the base is the identity). See the
+/// [module docs](crate::interop) for frames, gravity (which URDF lacks: consumers must set
+/// it) and unbounded limits.
 ///
 /// ```
 /// let urdf = rpr_dh::to_urdf(&rpr_dh::Robot::report_arm());
 /// assert!(urdf.starts_with("<?xml"));
 /// assert!(urdf.contains(r#"<axis xyz="0.0 0.0 1.0"/>"#));
 /// assert!(urdf.contains(r#"<link name="tool"/>"#));
+/// assert!(!urdf.contains(r#"<link name="world""#)); // no base offset
 /// ```
 pub fn to_urdf(robot: &Robot) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
@@ -43,35 +48,48 @@ fn comment(w: &mut Writer<Vec<u8>>, text: &str) -> io::Result<()> {
 
 fn write_urdf(w: &mut Writer<Vec<u8>>, robot: &Robot) -> io::Result<()> {
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("utf-8"), None)))?;
+    let placed = robot.joints().iter().filter(|j| j.dh().is_none()).count();
     comment(
         w,
         &format!(
-            "Written by rpr from the robot file of {:?} ({} DH, {} joints). Link frames are the joints' \
-             moved axis frames; in modified DH they are the DH frames.",
+            "Written by rpr from the robot file of {:?} ({} joints{}). Link frames: for joints given by \
+             an origin and axis, the robot file's link frames; for DH joints, the joints' moved axis \
+             frames (in modified DH, the DH frames).",
             robot.name(),
-            robot.convention().as_str(),
-            robot.dof()
+            robot.dof(),
+            if placed == robot.dof() {
+                " given by origin and axis".to_string()
+            } else if placed == 0 {
+                format!(", {} DH", robot.convention().as_str())
+            } else {
+                format!(", {placed} given by origin and axis, the others {} DH", robot.convention().as_str())
+            }
         ),
     )?;
-    let (links, tool) = chain(robot);
-    let (base, names, tool_link) = link_names(robot);
+    let chain = chain(robot);
+    let names = names(robot);
     let g = robot.gravity();
-    let radius = capsule_radius(&links, &tool);
+    let radius = capsule_radius(&chain);
     w.create_element("robot").with_attribute(("name", robot.name())).write_inner_content(|w| {
         comment(
             w,
             &format!(
                 "URDF has no gravity: readers assume (0, 0, -9.81) m/s^2. This robot's gravity is ({}) \
-                 m/s^2 in base_link; set it in the consumer (Pinocchio: model.gravity.linear). \
-                 <rpr gravity> is rpr's extension, ignored by URDF readers.",
+                 m/s^2 in the world frame (the root link); set it in the consumer (Pinocchio: \
+                 model.gravity.linear). <rpr gravity> is rpr's extension, ignored by URDF readers.",
                 vec3(&g).replace(' ', ", ")
             ),
         )?;
         w.create_element("rpr").with_attribute(("gravity", vec3(&g).as_str())).write_empty()?;
-        w.create_element("link").with_attribute(("name", base.as_str())).write_empty()?;
-        let mut parent = base.as_str();
-        for (i, (joint, link)) in robot.joints().iter().zip(&links).enumerate() {
-            let child = names[i].as_str();
+        if !robot.base().is_identity() {
+            comment(w, "The robot file's [base]: frame 0 (base_link) in the world frame.")?;
+            w.create_element("link").with_attribute(("name", names.world.as_str())).write_empty()?;
+            fixed_joint(w, &names.base_joint, &names.world, &names.base, robot.base())?;
+        }
+        w.create_element("link").with_attribute(("name", names.base.as_str())).write_empty()?;
+        let mut parent = names.base.as_str();
+        for (i, (joint, link)) in robot.joints().iter().zip(&chain.links).enumerate() {
+            let child = names.links[i].as_str();
             let lim = joint.limits;
             let continuous =
                 joint.kind == JointKind::Revolute && lim.lower.is_infinite() && lim.upper.is_infinite();
@@ -102,8 +120,8 @@ fn write_urdf(w: &mut Writer<Vec<u8>>, robot: &Robot) -> io::Result<()> {
                 .write_inner_content(|w| {
                     w.create_element("parent").with_attribute(("link", parent)).write_empty()?;
                     w.create_element("child").with_attribute(("link", child)).write_empty()?;
-                    origin(w, &link.origin)?;
-                    w.create_element("axis").with_attribute(("xyz", "0.0 0.0 1.0")).write_empty()?;
+                    origin(w, &link.offset)?;
+                    w.create_element("axis").with_attribute(("xyz", vec3(&link.axis).as_str())).write_empty()?;
                     let effort = num(finite_limit(lim.effort));
                     let velocity = num(finite_limit(lim.velocity));
                     if continuous {
@@ -123,27 +141,29 @@ fn write_urdf(w: &mut Writer<Vec<u8>>, robot: &Robot) -> io::Result<()> {
                     }
                     Ok(())
                 })?;
-            let next = links.get(i + 1).map_or(tool.translation.vector, |l| l.origin.translation.vector);
+            let next = chain.links.get(i + 1).map_or(chain.tool.translation.vector, |l| l.origin.translation.vector);
             write_link(w, child, &joint.link, &link.inertia_frame, &next, radius)?;
             parent = child;
         }
-        let tool_joint = tool_joint_name(robot);
-        w.create_element("joint")
-            .with_attributes([("name", tool_joint.as_str()), ("type", "fixed")])
-            .write_inner_content(|w| {
-                w.create_element("parent").with_attribute(("link", parent)).write_empty()?;
-                w.create_element("child").with_attribute(("link", tool_link.as_str())).write_empty()?;
-                origin(w, &tool)
-            })?;
-        w.create_element("link").with_attribute(("name", tool_link.as_str())).write_empty()?;
+        fixed_joint(w, &names.tool_joint, parent, &names.tool, &chain.tool_offset)?;
+        w.create_element("link").with_attribute(("name", names.tool.as_str())).write_empty()?;
         Ok(())
     })?;
     Ok(())
 }
 
-fn origin(w: &mut Writer<Vec<u8>>, t: &Isometry3<f64>) -> io::Result<()> {
-    let xyz = vec3(&t.translation.vector);
-    let rpy = vec3(&rpy(&t.rotation));
+/// A `fixed` joint from `parent` to `child` at `at`.
+fn fixed_joint(w: &mut Writer<Vec<u8>>, name: &str, parent: &str, child: &str, at: &Offset) -> io::Result<()> {
+    w.create_element("joint").with_attributes([("name", name), ("type", "fixed")]).write_inner_content(|w| {
+        w.create_element("parent").with_attribute(("link", parent)).write_empty()?;
+        w.create_element("child").with_attribute(("link", child)).write_empty()?;
+        origin(w, at)
+    })?;
+    Ok(())
+}
+
+fn origin(w: &mut Writer<Vec<u8>>, at: &Offset) -> io::Result<()> {
+    let (xyz, rpy) = (vec3(&at.xyz), vec3(&at.rpy));
     w.create_element("origin")
         .with_attributes([("xyz", xyz.as_str()), ("rpy", rpy.as_str())])
         .write_empty()?;
@@ -172,7 +192,7 @@ fn write_link(
         if *link != Link::MASSLESS {
             w.create_element("inertial").write_inner_content(|w| {
                 let com = Isometry3::from_parts((frame * Point3::from(link.com)).into(), frame.rotation);
-                origin(w, &com)?;
+                origin(w, &offset_of(&com))?;
                 w.create_element("mass").with_attribute(("value", num(link.mass).as_str())).write_empty()?;
                 let i = &link.inertia;
                 let v = [i[(0, 0)], i[(0, 1)], i[(0, 2)], i[(1, 1)], i[(1, 2)], i[(2, 2)]].map(num);
@@ -193,7 +213,7 @@ fn write_link(
             // A cylinder lies along z of its origin, centred on it.
             let at = Isometry3::from_parts((next * 0.5).into(), z_onto(&(next / length)));
             w.create_element("visual").write_inner_content(|w| {
-                origin(w, &at)?;
+                origin(w, &offset_of(&at))?;
                 w.create_element("geometry").write_inner_content(|w| {
                     w.create_element("cylinder")
                         .with_attributes([("radius", num(radius).as_str()), ("length", num(length).as_str())])

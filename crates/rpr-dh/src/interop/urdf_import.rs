@@ -1,13 +1,57 @@
-//! Import of serial-chain URDFs as modified-DH robots.
+//! Import of URDF trees: the chain from the root link to a tip link, as an rpr robot.
+//!
+//! ## Which chain
+//!
+//! A URDF is a tree of links joined by joints. rpr models serial chains, so the import
+//! takes one path of the tree: from the root link to the *tip* link given to
+//! [`import_urdf`] (`rpr import urdf --tip LINK`). Without a tip it takes the root-to-leaf
+//! path with the most movable joints (revolute, continuous, prismatic, and for counting
+//! also floating, planar and mimic joints). Leaves that tie on the same chain of movable
+//! joints (a UR arm's `ee_link` and `tool0`, fixed to the last link) leave the chain
+//! unique: its tip is then the deepest link common to those leaves (there, `wrist_3_link`).
+//! Leaves that tie on different chains (a Panda's two fingers, a humanoid's hands) make the
+//! choice ambiguous: [`ImportError::AmbiguousChain`] lists the candidate tips.
+//!
+//! ## What happens to the rest of the tree
+//!
+//! Following Pinocchio's `buildReducedModel`:
+//!
+//! * Every joint **off the chain** is locked at q = 0 (whatever its type, `mimic` or not),
+//!   and the subtree behind it is a rigid body at that configuration: its links' masses,
+//!   COMs and inertias are summed (parallel-axis theorem) into the chain link it hangs
+//!   from. A Panda's hand and fingers become part of link 7; a UR arm's `base` frame
+//!   link, sensors and tool frames add what mass they carry.
+//! * **Fixed joints** on the chain merge their child link into the moving link before
+//!   them (inertias combined the same way). Fixed joints between the root and the first
+//!   movable joint form the **base** (`[base]`, or they fold into the first DH row); the
+//!   links on them, the root link and everything hanging from those never move and are
+//!   **dropped** (their names are in [`UrdfImport::dropped`]). The fixed joints after the
+//!   last movable joint, up to the tip link, form the **tool**.
+//! * The `<axis>` of a fixed, floating or planar joint is ignored, whatever it says
+//!   (`0 0 0` is common). A movable joint on or off the chain needs a nonzero axis.
+//! * `continuous` becomes `revolute` with no position limit. A `mimic`, `floating` or
+//!   `planar` joint *on the chain* is an error naming it (rpr joints are independent, one
+//!   degree of freedom each); choose another tip to lock it.
+//!
+//! ## Output form
+//!
+//! When the chain is a DH chain the robot is written in Craig's modified DH (below), so that
+//! a DH robot file exported by [`crate::to_urdf`] imports to the same rows. Otherwise
+//! (a first joint that no DH row reaches from the root link or from the base, or a
+//! transform between two joint axes that does not factor to 1e-9) every joint is an
+//! `origin`/`axis` joint that keeps the URDF's own numbers: the joint's `<origin>` (composed
+//! with the fixed joints merged before it, if any), its `<axis>` normalised, each link's
+//! inertia in the URDF link frame (the `<inertial><origin rpy>` turns the tensor), the
+//! fixed joints before the first movable joint as `[base]`, and the tool an `xyz`/`rpy`
+//! offset to the tip link's frame.
 //!
 //! ## From URDF frames to DH rows
 //!
 //! URDF places each joint's frame `C_i` by an arbitrary `<origin>` in the parent link's
 //! frame and moves it about (or along) an arbitrary `<axis>`. The import first turns each
 //! moving link's frame by the constant rotation `R_a` that takes z onto the axis, so every
-//! joint moves about z of its frame; fixed joints are folded into the next origin (and
-//! their links' inertia into the moving link they hang on). That leaves, for joint i, the
-//! constant transform `X_i` between consecutive z-axis frames, which always factors as
+//! joint moves about z of its frame. That leaves, for joint i, the constant transform
+//! `X_i` between consecutive z-axis frames (fixed joints folded in), which factors as
 //!
 //! ```text
 //! X_i = Rz(theta'_i) Tz(d'_i) · Rx(alpha_i) Tx(a_i) · Rz(theta''_i) Tz(d''_i)
@@ -18,26 +62,38 @@
 //! so it moves into the previous row: Craig's row i is
 //! `(alpha_i, a_i, d''_i + d'_{i+1}, theta''_i + theta'_{i+1})` and DH frame i is
 //! `C_i · R_a · Rz(theta'_{i+1}) Tz(d'_{i+1})`. The tool (the fixed joints after the last
-//! moving one) factors the same way. The one row that cannot borrow from a previous joint
-//! is the first: its origin in the base link must already be a row
-//! `Rx(alpha) Tx(a) Rz(theta) Tz(d)`, i.e. the first axis must be perpendicular to the
-//! base x axis and meet the plane they span at the base origin. When a transform already
-//! has that pure form it is used as it is, so a modified-DH robot exported by
+//! moving one) factors the same way. The first row cannot borrow from a previous joint:
+//! its transform from the root link, or else from the base (the fixed joints before it),
+//! must already be a row `Rx(alpha) Tx(a) Rz(theta) Tz(d)`. When a transform already has
+//! that pure form it is used as it is, so a modified-DH robot exported by
 //! [`crate::to_urdf`] imports to the same rows.
 //!
-//! Everything is checked to 1e-9 (rad, m); angles are returned in (-pi, pi].
+//! The rows must rebuild every URDF transform to 1e-12 (rounding), else the import uses
+//! the `origin`/`axis` form; angles are returned in (-pi, pi].
+//!
+//! ## Cost
+//!
+//! Reading, choosing the chain and folding the tree are linear in the file's size (every
+//! link and joint is visited a bounded number of times); the robot itself is limited to
+//! [`crate::MAX_JOINTS`] joints.
 
 // The error carries the file, line, element, attribute, value and reason as values; an
 // import fails at most once, so the size of the `Err` does not matter.
 #![allow(clippy::result_large_err)]
 
+use std::collections::HashMap;
 use std::f64::consts::PI;
 
-use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::xml::{self, Element};
-use super::{from_rpy, read_limit, z_onto};
+use super::{read_limit, rpy, z_onto};
+use crate::geometry::{Geometry, Offset, Origin, Tool, is_identity};
+use crate::robot::{Parts, Spans};
 use crate::{Convention, DhError, DhRow, Joint, JointKind, Limits, Link, Robot, dh_transform};
+
+/// At most this many candidate tips are named in [`ImportError::AmbiguousChain`]'s message.
+const SHOWN_CANDIDATES: usize = 20;
 
 /// Everything that can stop a URDF import. Each message names the file, the line and the
 /// joint or link at fault.
@@ -126,23 +182,29 @@ pub enum ImportError {
         /// What is wrong (several roots, a link with two parents, a cycle).
         reason: String,
     },
-    /// A link with more than one child joint: rpr models serial chains only.
+    /// No tip was given and several root-to-leaf chains tie for the most movable joints.
     #[error(
-        "{file}:{line}: link {link:?} has {} child joints ({}); rpr imports serial chains only, so a link may have one child joint",
-        joints.len(),
-        joints.iter().map(|j| format!("{j:?}")).collect::<Vec<_>>().join(", ")
+        "{file}: the URDF has several chains with {movable} movable joints; choose one with --tip: {}",
+        shown(candidates)
     )]
-    Branching {
+    AmbiguousChain {
         /// The file name.
         file: String,
-        /// 1-based line of the link.
-        line: usize,
-        /// The link where the chain branches.
-        link: String,
-        /// Its child joints.
-        joints: Vec<String>,
+        /// The movable joints of each candidate chain.
+        movable: usize,
+        /// The leaf links that end a candidate chain, in document order.
+        candidates: Vec<String>,
     },
-    /// A joint type rpr has no DH row for (`floating`, `planar`, or unknown).
+    /// The tip asked for is not a link of the URDF.
+    #[error("{file}: the tip link {tip:?} is not defined (--tip names a <link>)")]
+    UnknownTip {
+        /// The file name.
+        file: String,
+        /// The tip asked for.
+        tip: String,
+    },
+    /// A joint type rpr has no model for on the chain (`floating`, `planar`), or a type
+    /// URDF does not define (anywhere in the file).
     #[error(
         "{file}:{line}: joint {joint:?} is of type {kind:?}; rpr supports revolute, continuous, prismatic and fixed joints"
     )]
@@ -156,8 +218,10 @@ pub enum ImportError {
         /// Its URDF type.
         kind: String,
     },
-    /// A joint that mimics another: rpr joints are independent.
-    #[error("{file}:{line}: joint {joint:?} mimics joint {leader:?}; rpr has no coupled joints")]
+    /// A joint on the chain that mimics another: rpr joints are independent.
+    #[error(
+        "{file}:{line}: joint {joint:?} mimics joint {leader:?}; rpr has no coupled joints (choose a tip whose chain does not pass through it, and it is locked)"
+    )]
     Mimic {
         /// The file name.
         file: String,
@@ -168,27 +232,29 @@ pub enum ImportError {
         /// The joint it follows.
         leader: String,
     },
-    /// A joint whose placement has no DH row.
-    #[error("{file}:{line}: joint {joint:?}: {reason}")]
-    NotDh {
-        /// The file name.
-        file: String,
-        /// 1-based line of the joint.
-        line: usize,
-        /// The joint.
-        joint: String,
-        /// What does not fit.
-        reason: String,
-    },
-    /// A chain with no revolute, continuous or prismatic joint.
+    /// A URDF with no revolute, continuous or prismatic joint.
     #[error("{file}: the URDF has no revolute, continuous or prismatic joint; rpr needs at least one")]
     NoMovingJoint {
         /// The file name.
         file: String,
     },
+    /// The chain to the tip asked for has no movable joint.
+    #[error(
+        "{file}: the chain from the root link {root:?} to the tip link {tip:?} has no revolute, continuous or prismatic joint; rpr needs at least one"
+    )]
+    NoMovingJointToTip {
+        /// The file name.
+        file: String,
+        /// The root link.
+        root: String,
+        /// The tip asked for.
+        tip: String,
+    },
     /// The imported values break a rule of rpr's robot description (a negative mass, a
-    /// lower limit above the upper, an invalid inertia, ...).
-    #[error("{file}: the imported robot is invalid: {source}")]
+    /// lower limit above the upper, an invalid inertia, more than [`crate::MAX_JOINTS`]
+    /// joints, ...). The rule's location names the file, the URDF line of the joint or link
+    /// and the rpr joint.
+    #[error("{source} (in the robot imported from {file})")]
     Robot {
         /// The file name.
         file: String,
@@ -198,27 +264,60 @@ pub enum ImportError {
     },
 }
 
-/// Tolerance of the DH-form checks, rad and m.
+/// `a, b, c` (at most [`SHOWN_CANDIDATES`], then how many more).
+fn shown(names: &[String]) -> String {
+    let mut s = names.iter().take(SHOWN_CANDIDATES).map(String::as_str).collect::<Vec<_>>().join(", ");
+    if names.len() > SHOWN_CANDIDATES {
+        s += &format!(" and {} more", names.len() - SHOWN_CANDIDATES);
+    }
+    s
+}
+
+/// Below this a sine or length counts as zero when looking for DH parameters (rad, m).
 const TOL: f64 = 1e-9;
+
+/// How closely the DH rows must rebuild the URDF's transforms (rotation entries; translation
+/// relative to 1 m + its length) for the DH form to be used: rounding only. A looser fit
+/// (nearly parallel axes, angles such as 3.14159 next to exact ones) would change the
+/// kinematics, and the `origin`/`axis` form is exact.
+const FIT: f64 = 1e-12;
 
 /// The gravity URDF consumers assume when a file carries none, m/s^2.
 const URDF_GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
 
-/// A serial-chain URDF as a robot in Craig's modified DH.
+/// A robot imported from a URDF, with what the import did to the tree.
+#[derive(Debug, Clone)]
+pub struct UrdfImport {
+    /// The robot: the chain from [`UrdfImport::root`] to [`UrdfImport::tip`].
+    pub robot: Robot,
+    /// The root link (the world end of the chain).
+    pub root: String,
+    /// The tip link: the tool frame is this link's frame.
+    pub tip: String,
+    /// The movable joints off the chain, in document order: locked at q = 0, their subtrees
+    /// folded into the chain link they hang from (or dropped with the root).
+    pub locked: Vec<String>,
+    /// The links with mass that never move (the root, links fixed to it and what hangs from
+    /// those), in document order: their mass is not in the robot.
+    pub dropped: Vec<String>,
+    /// True when the joints are modified-DH rows; false when they are `origin`/`axis`
+    /// joints with the URDF's own numbers (see the module docs).
+    pub dh: bool,
+}
+
+/// A URDF as a robot: the chain with the most movable joints (see [`import_urdf`], which
+/// also takes a tip link and reports what was locked and dropped).
 ///
 /// The chain runs from the root link through `revolute`, `continuous` and `prismatic`
-/// joints (each becomes an rpr joint of the same name); `fixed` joints are folded in, and
-/// the fixed joints after the last moving joint become the tool row. Each link's mass,
-/// COM and inertia are re-expressed in its DH frame (links on fixed joints are merged into
-/// the link they hang on; links fixed to the root are dropped, as they never move). Joint
-/// limits carry over (`continuous` and magnitudes >= [`super::UNBOUNDED_LIMIT`] are
-/// unbounded). Gravity is read from rpr's `<rpr gravity="..."/>` extension, else it is
-/// URDF's implied (0, 0, -9.81) m/s^2. `file_name` is used in error messages, and as the
-/// robot's name when `<robot name>` is empty.
-///
-/// See the module documentation for how the rows are found. A branching tree, a
-/// `floating` or `planar` joint, a `mimic` joint, or a first joint whose origin is not a
-/// DH row from the base is an error naming the joint.
+/// joints (each becomes an rpr joint of the same name); `fixed` joints are folded in, the
+/// fixed joints before the first moving joint become the base and those after the last one
+/// the tool. Joints off the chain are locked at 0 and their subtrees' mass and inertia
+/// added to the chain link they hang from. Joint limits carry over (`continuous` and
+/// magnitudes >= [`super::UNBOUNDED_LIMIT`] are unbounded). Gravity is read from rpr's
+/// `<rpr gravity="..."/>` extension, else it is URDF's implied (0, 0, -9.81) m/s^2.
+/// `file_name` is used in error messages, and as the robot's name when `<robot name>` is
+/// empty. The joints are modified-DH rows when the chain is a DH chain, else `origin`/`axis`
+/// joints with the URDF's numbers (see the module documentation).
 ///
 /// ```
 /// let urdf = r#"<robot name="two links">
@@ -240,6 +339,35 @@ const URDF_GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
 /// assert!(err.to_string().contains("joint \"elbow\" is of type \"planar\""), "{err}");
 /// ```
 pub fn from_urdf_str(text: &str, file_name: &str) -> Result<Robot, ImportError> {
+    import_urdf(text, file_name, None).map(|i| i.robot)
+}
+
+/// A URDF tree's chain from the root link to `tip` (a link name) as a robot, with the
+/// joints that were locked and the links that were dropped. With `tip = None` the chain
+/// is the one with the most movable joints, and a tie between different chains is
+/// [`ImportError::AmbiguousChain`] (see the module docs).
+///
+/// ```
+/// // A trunk with two arms: the chains tie, so a tip must be chosen.
+/// let urdf = r#"<robot name="two arms">
+///   <link name="trunk"/> <link name="left"/> <link name="right"/>
+///   <link name="right_hand"><inertial><mass value="2"/><origin xyz="0.1 0 0"/></inertial></link>
+///   <joint name="l" type="revolute"><parent link="trunk"/><child link="left"/>
+///     <origin xyz="0 0.2 0"/><axis xyz="0 0 1"/></joint>
+///   <joint name="r" type="revolute"><parent link="trunk"/><child link="right"/>
+///     <origin xyz="0 -0.2 0"/><axis xyz="0 0 1"/></joint>
+///   <joint name="grip" type="fixed"><parent link="right"/><child link="right_hand"/>
+///     <axis xyz="0 0 0"/></joint>
+/// </robot>"#;
+/// let err = rpr_dh::import_urdf(urdf, "arms.urdf", None).unwrap_err();
+/// assert!(err.to_string().ends_with("choose one with --tip: left, right_hand"), "{err}");
+///
+/// let right = rpr_dh::import_urdf(urdf, "arms.urdf", Some("right_hand")).unwrap();
+/// assert_eq!(right.robot.dof(), 1);
+/// assert_eq!(right.locked, ["l"]);
+/// assert_eq!(right.robot.joint(0).link.mass, 2.0); // the hand, merged through the fixed joint
+/// ```
+pub fn import_urdf(text: &str, file_name: &str, tip: Option<&str>) -> Result<UrdfImport, ImportError> {
     let file = file_name.to_string();
     let root = xml::parse(text).map_err(|e| ImportError::Xml {
         file: file.clone(),
@@ -251,46 +379,158 @@ pub fn from_urdf_str(text: &str, file_name: &str) -> Result<Robot, ImportError> 
         return Err(ImportError::NotUrdf { file, found: root.name });
     }
     let cx = Ctx { file: &file };
-    let chain = cx.chain(&root)?;
-    cx.robot(&root, chain)
+    let tree = cx.tree(&root)?;
+    let tip = cx.tip(&tree, tip)?;
+    let chain = cx.walk(&tree, tip)?;
+    cx.robot(&root, &tree, chain)
 }
 
-/// One link of the URDF, by name.
+/// A URDF joint type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Fixed,
+    Revolute,
+    Continuous,
+    Prismatic,
+    Floating,
+    Planar,
+}
+
+impl Kind {
+    fn parse(s: &str) -> Option<Kind> {
+        Some(match s {
+            "fixed" => Kind::Fixed,
+            "revolute" => Kind::Revolute,
+            "continuous" => Kind::Continuous,
+            "prismatic" => Kind::Prismatic,
+            "floating" => Kind::Floating,
+            "planar" => Kind::Planar,
+            _ => return None,
+        })
+    }
+
+    /// Anything but `fixed` (for choosing the longest chain).
+    fn movable(self) -> bool {
+        self != Kind::Fixed
+    }
+
+    /// Revolute, continuous or prismatic: one degree of freedom along an axis.
+    fn has_axis(self) -> bool {
+        matches!(self, Kind::Revolute | Kind::Continuous | Kind::Prismatic)
+    }
+}
+
+/// One link of the URDF.
 struct UrdfLink<'a> {
     name: &'a str,
     el: &'a Element,
 }
 
 /// One joint of the URDF, read.
-#[derive(Clone)]
 struct UrdfJoint<'a> {
     name: &'a str,
-    kind: &'a str,
-    parent: &'a str,
-    child: &'a str,
+    kind: Kind,
+    kind_text: &'a str,
+    parent: usize,
+    child: usize,
+    /// `<origin>` as written.
+    offset: Offset,
+    /// `<origin>` as a transform.
     origin: Isometry3<f64>,
+    /// The unit axis (x, URDF's default, for joints without one; unused for fixed joints).
     axis: Vector3<f64>,
     el: &'a Element,
 }
 
+/// The URDF's links and joints as a tree.
+struct Tree<'a> {
+    links: Vec<UrdfLink<'a>>,
+    by_name: HashMap<&'a str, usize>,
+    joints: Vec<UrdfJoint<'a>>,
+    /// Per link: the joint whose child it is (`None` for the root).
+    parent_joint: Vec<Option<usize>>,
+    /// Per link: its child joints, in document order.
+    children: Vec<Vec<usize>>,
+    root: usize,
+    /// Every link, parents before children (breadth first from the root).
+    order: Vec<usize>,
+}
+
 /// A moving joint of the chain, after fixed joints were folded in.
-struct Moving<'a> {
-    joint: UrdfJoint<'a>,
+struct Moving {
+    /// Index into [`Tree::joints`].
+    joint: usize,
     /// From the previous moving link's frame (or the root's) to this joint's frame at q = 0.
     x: Isometry3<f64>,
-    /// The link's inertia, in this joint's (URDF child link) frame.
+    /// The joint's origin for an `origin`/`axis` joint: its own `<origin>` when no fixed
+    /// joint comes between it and the previous moving joint (the first joint: relative to
+    /// the base), else the composition.
+    offset: Offset,
+    /// The link's inertia with everything fixed or locked to it, in the URDF child link's frame.
     link: Link,
 }
 
 /// The chain, read.
-struct Chain<'a> {
-    moving: Vec<Moving<'a>>,
-    /// From the last moving link's frame to the chain's end.
+struct Chain {
+    /// From the root link to the first moving joint's parent link (the fixed joints there).
+    base: Isometry3<f64>,
+    /// The same, as written when it is one fixed joint.
+    base_offset: Offset,
+    moving: Vec<Moving>,
+    /// From the last moving link's frame to the tip link.
     tool: Isometry3<f64>,
+    /// The same, as written when it is one fixed joint.
+    tool_offset: Offset,
+    root: String,
+    tip: String,
+    locked: Vec<String>,
+    dropped: Vec<String>,
+}
+
+/// Fixed transforms composed along the chain, tracked so that a single fixed joint keeps
+/// the numbers it was written with.
+#[derive(Clone, Copy)]
+enum Composed {
+    None,
+    One(Offset),
+    Many,
+}
+
+impl Composed {
+    fn then(self, o: Offset) -> Composed {
+        match self {
+            Composed::None => Composed::One(o),
+            _ => Composed::Many,
+        }
+    }
+
+    /// The offset of `t`, the transform this composition stands for.
+    fn offset(self, t: &Isometry3<f64>) -> Offset {
+        match self {
+            Composed::None => Offset::IDENTITY,
+            Composed::One(o) => o,
+            Composed::Many => offset_of(t),
+        }
+    }
+}
+
+/// A transform as URDF writes one: xyz and roll, pitch, yaw.
+fn offset_of(t: &Isometry3<f64>) -> Offset {
+    Offset::new(t.translation.vector, rpy(&t.rotation))
 }
 
 struct Ctx<'f> {
     file: &'f str,
+}
+
+/// Adds link `l`'s inertia `body`, at `frame` in the current moving body's frame, to that
+/// body; before the first moving joint it never moves, and a link with mass is dropped.
+fn add_body(moving: &mut [Moving], dropped: &mut Vec<usize>, l: usize, body: Link, frame: &Isometry3<f64>) {
+    match moving.last_mut() {
+        Some(m) => m.link = merge(&m.link, &if is_identity(frame) { body } else { moved(&body, frame) }),
+        None if body.mass > 0.0 || body.inertia != Matrix3::zeros() => dropped.push(l),
+        None => {}
+    }
 }
 
 /// `T = Rz(lead_theta) Tz(lead_d) · Rx(alpha) Tx(a) · Rz(theta) Tz(d)`.
@@ -322,7 +562,7 @@ fn pure_row(x: &Isometry3<f64>) -> Option<DhRow> {
     let p = x.translation.vector;
     let (sa, ca) = alpha.sin_cos();
     let row = DhRow::new(alpha, p.x, -sa * p.y + ca * p.z, theta);
-    (mismatch(x, &row.transform(Convention::Modified)) <= TOL).then_some(row)
+    (mismatch(x, &row.transform(Convention::Modified)) <= FIT).then_some(row)
 }
 
 /// Factors any transform between two z-axis frames as
@@ -355,7 +595,7 @@ fn split(x: &Isometry3<f64>) -> Option<Split> {
     let theta = m.matrix()[(1, 0)].atan2(m.matrix()[(0, 0)]);
     let d = rest.translation.vector.z;
     let rebuilt = prefix * dh_transform(Convention::Modified, 0.0, 0.0, d, theta);
-    (mismatch(x, &rebuilt) <= TOL).then_some(Split {
+    (mismatch(x, &rebuilt) <= FIT).then_some(Split {
         lead_theta,
         lead_d,
         row: DhRow::new(alpha, a, d, theta),
@@ -417,6 +657,10 @@ impl Ctx<'_> {
         }
     }
 
+    fn not_a_tree(&self, reason: String) -> ImportError {
+        ImportError::NotATree { file: self.file.to_string(), reason }
+    }
+
     /// `N` finite numbers from attribute `attr` of `el`, `None` when it is absent (`who`
     /// names the owner in errors).
     fn numbers<const N: usize>(
@@ -427,17 +671,20 @@ impl Ctx<'_> {
     ) -> Result<Option<[f64; N]>, ImportError> {
         let Some(text) = el.attr(attr) else { return Ok(None) };
         let what = format!("<{} {attr}>", el.name);
-        let parts: Vec<&str> = text.split_whitespace().collect();
-        if parts.len() != N {
-            return Err(self.bad(el, who, what, text, &format!("has {} numbers; it needs {N}", parts.len())));
-        }
         let mut out = [0.0; N];
-        for (o, p) in out.iter_mut().zip(parts) {
-            *o = match p.parse::<f64>() {
-                Ok(v) if v.is_finite() => v,
-                Ok(_) => return Err(self.bad(el, who, what, text, "is not finite; every number must be")),
-                Err(_) => return Err(self.bad(el, who, what, text, "is not a number")),
-            };
+        let mut count = 0;
+        for p in text.split_whitespace() {
+            if count < N {
+                out[count] = match p.parse::<f64>() {
+                    Ok(v) if v.is_finite() => v,
+                    Ok(_) => return Err(self.bad(el, who, what, text, "is not finite; every number must be")),
+                    Err(_) => return Err(self.bad(el, who, what, text, "is not a number")),
+                };
+            }
+            count += 1;
+        }
+        if count != N {
+            return Err(self.bad(el, who, what, text, &format!("has {count} numbers; it needs {N}")));
         }
         Ok(Some(out))
     }
@@ -451,12 +698,12 @@ impl Ctx<'_> {
         Ok(self.number(el, attr, who)?.map(read_limit))
     }
 
-    /// `<origin xyz rpy>` of `el` (identity when absent).
-    fn origin(&self, el: &Element, who: &str) -> Result<Isometry3<f64>, ImportError> {
-        let Some(o) = el.child("origin") else { return Ok(Isometry3::identity()) };
+    /// `<origin xyz rpy>` of `el` as written (zero when absent).
+    fn origin(&self, el: &Element, who: &str) -> Result<Offset, ImportError> {
+        let Some(o) = el.child("origin") else { return Ok(Offset::IDENTITY) };
         let xyz = self.numbers::<3>(o, "xyz", who)?.unwrap_or([0.0; 3]);
         let rpy = self.numbers::<3>(o, "rpy", who)?.unwrap_or([0.0; 3]);
-        Ok(Isometry3::from_parts(Translation3::new(xyz[0], xyz[1], xyz[2]), from_rpy(&Vector3::from(rpy))))
+        Ok(Offset::new(Vector3::from(xyz), Vector3::from(rpy)))
     }
 
     /// A link's `<inertial>` in the link's frame (massless when absent).
@@ -480,176 +727,293 @@ impl Ctx<'_> {
             }
             None => Matrix3::zeros(),
         };
-        Ok(moved(&Link { mass, com: Vector3::zeros(), inertia }, &frame))
+        let body = Link { mass, com: Vector3::zeros(), inertia };
+        Ok(if frame.is_identity() { body } else { moved(&body, &frame.transform()) })
     }
 
-    fn chain<'a>(&self, root: &'a Element) -> Result<Chain<'a>, ImportError> {
+    /// Reads the links and joints and checks that they form one tree.
+    fn tree<'a>(&self, root: &'a Element) -> Result<Tree<'a>, ImportError> {
         let file = self.file.to_string();
         let mut links: Vec<UrdfLink<'a>> = Vec::new();
+        let mut by_name: HashMap<&'a str, usize> = HashMap::new();
         for el in root.children_named("link") {
             let name = el.attr("name").ok_or_else(|| self.missing(el, "a <link>".into(), "its name"))?;
-            if links.iter().any(|l| l.name == name) {
+            if by_name.insert(name, links.len()).is_some() {
                 return Err(ImportError::Duplicate { file, line: el.line, what: "link", name: name.into() });
             }
             links.push(UrdfLink { name, el });
         }
         let mut joints: Vec<UrdfJoint<'a>> = Vec::new();
+        let mut joint_names: HashMap<&'a str, usize> = HashMap::new();
+        let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); links.len()];
         for el in root.children_named("joint") {
             let name = el.attr("name").ok_or_else(|| self.missing(el, "a <joint>".into(), "its name"))?;
             let who = format!("joint {name:?}");
-            if joints.iter().any(|j| j.name == name) {
+            if joint_names.insert(name, joints.len()).is_some() {
                 return Err(ImportError::Duplicate { file, line: el.line, what: "joint", name: name.into() });
             }
-            let kind = el.attr("type").ok_or_else(|| self.missing(el, who.clone(), "its type"))?;
-            let link_of = |role: &'static str| -> Result<&'a str, ImportError> {
+            let kind_text = el.attr("type").ok_or_else(|| self.missing(el, who.clone(), "its type"))?;
+            let kind = Kind::parse(kind_text).ok_or_else(|| ImportError::UnsupportedJoint {
+                file: file.clone(),
+                line: el.line,
+                joint: name.into(),
+                kind: kind_text.into(),
+            })?;
+            let link_of = |role: &'static str| -> Result<usize, ImportError> {
                 let l = el
                     .child(role)
                     .and_then(|c| c.attr("link"))
                     .ok_or_else(|| self.missing(el, who.clone(), &format!("<{role} link=...>")))?;
-                if !links.iter().any(|k| k.name == l) {
-                    return Err(ImportError::UnknownLink {
-                        file: self.file.to_string(),
-                        line: el.line,
-                        joint: name.into(),
-                        role,
-                        link: l.into(),
-                    });
-                }
-                Ok(l)
+                by_name.get(l).copied().ok_or_else(|| ImportError::UnknownLink {
+                    file: self.file.to_string(),
+                    line: el.line,
+                    joint: name.into(),
+                    role,
+                    link: l.into(),
+                })
             };
             let (parent, child) = (link_of("parent")?, link_of("child")?);
-            let origin = self.origin(el, &who)?;
+            let offset = self.origin(el, &who)?;
+            // The axis of a fixed (or floating, planar) joint means nothing: it is not read.
             let axis = match el.child("axis") {
-                Some(a) => {
+                Some(a) if kind.has_axis() => {
                     let v = Vector3::from(self.numbers::<3>(a, "xyz", &who)?.unwrap_or([1.0, 0.0, 0.0]));
-                    if v.norm() < 1e-12 {
+                    let n = v.norm();
+                    if !(n >= 1e-12 && n.is_finite()) {
                         return Err(self.bad(
                             a,
                             &who,
                             "<axis xyz>".into(),
                             a.attr("xyz").unwrap_or(""),
-                            "is zero; an axis needs a direction",
+                            "is zero; a revolute, continuous or prismatic joint's axis needs a direction",
                         ));
                     }
-                    v.normalize()
+                    v / n
                 }
-                None => Vector3::x(),
+                _ => Vector3::x(),
             };
-            joints.push(UrdfJoint { name, kind, parent, child, origin, axis, el });
-        }
-        // One parent per link, one root.
-        for l in &links {
-            let parents: Vec<&str> = joints.iter().filter(|j| j.child == l.name).map(|j| j.name).collect();
-            if parents.len() > 1 {
-                return Err(ImportError::NotATree {
-                    file,
-                    reason: format!(
-                        "link {:?} is the child of joints {parents:?}; a link may have one parent joint",
-                        l.name
-                    ),
-                });
+            let index = joints.len();
+            if let Some(first) = parent_joint[child] {
+                return Err(self.not_a_tree(format!(
+                    "link {:?} is the child of joints {:?}; a link may have one parent joint",
+                    links[child].name,
+                    [joints[first].name, name]
+                )));
             }
+            parent_joint[child] = Some(index);
+            children[parent].push(index);
+            joints.push(UrdfJoint {
+                name,
+                kind,
+                kind_text,
+                parent,
+                child,
+                origin: offset.transform(),
+                offset,
+                axis,
+                el,
+            });
         }
-        let roots: Vec<&UrdfLink<'a>> =
-            links.iter().filter(|l| !joints.iter().any(|j| j.child == l.name)).collect();
+        let roots: Vec<usize> = (0..links.len()).filter(|&l| parent_joint[l].is_none()).collect();
         let root_link = match roots.as_slice() {
             [one] => *one,
             [] => {
-                return Err(ImportError::NotATree {
-                    file,
-                    reason: "every link is some joint's child, so the joints form a cycle and there is no root link".into(),
-                });
+                return Err(self.not_a_tree(
+                    "every link is some joint's child, so the joints form a cycle and there is no root link".into(),
+                ));
             }
             many => {
-                return Err(ImportError::NotATree {
-                    file,
-                    reason: format!(
-                        "links {:?} have no parent joint; a URDF has one root link",
-                        many.iter().map(|l| l.name).collect::<Vec<_>>()
-                    ),
-                });
+                let names: Vec<&str> = many.iter().map(|&l| links[l].name).collect();
+                return Err(self.not_a_tree(format!(
+                    "links {names:?} have no parent joint; a URDF has one root link"
+                )));
             }
         };
-        // Walk the chain from the root.
-        let mut moving: Vec<Moving<'a>> = Vec::new();
-        let mut acc = Isometry3::identity();
-        let mut current = root_link;
-        let mut visited = 1;
-        loop {
-            let kids: Vec<&UrdfJoint<'a>> = joints.iter().filter(|j| j.parent == current.name).collect();
-            let j = match kids.as_slice() {
-                [] => break,
-                [one] => *one,
-                many => {
-                    return Err(ImportError::Branching {
-                        file,
-                        line: current.el.line,
-                        link: current.name.into(),
-                        joints: many.iter().map(|j| j.name.to_string()).collect(),
-                    });
-                }
-            };
-            visited += 1;
-            if visited > links.len() {
-                return Err(ImportError::NotATree {
-                    file,
-                    reason: format!("the joints form a cycle through joint {:?}", j.name),
-                });
-            }
-            let child = links.iter().find(|l| l.name == j.child).unwrap_or(current);
-            if let Some(m) = j.el.child("mimic") {
-                return Err(ImportError::Mimic {
-                    file,
-                    line: j.el.line,
-                    joint: j.name.into(),
-                    leader: m.attr("joint").unwrap_or("").into(),
-                });
-            }
-            match j.kind {
-                "fixed" => {
-                    acc *= j.origin;
-                    let l = moved(&self.inertial(child)?, &acc);
-                    if let Some(last) = moving.last_mut() {
-                        last.link = merge(&last.link, &l);
-                    }
-                }
-                "revolute" | "continuous" | "prismatic" => {
-                    moving.push(Moving { joint: j.clone(), x: acc * j.origin, link: self.inertial(child)? });
-                    acc = Isometry3::identity();
-                }
-                other => {
-                    return Err(ImportError::UnsupportedJoint {
-                        file,
-                        line: j.el.line,
-                        joint: j.name.into(),
-                        kind: other.into(),
-                    });
-                }
-            }
-            current = child;
+        // Breadth first from the root: every link once, parents first.
+        let mut order = Vec::with_capacity(links.len());
+        order.push(root_link);
+        let mut next = 0;
+        while next < order.len() {
+            let l = order[next];
+            next += 1;
+            order.extend(children[l].iter().map(|&j| joints[j].child));
         }
-        if visited < links.len() {
-            let reached = visited;
-            return Err(ImportError::NotATree {
-                file,
-                reason: format!(
-                    "only {reached} of the {} links hang on the chain from the root link {:?}; the others form a cycle",
-                    links.len(),
-                    root_link.name
-                ),
+        if order.len() < links.len() {
+            return Err(self.not_a_tree(format!(
+                "only {} of the {} links hang on the tree from the root link {:?}; the others form a cycle",
+                order.len(),
+                links.len(),
+                links[root_link].name
+            )));
+        }
+        Ok(Tree { links, by_name, joints, parent_joint, children, root: root_link, order })
+    }
+
+    /// The tip link: the one asked for, or the end of the chain with the most movable joints.
+    fn tip(&self, tree: &Tree<'_>, tip: Option<&str>) -> Result<usize, ImportError> {
+        if let Some(name) = tip {
+            return tree
+                .by_name
+                .get(name)
+                .copied()
+                .ok_or_else(|| ImportError::UnknownTip { file: self.file.to_string(), tip: name.into() });
+        }
+        let n = tree.links.len();
+        // Movable joints from the root to each link, and the last of them.
+        let mut count = vec![0usize; n];
+        let mut last: Vec<Option<usize>> = vec![None; n];
+        for &l in &tree.order[1..] {
+            let Some(j) = tree.parent_joint[l] else { continue };
+            let p = tree.joints[j].parent;
+            let movable = tree.joints[j].kind.movable();
+            count[l] = count[p] + usize::from(movable);
+            last[l] = if movable { Some(j) } else { last[p] };
+        }
+        let leaves = || (0..n).filter(|&l| tree.children[l].is_empty());
+        let best = leaves().map(|l| count[l]).max().unwrap_or(0);
+        if best == 0 {
+            return Err(ImportError::NoMovingJoint { file: self.file.to_string() });
+        }
+        let candidates: Vec<usize> = leaves().filter(|&l| count[l] == best).collect();
+        let chain = last[candidates[0]];
+        if candidates.iter().any(|&c| last[c] != chain) {
+            return Err(ImportError::AmbiguousChain {
+                file: self.file.to_string(),
+                movable: best,
+                candidates: candidates.iter().map(|&c| tree.links[c].name.to_string()).collect(),
             });
         }
-        if moving.is_empty() {
-            return Err(ImportError::NoMovingJoint { file });
+        // One chain of movable joints, maybe several leaves fixed to it: the tip is the
+        // deepest link above all of them.
+        let mut below = vec![0usize; n];
+        for &c in &candidates {
+            below[c] = 1;
         }
-        Ok(Chain { moving, tool: acc })
+        for &l in tree.order.iter().rev() {
+            if let Some(j) = tree.parent_joint[l] {
+                below[tree.joints[j].parent] += below[l];
+            }
+        }
+        let mut at = tree.root;
+        while let Some(&j) = tree.children[at].iter().find(|&&j| below[tree.joints[j].child] == candidates.len())
+        {
+            at = tree.joints[j].child;
+        }
+        Ok(at)
+    }
+
+    /// Walks the chain from the root to `tip`: fixed joints merged, everything off the chain
+    /// locked and folded into the link it hangs from (or dropped, before the first moving joint).
+    fn walk(&self, tree: &Tree<'_>, tip: usize) -> Result<Chain, ImportError> {
+        let mut path = Vec::new();
+        let mut at = tip;
+        while let Some(j) = tree.parent_joint[at] {
+            path.push(j);
+            at = tree.joints[j].parent;
+        }
+        path.reverse();
+        let root_name = tree.links[tree.root].name.to_string();
+        let tip_name = tree.links[tip].name.to_string();
+        if !path.iter().any(|&j| tree.joints[j].kind.movable()) {
+            return Err(ImportError::NoMovingJointToTip { file: self.file.to_string(), root: root_name, tip: tip_name });
+        }
+        let mut on_chain = vec![false; tree.joints.len()];
+        for &j in &path {
+            on_chain[j] = true;
+        }
+        let mut moving: Vec<Moving> = Vec::new();
+        let mut locked: Vec<usize> = Vec::new();
+        let mut dropped: Vec<usize> = Vec::new();
+        // From the current body's frame (the root's, before the first moving joint) to the
+        // current chain link, and how it was composed.
+        let mut acc = Isometry3::identity();
+        let mut composed = Composed::None;
+        let mut base = (Isometry3::identity(), Offset::IDENTITY);
+        let mut link = tree.root;
+        for k in 0..=path.len() {
+            if k > 0 {
+                let j = &tree.joints[path[k - 1]];
+                link = j.child;
+                match j.kind {
+                    Kind::Fixed => {
+                        acc *= j.origin;
+                        composed = composed.then(j.offset);
+                    }
+                    Kind::Revolute | Kind::Continuous | Kind::Prismatic => {
+                        if let Some(m) = j.el.child("mimic") {
+                            return Err(ImportError::Mimic {
+                                file: self.file.to_string(),
+                                line: j.el.line,
+                                joint: j.name.into(),
+                                leader: m.attr("joint").unwrap_or("").into(),
+                            });
+                        }
+                        let x = acc * j.origin;
+                        let offset = if moving.is_empty() {
+                            base = (acc, composed.offset(&acc));
+                            j.offset
+                        } else {
+                            composed.then(j.offset).offset(&x)
+                        };
+                        moving.push(Moving { joint: path[k - 1], x, offset, link: Link::MASSLESS });
+                        acc = Isometry3::identity();
+                        composed = Composed::None;
+                    }
+                    Kind::Floating | Kind::Planar => {
+                        return Err(ImportError::UnsupportedJoint {
+                            file: self.file.to_string(),
+                            line: j.el.line,
+                            joint: j.name.into(),
+                            kind: j.kind_text.into(),
+                        });
+                    }
+                }
+            }
+            let next = path.get(k).copied();
+            // This link and the subtrees hanging from it off the chain, as one rigid body at
+            // q = 0, in the frame of the body they move with.
+            let own = self.inertial(&tree.links[link])?;
+            add_body(&mut moving, &mut dropped, link, own, &acc);
+            let mut stack: Vec<(usize, Isometry3<f64>)> = Vec::new();
+            let mut hang = |stack: &mut Vec<_>, j: usize, at: &Isometry3<f64>| {
+                let joint = &tree.joints[j];
+                if joint.kind.movable() {
+                    locked.push(j);
+                }
+                stack.push((joint.child, at * joint.origin));
+            };
+            for &j in tree.children[link].iter().filter(|&&j| Some(j) != next) {
+                hang(&mut stack, j, &acc);
+            }
+            while let Some((l, t)) = stack.pop() {
+                for &j in &tree.children[l] {
+                    hang(&mut stack, j, &t);
+                }
+                let body = self.inertial(&tree.links[l])?;
+                add_body(&mut moving, &mut dropped, l, body, &t);
+            }
+        }
+        locked.sort_unstable();
+        dropped.sort_unstable();
+        Ok(Chain {
+            base: base.0,
+            base_offset: base.1,
+            moving,
+            tool: acc,
+            tool_offset: composed.offset(&acc),
+            root: root_name,
+            tip: tip_name,
+            locked: locked.iter().map(|&j| tree.joints[j].name.to_string()).collect(),
+            dropped: dropped.iter().map(|&l| tree.links[l].name.to_string()).collect(),
+        })
     }
 
     fn limits(&self, j: &UrdfJoint<'_>) -> Result<Limits, ImportError> {
         let who = format!("joint {:?}", j.name);
         let mut lim = Limits::UNBOUNDED;
         if let Some(el) = j.el.child("limit") {
-            if j.kind != "continuous" {
+            if j.kind != Kind::Continuous {
                 lim.lower = self.limit_value(el, "lower", &who)?.unwrap_or(0.0);
                 lim.upper = self.limit_value(el, "upper", &who)?.unwrap_or(0.0);
             }
@@ -663,53 +1027,38 @@ impl Ctx<'_> {
         Ok(lim)
     }
 
-    fn robot(&self, root: &Element, chain: Chain<'_>) -> Result<Robot, ImportError> {
+    /// The chain as modified-DH rows, when it is a DH chain: the base, each joint's row
+    /// and its link moved into the DH frame, and the tool row.
+    fn dh_rows(&self, tree: &Tree<'_>, chain: &Chain) -> Option<(Offset, Vec<(DhRow, Link)>, DhRow)> {
         let n = chain.moving.len();
+        let turn = |q: UnitQuaternion<f64>| Isometry3::from_parts(Translation3::identity(), q);
         // Turn each moving frame so that its joint moves about z: C'_i = C_i R_a.
-        let turns: Vec<UnitQuaternion<f64>> = chain.moving.iter().map(|m| z_onto(&m.joint.axis)).collect();
-        let mut xs = Vec::with_capacity(n);
-        for (i, m) in chain.moving.iter().enumerate() {
-            let before = if i == 0 { UnitQuaternion::identity() } else { turns[i - 1] };
-            xs.push(Isometry3::from_parts(Translation3::identity(), before.inverse()) * m.x * turns[i]);
-        }
-        let tool = Isometry3::from_parts(Translation3::identity(), turns[n - 1].inverse()) * chain.tool;
-        let not_dh = |i: usize, reason: String| ImportError::NotDh {
-            file: self.file.to_string(),
-            line: chain.moving[i].joint.el.line,
-            joint: chain.moving[i].joint.name.to_string(),
-            reason,
+        let turns: Vec<UnitQuaternion<f64>> =
+            chain.moving.iter().map(|m| z_onto(&tree.joints[m.joint].axis)).collect();
+        let xs: Vec<Isometry3<f64>> = chain
+            .moving
+            .iter()
+            .enumerate()
+            .map(|(i, m)| {
+                let before = if i == 0 { UnitQuaternion::identity() } else { turns[i - 1] };
+                turn(before.inverse()) * m.x * turn(turns[i])
+            })
+            .collect();
+        let tool = turn(turns[n - 1].inverse()) * chain.tool;
+        // The first row from the root link; else from the base (the fixed joints before it).
+        let (base, first) = match pure_row(&xs[0]) {
+            Some(row) => (Offset::IDENTITY, row),
+            None if !is_identity(&chain.base) => {
+                (chain.base_offset, pure_row(&(chain.base.inverse() * xs[0]))?)
+            }
+            None => return None,
         };
-        let first = pure_row(&xs[0]).ok_or_else(|| {
-            let x = &xs[0];
-            let axis = x.rotation * Vector3::z();
-            let reason = if axis.x.abs() > TOL {
-                format!(
-                    "its axis in the base link's frame, ({:.6}, {:.6}, {:.6}), is not perpendicular to the base x axis, so no DH row \
-                     Rx(alpha) Tx(a) Rz(theta) Tz(d) reaches it from the base frame (rpr has no base transform)",
-                    axis.x, axis.y, axis.z
-                )
-            } else {
-                let p = x.translation.vector;
-                format!(
-                    "its frame's origin ({:.6}, {:.6}, {:.6}) m in the base link's frame is off the plane of the base x axis and the \
-                     joint axis, so no DH row Rx(alpha) Tx(a) Rz(theta) Tz(d) reaches it from the base frame, and its \
-                     x axis does not follow the DH rule (rpr has no base transform)",
-                    p.x, p.y, p.z
-                )
-            };
-            not_dh(0, reason)
-        })?;
         let mut splits = vec![Split { lead_theta: 0.0, lead_d: 0.0, row: first }];
-        for (i, x) in xs.iter().enumerate().skip(1) {
-            splits.push(
-                split(x)
-                    .ok_or_else(|| not_dh(i, "its origin does not factor into DH rows to 1e-9".into()))?,
-            );
+        for x in &xs[1..] {
+            splits.push(split(x)?);
         }
-        let tool_split = split(&tool).ok_or_else(|| {
-            not_dh(n - 1, "the tool's fixed transform does not factor into a DH row".into())
-        })?;
-        let mut joints = Vec::with_capacity(n);
+        let tool_split = split(&tool)?;
+        let mut rows = Vec::with_capacity(n);
         for (i, m) in chain.moving.iter().enumerate() {
             let next = if i + 1 < n { splits[i + 1] } else { tool_split };
             let row = splits[i].row;
@@ -719,28 +1068,58 @@ impl Ctx<'_> {
                 row.d + next.lead_d + 0.0,
                 wrap(row.theta + next.lead_theta),
             );
-            let kind = if m.joint.kind == "prismatic" { JointKind::Prismatic } else { JointKind::Revolute };
             // DH frame i in the URDF child frame: K = R_a · Rz(theta') Tz(d') of the next split.
-            let k = Isometry3::from_parts(Translation3::identity(), turns[i])
-                * dh_transform(Convention::Modified, 0.0, 0.0, next.lead_d, next.lead_theta);
-            let link = if k == Isometry3::identity() { m.link } else { moved(&m.link, &k.inverse()) };
-            joints.push(Joint {
-                name: m.joint.name.to_string(),
-                kind,
-                geometry: crate::Geometry::Dh(dh),
-                limits: self.limits(&m.joint)?,
-                link,
-            });
+            let k = turn(turns[i]) * dh_transform(Convention::Modified, 0.0, 0.0, next.lead_d, next.lead_theta);
+            let link = if is_identity(&k) { m.link } else { moved(&m.link, &k.inverse()) };
+            rows.push((dh, link));
         }
         let t = tool_split.row;
-        let tool_row = DhRow::new(wrap(t.alpha), t.a + 0.0, t.d + 0.0, wrap(t.theta));
+        Some((base, rows, DhRow::new(wrap(t.alpha), t.a + 0.0, t.d + 0.0, wrap(t.theta))))
+    }
+
+    fn robot(&self, root: &Element, tree: &Tree<'_>, chain: Chain) -> Result<UrdfImport, ImportError> {
         let gravity = match root.child("rpr") {
             Some(el) => self.numbers::<3>(el, "gravity", "<rpr>")?.map(Vector3::from).unwrap_or(URDF_GRAVITY),
             None => URDF_GRAVITY,
         };
-        let name = root.attr("name").filter(|s| !s.trim().is_empty()).unwrap_or(self.file);
-        Robot::new(name, Convention::Modified, gravity, joints, tool_row)
-            .map_err(|source| ImportError::Robot { file: self.file.to_string(), source })
+        let name = root.attr("name").filter(|s| !s.trim().is_empty()).unwrap_or(self.file).to_string();
+        let dh = self.dh_rows(tree, &chain);
+        let mut joints = Vec::with_capacity(chain.moving.len());
+        for (i, m) in chain.moving.iter().enumerate() {
+            let j = &tree.joints[m.joint];
+            let kind = if j.kind == Kind::Prismatic { JointKind::Prismatic } else { JointKind::Revolute };
+            let (geometry, link) = match &dh {
+                Some((_, rows, _)) => (Geometry::Dh(rows[i].0), rows[i].1),
+                None => {
+                    // The axis was normalised when read.
+                    let origin = Origin { offset: m.offset, axis: Unit::new_unchecked(j.axis) };
+                    (Geometry::Origin(origin), m.link)
+                }
+            };
+            joints.push(Joint { name: j.name.to_string(), kind, geometry, limits: self.limits(j)?, link });
+        }
+        let (base, tool) = match &dh {
+            Some((base, _, tool)) => (*base, Tool::Dh(*tool)),
+            None => (chain.base_offset, Tool::Offset(chain.tool_offset)),
+        };
+        // Errors and warnings name the URDF line of the joint (limits) or of its link (mass data).
+        let lookup = |joint: Option<usize>, field: &str| -> Option<(usize, usize)> {
+            let j = &tree.joints[chain.moving.get(joint?)?.joint];
+            let el = if field.starts_with("link.") { tree.links[j.child].el } else { j.el };
+            Some((el.line, el.column))
+        };
+        let spans = Spans { file: Some(self.file.to_string()), lookup: Some(&lookup) };
+        let parts = Parts { name, convention: Convention::Modified, gravity, joints, base, tool };
+        let robot = Robot::from_parts(parts, &spans)
+            .map_err(|source| ImportError::Robot { file: self.file.to_string(), source })?;
+        Ok(UrdfImport {
+            robot,
+            root: chain.root,
+            tip: chain.tip,
+            locked: chain.locked,
+            dropped: chain.dropped,
+            dh: dh.is_some(),
+        })
     }
 }
 

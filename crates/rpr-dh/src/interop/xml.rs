@@ -12,6 +12,8 @@ pub(crate) struct Element {
     pub children: Vec<Element>,
     /// 1-based line of the element's start tag.
     pub line: usize,
+    /// 1-based column of the element's start tag.
+    pub column: usize,
 }
 
 impl Element {
@@ -39,24 +41,49 @@ pub(crate) struct SyntaxError {
     pub message: String,
 }
 
-fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = &text.as_bytes()[..offset];
-    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-    let col = offset - before.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1) + 1;
-    (line, col)
+/// The most levels of nested elements read (a URDF has about five); deeper documents are
+/// refused rather than risking the stack.
+pub(crate) const MAX_DEPTH: usize = 256;
+
+/// Line and column of byte offsets, found by scanning forward from the last offset asked
+/// about, so that locating every element of a document costs one pass over it.
+struct Lines<'t> {
+    text: &'t [u8],
+    offset: usize,
+    line: usize,
+    line_start: usize,
+}
+
+impl<'t> Lines<'t> {
+    fn new(text: &'t str) -> Lines<'t> {
+        Lines { text: text.as_bytes(), offset: 0, line: 1, line_start: 0 }
+    }
+
+    /// 1-based (line, column) of `offset` (bytes; clamped to the text).
+    fn at(&mut self, offset: usize) -> (usize, usize) {
+        let offset = offset.min(self.text.len());
+        if offset < self.offset {
+            (self.offset, self.line, self.line_start) = (0, 1, 0);
+        }
+        for (k, &b) in self.text[self.offset..offset].iter().enumerate() {
+            if b == b'\n' {
+                self.line += 1;
+                self.line_start = self.offset + k + 1;
+            }
+        }
+        self.offset = offset;
+        (self.line, offset - self.line_start + 1)
+    }
 }
 
 fn element(
     reader: &Reader<&[u8]>,
-    text: &str,
+    lines: &mut Lines<'_>,
     e: &BytesStart<'_>,
     at: usize,
 ) -> Result<Element, SyntaxError> {
-    let err = |message: String| {
-        let (line, column) = line_col(text, at);
-        SyntaxError { line, column, message }
-    };
+    let (line, column) = lines.at(at);
+    let err = |message: String| SyntaxError { line, column, message };
     let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
     let mut attrs = Vec::new();
     for a in e.attributes() {
@@ -68,31 +95,45 @@ fn element(
             .into_owned();
         attrs.push((key, value));
     }
-    Ok(Element { name, attrs, children: Vec::new(), line: line_col(text, at).0 })
+    Ok(Element { name, attrs, children: Vec::new(), line, column })
 }
 
 /// Parses `text` into its root element (comments, text and processing instructions are dropped).
 pub(crate) fn parse(text: &str) -> Result<Element, SyntaxError> {
     let mut reader = Reader::from_str(text);
     reader.config_mut().trim_text(true);
+    let mut lines = Lines::new(text);
     let mut stack: Vec<Element> = Vec::new();
     let mut root: Option<Element> = None;
     loop {
         let at = reader.buffer_position() as usize;
         let ev = reader.read_event().map_err(|e| {
-            let (line, column) = line_col(text, reader.error_position() as usize);
+            let (line, column) = lines.at(reader.error_position() as usize);
             SyntaxError { line, column, message: e.to_string() }
         })?;
         // Skip leading whitespace so the line is the tag's own.
         let at = at + text[at.min(text.len())..].len() - text[at.min(text.len())..].trim_start().len();
         match ev {
-            Event::Start(e) => stack.push(element(&reader, text, &e, at)?),
+            Event::Start(e) => {
+                let el = element(&reader, &mut lines, &e, at)?;
+                if stack.len() >= MAX_DEPTH {
+                    return Err(SyntaxError {
+                        line: el.line,
+                        column: el.column,
+                        message: format!(
+                            "<{}> is nested more than {MAX_DEPTH} elements deep; rpr reads documents up to that depth",
+                            el.name
+                        ),
+                    });
+                }
+                stack.push(el);
+            }
             Event::Empty(e) => {
-                let el = element(&reader, text, &e, at)?;
+                let el = element(&reader, &mut lines, &e, at)?;
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(el),
                     None if root.is_none() => root = Some(el),
-                    None => return Err(second_root(text, at)),
+                    None => return Err(second_root(&mut lines, at)),
                 }
             }
             Event::End(_) => {
@@ -101,7 +142,7 @@ pub(crate) fn parse(text: &str) -> Result<Element, SyntaxError> {
                     match stack.last_mut() {
                         Some(parent) => parent.children.push(el),
                         None if root.is_none() => root = Some(el),
-                        None => return Err(second_root(text, at)),
+                        None => return Err(second_root(&mut lines, at)),
                     }
                 }
             }
@@ -110,7 +151,7 @@ pub(crate) fn parse(text: &str) -> Result<Element, SyntaxError> {
         }
     }
     if let Some(open) = stack.last() {
-        let (line, column) = line_col(text, text.len());
+        let (line, column) = lines.at(text.len());
         return Err(SyntaxError {
             line,
             column,
@@ -118,13 +159,13 @@ pub(crate) fn parse(text: &str) -> Result<Element, SyntaxError> {
         });
     }
     root.ok_or_else(|| {
-        let (line, column) = line_col(text, text.len());
+        let (line, column) = lines.at(text.len());
         SyntaxError { line, column, message: "the document has no element".to_string() }
     })
 }
 
-fn second_root(text: &str, at: usize) -> SyntaxError {
-    let (line, column) = line_col(text, at);
+fn second_root(lines: &mut Lines<'_>, at: usize) -> SyntaxError {
+    let (line, column) = lines.at(at);
     SyntaxError { line, column, message: "a second root element; an XML document has one".to_string() }
 }
 
@@ -148,5 +189,22 @@ mod tests {
         assert_eq!(e.line, 3, "{e:?}");
         assert!(parse("").is_err());
         assert!(parse("<a/><b/>").is_err());
+    }
+
+    #[test]
+    fn columns_and_lines_are_found_in_one_pass_and_depth_is_bounded() {
+        let root = parse("<robot>\n  <link name=\"a\"/>\n\n     <joint name=\"j\"/></robot>").unwrap();
+        let (l, j) = (&root.children[0], &root.children[1]);
+        assert_eq!((l.line, l.column), (2, 3));
+        assert_eq!((j.line, j.column), (4, 6));
+        let mut lines = Lines::new("ab\ncd\ne");
+        assert_eq!(lines.at(4), (2, 2));
+        assert_eq!(lines.at(1), (1, 2));
+        assert_eq!(lines.at(99), (3, 2));
+        let deep = format!("{}{}", "<a>".repeat(MAX_DEPTH + 1), "</a>".repeat(MAX_DEPTH + 1));
+        let e = parse(&deep).unwrap_err();
+        assert!(e.message.contains("nested more than 256"), "{e:?}");
+        let ok = format!("{}{}", "<a>".repeat(MAX_DEPTH), "</a>".repeat(MAX_DEPTH));
+        assert!(parse(&ok).is_ok());
     }
 }
