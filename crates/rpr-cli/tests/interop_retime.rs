@@ -65,35 +65,73 @@ fn export_then_import_keeps_the_kinematics() {
     assert_eq!(text(&out.stdout), std::fs::read_to_string(&toml).unwrap());
 }
 
-#[test]
-fn importing_a_branching_urdf_exits_2_naming_the_link() {
-    let dir = tempfile::tempdir().unwrap();
-    let p = dir.path().join("tree.urdf");
-    std::fs::write(
-        &p,
-        r#"<?xml version="1.0"?>
+/// A base with two arms of one joint each, the right one ending in a hand with mass.
+const TWO_ARMS: &str = r#"<?xml version="1.0"?>
 <robot name="tree">
-  <link name="base"/><link name="left"/><link name="right"/>
+  <link name="base"/><link name="left_hand"/><link name="right"/>
+  <link name="right_hand"><inertial><origin xyz="0.1 0 0"/><mass value="2"/>
+    <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
   <joint name="j_left" type="revolute">
-    <parent link="base"/><child link="left"/><axis xyz="0 0 1"/>
+    <parent link="base"/><child link="left_hand"/><axis xyz="0 0 1"/>
     <limit lower="-1" upper="1" effort="10" velocity="1"/>
   </joint>
   <joint name="j_right" type="revolute">
     <parent link="base"/><child link="right"/><origin xyz="1 0 0"/><axis xyz="0 0 1"/>
     <limit lower="-1" upper="1" effort="10" velocity="1"/>
   </joint>
+  <joint name="wrist" type="fixed">
+    <parent link="right"/><child link="right_hand"/><origin xyz="0.2 0 0"/><axis xyz="0 0 0"/>
+  </joint>
 </robot>
-"#,
-    )
-    .unwrap();
+"#;
+
+#[test]
+fn importing_a_tree_whose_chains_tie_exits_2_listing_the_tips() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("tree.urdf");
+    std::fs::write(&p, TWO_ARMS).unwrap();
     let out = rpr(&["import", "urdf", p.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
     let err = text(&out.stderr);
-    assert!(err.contains("\"base\"") && err.contains("j_left") && err.contains("j_right"), "{err}");
+    assert!(
+        err.contains(
+            "has several chains with 1 movable joints; choose one with --tip: left_hand, right_hand"
+        ),
+        "{err}"
+    );
+    assert!(err.contains("tree.urdf"), "{err}");
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(out.stdout.is_empty());
+    // An unknown tip: also bad input, one line.
+    let out = rpr(&["import", "urdf", p.to_str().unwrap(), "--tip", "nose"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("the tip link \"nose\" is not defined"), "{}", text(&out.stderr));
     // A file that is not there: also bad input.
     assert_eq!(rpr(&["import", "urdf", "no/such.urdf"]).status.code(), Some(2));
+}
+
+#[test]
+fn importing_a_tree_with_a_tip_locks_the_other_branch() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("tree.urdf");
+    let toml = dir.path().join("right.toml");
+    std::fs::write(&p, TWO_ARMS).unwrap();
+    let out =
+        ok(&["import", "urdf", p.to_str().unwrap(), "--tip", "right_hand", "--out", toml.to_str().unwrap()]);
+    let note = text(&out.stderr);
+    assert!(note.contains("imported the chain from link \"base\" to link \"right_hand\": 1 joint"), "{note}");
+    assert!(note.contains("locked at 0 off the chain: \"j_left\""), "{note}");
+    let robot = rpr_dh::Robot::from_toml_file(&toml).unwrap();
+    assert_eq!(robot.dof(), 1);
+    assert_eq!(robot.joint(0).name, "j_right");
+    // The hand (2 kg, 0.1 m beyond the wrist at 0.2 m) is merged into the link j_right moves.
+    assert_eq!(robot.joint(0).link.mass, 2.0);
+    assert!((robot.joint(0).link.com - nalgebra::Vector3::new(0.3, 0.0, 0.0)).norm() < 1e-15);
+    // The tool is the hand's frame: at q = 0, (1 + 0.2, 0, 0); at q = pi/2, (1, 0.2, 0).
+    let t = rpr_kin::tool_pose_alloc(&robot, &[0.0]).unwrap().translation.vector;
+    assert!((t - nalgebra::Vector3::new(1.2, 0.0, 0.0)).norm() < 1e-15, "{t}");
+    let t = rpr_kin::tool_pose_alloc(&robot, &[std::f64::consts::FRAC_PI_2]).unwrap().translation.vector;
+    assert!((t - nalgebra::Vector3::new(1.0, 0.2, 0.0)).norm() < 1e-15, "{t}");
 }
 
 fn optimal_duration(summary: &str) -> f64 {

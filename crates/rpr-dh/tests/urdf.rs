@@ -7,8 +7,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
-use rpr_dh::strategy::robots;
-use rpr_dh::strategy::{reference_frames, reference_tool_pose};
+use rpr_dh::strategy::{placed_robots, reference_frames, reference_tool_pose, robots};
 use rpr_dh::{Convention, ImportError, JointKind, Robot, UNBOUNDED_LIMIT, from_urdf_str, to_urdf};
 use xml_tree::{El, diff, origin, parse, turn};
 
@@ -354,9 +353,15 @@ fn a_tree_whose_chains_tie_is_an_error_listing_the_candidate_tips() {
         joint("right", "revolute", "a", "c", "<axis xyz=\"0 0 1\"/>")
     );
     let e = import_err(&text);
-    assert!(matches!(&e, ImportError::AmbiguousChain { movable: 1, candidates, .. } if candidates == &["b", "c"]), "{e:?}");
+    assert!(
+        matches!(&e, ImportError::AmbiguousChain { movable: 1, candidates, .. } if candidates == &["b", "c"]),
+        "{e:?}"
+    );
     let msg = e.to_string();
-    assert_eq!(msg, "bad.urdf: the URDF has several chains with 1 movable joints; choose one with --tip: b, c");
+    assert_eq!(
+        msg,
+        "bad.urdf: the URDF has several chains with 1 movable joints; choose one with --tip: b, c"
+    );
     // With a tip, the other branch is locked.
     let i = rpr_dh::import_urdf(&text, "tree.urdf", Some("c")).unwrap();
     assert_eq!((i.robot.dof(), i.robot.joint(0).name.as_str()), (1, "right"));
@@ -367,7 +372,9 @@ fn a_tree_whose_chains_tie_is_an_error_listing_the_candidate_tips() {
 fn a_first_joint_that_no_dh_row_reaches_imports_as_origin_and_axis_joints() {
     // Axis tilted towards the base x axis, then an origin off the plane of base x and the axis:
     // once refused, now origin/axis joints with the file's numbers and the same kinematics.
-    for extra in ["<origin rpy=\"0 1.0 0\"/><axis xyz=\"0 0 1\"/>", "<origin xyz=\"0 0.5 0\"/><axis xyz=\"0 0 1\"/>"] {
+    for extra in
+        ["<origin rpy=\"0 1.0 0\"/><axis xyz=\"0 0 1\"/>", "<origin xyz=\"0 0.5 0\"/><axis xyz=\"0 0 1\"/>"]
+    {
         let text = format!("{HEAD}{}</robot>", joint("j", "revolute", "a", "b", extra));
         let i = rpr_dh::import_urdf(&text, "first.urdf", None).unwrap();
         assert!(!i.dh, "{text}");
@@ -377,7 +384,7 @@ fn a_first_joint_that_no_dh_row_reaches_imports_as_origin_and_axis_joints() {
         assert!(diff(&o.offset.transform(), &want) < 1e-15);
         assert_eq!(o.axis.into_inner(), Vector3::z());
         for q in [0.0, 0.7, -2.0] {
-            let t = i.robot.tool_pose(&[q]).unwrap();
+            let t = reference_tool_pose(&i.robot, &[q]).unwrap();
             assert!(diff(&t, &(want * Isometry3::rotation(Vector3::z() * q))) < 1e-15);
         }
     }
@@ -493,4 +500,98 @@ fn fixed_joints_before_the_first_moving_joint_fold_into_its_row() {
     let t = reference_tool_pose(&robot, &[0.25]).unwrap();
     let want = Vector3::new(0.5 * 0.75f64.cos(), 0.5 * 0.75f64.sin(), 0.4);
     assert!((t.translation.vector - want).norm() < 1e-15);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Robots placed the URDF way (origin/axis joints, a base, an xyz/rpy tool): FK from the
+    /// exported URDF's own elements (root link `world`, the base as a fixed joint) gives rpr's
+    /// link frames and tool pose; the inertial blocks are the links' data in their own frames.
+    #[test]
+    fn placed_robots_export_their_own_frames(robot in placed_robots(1..=7), u in prop::collection::vec(0.0f64..1.0, 7)) {
+        let q = q_at(&robot, &u);
+        let urdf = to_urdf(&robot);
+        let doc = parse(&urdf);
+        prop_assert!(doc.all("link").any(|l| l.attr("name") == Some("world")) == !robot.base().is_identity());
+        let (links, tool) = urdf_fk(&doc, &q);
+        let frames = reference_frames(&robot, &q).unwrap();
+        prop_assert!(diff(&tool, &frames[robot.dof()]) < 1e-12);
+        for (i, j) in robot.joints().iter().enumerate() {
+            let name = format!("{}_link", j.name);
+            let f = links.iter().find(|(n, _)| *n == name).unwrap().1;
+            prop_assert!(diff(&f, &frames[i]) < 1e-12, "link {}", i + 1);
+            let el = doc.all("link").find(|l| l.attr("name") == Some(name.as_str())).unwrap();
+            let inertial = el.kid("inertial").unwrap();
+            prop_assert!((origin(inertial).translation.vector - j.link.com).norm() == 0.0);
+            prop_assert_eq!(inertial.kid("mass").unwrap().num("value"), j.link.mass);
+        }
+    }
+
+    /// Export then import of placed robots: the same tool pose and link inertias (1e-12); the
+    /// import keeps origin/axis joints with the very numbers written (or, when the chain
+    /// happens to be a DH chain, DH rows with the same kinematics).
+    #[test]
+    fn placed_robots_round_trip_through_urdf(robot in placed_robots(1..=7), u in prop::collection::vec(0.0f64..1.0, 7)) {
+        let import = rpr_dh::import_urdf(&to_urdf(&robot), "placed.urdf", None).unwrap();
+        prop_assert!(import.locked.is_empty() && import.dropped.is_empty());
+        let back = Robot::from_toml_str(&import.robot.to_toml_string()).unwrap();
+        same_robot(&robot, &back, &q_at(&robot, &u))?;
+        if !import.dh {
+            prop_assert_eq!(back.base(), robot.base());
+            prop_assert_eq!(back.tool(), robot.tool());
+            for (a, b) in robot.joints().iter().zip(back.joints()) {
+                let (oa, ob) = (a.geometry.origin().unwrap(), b.geometry.origin().unwrap());
+                prop_assert_eq!(oa.offset, ob.offset);
+                prop_assert!((oa.axis.into_inner() - ob.axis.into_inner()).norm() < 1e-15);
+                prop_assert_eq!(a.link.mass, b.link.mass);
+                prop_assert_eq!(a.link.com, b.link.com);
+                prop_assert!((a.link.inertia - b.link.inertia).abs().max() < 1e-15);
+            }
+        }
+    }
+
+    /// DH robots with a base offset: exported with a root link `world`, imported with the
+    /// same kinematics and inertias (as DH rows behind a base, or origin/axis joints).
+    #[test]
+    fn dh_robots_with_a_base_round_trip_through_urdf(
+        robot in robots(1..=7),
+        base in rpr_dh::strategy::offset(),
+        u in prop::collection::vec(0.0f64..1.0, 7),
+    ) {
+        let robot = robot.with_base(base).unwrap();
+        let back = from_urdf_str(&to_urdf(&robot), "based.urdf").unwrap();
+        same_robot(&robot, &back, &q_at(&robot, &u))?;
+    }
+
+    /// Any robot rewritten with origin/axis joints (`as_placed`) survives the round trip too.
+    #[test]
+    fn as_placed_robots_round_trip_through_urdf(robot in robots(1..=7), u in prop::collection::vec(0.0f64..1.0, 7)) {
+        let placed = rpr_dh::strategy::as_placed(&robot);
+        let back = from_urdf_str(&to_urdf(&placed), "as-placed.urdf").unwrap();
+        same_robot(&placed, &back, &q_at(&robot, &u))?;
+    }
+}
+
+/// Same names, kinds, limits and gravity; the same tool pose and each link's mass, COM and
+/// inertia in the world frame at `q`, to 1e-12.
+fn same_robot(a: &Robot, b: &Robot, q: &[f64]) -> Result<(), TestCaseError> {
+    prop_assert_eq!(a.dof(), b.dof());
+    prop_assert_eq!(a.name(), b.name());
+    prop_assert!((a.gravity() - b.gravity()).norm() < 1e-12);
+    for (ja, jb) in a.joints().iter().zip(b.joints()) {
+        prop_assert_eq!(&ja.name, &jb.name);
+        prop_assert_eq!(ja.kind, jb.kind);
+        prop_assert_eq!(ja.limits, jb.limits);
+    }
+    let (fa, fb) = (reference_frames(a, q).unwrap(), reference_frames(b, q).unwrap());
+    prop_assert!(diff(&fa[a.dof()], &fb[b.dof()]) < 1e-12, "tool: {}", diff(&fa[a.dof()], &fb[b.dof()]));
+    for (i, ((ma, ca, ia), (mb, cb, ib))) in
+        world_inertia(a, &fa).iter().zip(&world_inertia(b, &fb)).enumerate()
+    {
+        prop_assert!((ma - mb).abs() < 1e-12, "link {}", i + 1);
+        prop_assert!((ca - cb).norm() < 1e-12, "link {}: {}", i + 1, (ca - cb).norm());
+        prop_assert!((ia - ib).abs().max() < 1e-12, "link {}: {}", i + 1, (ia - ib).abs().max());
+    }
+    Ok(())
 }

@@ -106,7 +106,8 @@ fn write_mjcf(w: &mut Writer<Vec<u8>>, robot: &Robot) -> io::Result<()> {
         let g = vec3(&robot.gravity());
         w.create_element("option").with_attribute(("gravity", g.as_str())).write_empty()?;
         w.create_element("worldbody").write_inner_content(|w| {
-            let bodies = Bodies { robot, chain: &chain, inertials: &inertials, names: &names.links, radius: &radius };
+            let bodies =
+                Bodies { robot, chain: &chain, inertials: &inertials, names: &names.links, radius: &radius };
             bodies.write(w, 0, &names.tool)
         })?;
         Ok(())
@@ -161,7 +162,11 @@ impl Bodies<'_> {
             notes.push("effort limit 0 not written (MuJoCo needs actuatorfrcrange[0] < [1])".to_string());
         }
         w.create_element("body")
-            .with_attributes([("name", self.names[i].as_str()), ("pos", pos.as_str()), ("quat", quat.as_str())])
+            .with_attributes([
+                ("name", self.names[i].as_str()),
+                ("pos", pos.as_str()),
+                ("quat", quat.as_str()),
+            ])
             .write_inner_content(|w| {
                 if !notes.is_empty() {
                     comment(w, &format!("joint {:?}: {}", joint.name, notes.join("; ")))?;
@@ -193,7 +198,11 @@ impl Bodies<'_> {
                 } else {
                     let (pos, quat) = pos_quat(&self.chain.tool);
                     w.create_element("site")
-                        .with_attributes([("name", tool_name), ("pos", pos.as_str()), ("quat", quat.as_str())])
+                        .with_attributes([
+                            ("name", tool_name),
+                            ("pos", pos.as_str()),
+                            ("quat", quat.as_str()),
+                        ])
                         .write_empty()?;
                     Ok(())
                 }

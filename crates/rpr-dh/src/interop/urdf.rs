@@ -7,8 +7,8 @@ use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesText, Event};
 
 use super::{
-    UNBOUNDED_LIMIT, capsule_radius, chain, comment_safe, finite_limit, kind_words, names, num, offset_of, vec3,
-    z_onto,
+    UNBOUNDED_LIMIT, capsule_radius, chain, comment_safe, finite_limit, kind_words, names, num, offset_of,
+    vec3, z_onto,
 };
 use nalgebra::{Isometry3, Point3, Vector3};
 
@@ -121,7 +121,9 @@ fn write_urdf(w: &mut Writer<Vec<u8>>, robot: &Robot) -> io::Result<()> {
                     w.create_element("parent").with_attribute(("link", parent)).write_empty()?;
                     w.create_element("child").with_attribute(("link", child)).write_empty()?;
                     origin(w, &link.offset)?;
-                    w.create_element("axis").with_attribute(("xyz", vec3(&link.axis).as_str())).write_empty()?;
+                    w.create_element("axis")
+                        .with_attribute(("xyz", vec3(&link.axis).as_str()))
+                        .write_empty()?;
                     let effort = num(finite_limit(lim.effort));
                     let velocity = num(finite_limit(lim.velocity));
                     if continuous {
@@ -141,7 +143,8 @@ fn write_urdf(w: &mut Writer<Vec<u8>>, robot: &Robot) -> io::Result<()> {
                     }
                     Ok(())
                 })?;
-            let next = chain.links.get(i + 1).map_or(chain.tool.translation.vector, |l| l.origin.translation.vector);
+            let next =
+                chain.links.get(i + 1).map_or(chain.tool.translation.vector, |l| l.origin.translation.vector);
             write_link(w, child, &joint.link, &link.inertia_frame, &next, radius)?;
             parent = child;
         }
@@ -153,12 +156,20 @@ fn write_urdf(w: &mut Writer<Vec<u8>>, robot: &Robot) -> io::Result<()> {
 }
 
 /// A `fixed` joint from `parent` to `child` at `at`.
-fn fixed_joint(w: &mut Writer<Vec<u8>>, name: &str, parent: &str, child: &str, at: &Offset) -> io::Result<()> {
-    w.create_element("joint").with_attributes([("name", name), ("type", "fixed")]).write_inner_content(|w| {
-        w.create_element("parent").with_attribute(("link", parent)).write_empty()?;
-        w.create_element("child").with_attribute(("link", child)).write_empty()?;
-        origin(w, at)
-    })?;
+fn fixed_joint(
+    w: &mut Writer<Vec<u8>>,
+    name: &str,
+    parent: &str,
+    child: &str,
+    at: &Offset,
+) -> io::Result<()> {
+    w.create_element("joint").with_attributes([("name", name), ("type", "fixed")]).write_inner_content(
+        |w| {
+            w.create_element("parent").with_attribute(("link", parent)).write_empty()?;
+            w.create_element("child").with_attribute(("link", child)).write_empty()?;
+            origin(w, at)
+        },
+    )?;
     Ok(())
 }
 

@@ -82,7 +82,7 @@
 #![allow(clippy::result_large_err)]
 
 use std::collections::HashMap;
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
@@ -602,16 +602,19 @@ fn split(x: &Isometry3<f64>) -> Option<Split> {
     })
 }
 
-/// An angle in (-pi, pi] (and -0.0 as 0.0).
+/// An angle in (-pi, pi] (and -0.0 as 0.0), snapped onto a multiple of pi/2 when within
+/// 1e-15 rad of it (the rounding of rpy -> rotation -> atan2), so that quarter twists are exact.
 fn wrap(a: f64) -> f64 {
     let a = a + 0.0;
-    if a > PI {
+    let a = if a > PI {
         a - 2.0 * PI
     } else if a <= -PI {
         a + 2.0 * PI
     } else {
         a
-    }
+    };
+    let k = (a / FRAC_PI_2).round();
+    if (a - k * FRAC_PI_2).abs() <= 1e-15 { if k == -2.0 { PI } else { k * FRAC_PI_2 + 0.0 } } else { a }
 }
 
 /// Two links' inertia in one frame, as one body's (parallel-axis theorem).
@@ -677,7 +680,9 @@ impl Ctx<'_> {
             if count < N {
                 out[count] = match p.parse::<f64>() {
                     Ok(v) if v.is_finite() => v,
-                    Ok(_) => return Err(self.bad(el, who, what, text, "is not finite; every number must be")),
+                    Ok(_) => {
+                        return Err(self.bad(el, who, what, text, "is not finite; every number must be"));
+                    }
                     Err(_) => return Err(self.bad(el, who, what, text, "is not a number")),
                 };
             }
@@ -820,14 +825,14 @@ impl Ctx<'_> {
             [one] => *one,
             [] => {
                 return Err(self.not_a_tree(
-                    "every link is some joint's child, so the joints form a cycle and there is no root link".into(),
+                    "every link is some joint's child, so the joints form a cycle and there is no root link"
+                        .into(),
                 ));
             }
             many => {
                 let names: Vec<&str> = many.iter().map(|&l| links[l].name).collect();
-                return Err(self.not_a_tree(format!(
-                    "links {names:?} have no parent joint; a URDF has one root link"
-                )));
+                return Err(self
+                    .not_a_tree(format!("links {names:?} have no parent joint; a URDF has one root link")));
             }
         };
         // Breadth first from the root: every link once, parents first.
@@ -896,7 +901,8 @@ impl Ctx<'_> {
             }
         }
         let mut at = tree.root;
-        while let Some(&j) = tree.children[at].iter().find(|&&j| below[tree.joints[j].child] == candidates.len())
+        while let Some(&j) =
+            tree.children[at].iter().find(|&&j| below[tree.joints[j].child] == candidates.len())
         {
             at = tree.joints[j].child;
         }
@@ -916,7 +922,11 @@ impl Ctx<'_> {
         let root_name = tree.links[tree.root].name.to_string();
         let tip_name = tree.links[tip].name.to_string();
         if !path.iter().any(|&j| tree.joints[j].kind.movable()) {
-            return Err(ImportError::NoMovingJointToTip { file: self.file.to_string(), root: root_name, tip: tip_name });
+            return Err(ImportError::NoMovingJointToTip {
+                file: self.file.to_string(),
+                root: root_name,
+                tip: tip_name,
+            });
         }
         let mut on_chain = vec![false; tree.joints.len()];
         for &j in &path {
@@ -1049,7 +1059,8 @@ impl Ctx<'_> {
         let (base, first) = match pure_row(&xs[0]) {
             Some(row) => (Offset::IDENTITY, row),
             None if !is_identity(&chain.base) => {
-                (chain.base_offset, pure_row(&(chain.base.inverse() * xs[0]))?)
+                // The joint's own origin: in the base frame.
+                (chain.base_offset, pure_row(&(chain.moving[0].offset.transform() * turn(turns[0])))?)
             }
             None => return None,
         };
@@ -1069,7 +1080,8 @@ impl Ctx<'_> {
                 wrap(row.theta + next.lead_theta),
             );
             // DH frame i in the URDF child frame: K = R_a · Rz(theta') Tz(d') of the next split.
-            let k = turn(turns[i]) * dh_transform(Convention::Modified, 0.0, 0.0, next.lead_d, next.lead_theta);
+            let k =
+                turn(turns[i]) * dh_transform(Convention::Modified, 0.0, 0.0, next.lead_d, next.lead_theta);
             let link = if is_identity(&k) { m.link } else { moved(&m.link, &k.inverse()) };
             rows.push((dh, link));
         }
