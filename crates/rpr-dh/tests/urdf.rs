@@ -513,7 +513,8 @@ proptest! {
         let q = q_at(&robot, &u);
         let urdf = to_urdf(&robot);
         let doc = parse(&urdf);
-        prop_assert!(doc.all("link").any(|l| l.attr("name") == Some("world")) == !robot.base().is_identity());
+        let has_world = doc.all("link").any(|l| l.attr("name") == Some("world"));
+        prop_assert_eq!(has_world, !robot.base().is_identity());
         let (links, tool) = urdf_fk(&doc, &q);
         let frames = reference_frames(&robot, &q).unwrap();
         prop_assert!(diff(&tool, &frames[robot.dof()]) < 1e-12);

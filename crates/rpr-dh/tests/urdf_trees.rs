@@ -333,3 +333,33 @@ fn a_dh_chain_in_a_tree_keeps_dh_rows_with_the_base_from_its_fixed_joints() {
     let a = t.robot.joint(0).link;
     assert_eq!((a.mass, a.com), (0.4, Vector3::new(0.1, 0.0, 0.1)));
 }
+
+#[test]
+fn a_negative_mass_or_a_non_psd_inertia_is_an_error_even_off_the_chain() {
+    // side_tip is folded into l1 with 3 kg of others: its -0.5 kg would not show in the sum.
+    let text = TREE.replace(
+        "<origin xyz=\"0.2 0 0\"/><mass value=\"0.5\"/>",
+        "<origin xyz=\"0.2 0 0\"/><mass value=\"-0.5\"/>",
+    );
+    assert_ne!(text, TREE);
+    let e = err(&text, None);
+    assert!(
+        e.to_string().starts_with("bad.urdf:34: link \"side_tip\": <mass value>=\"-0.5\" is negative"),
+        "{e}"
+    );
+    let text = TREE.replace(
+        "<inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.02\" iyz=\"0\" izz=\"0.03\"/>",
+        "<inertia ixx=\"0.01\" ixy=\"0.5\" ixz=\"0\" iyy=\"0.02\" iyz=\"0\" izz=\"0.03\"/>",
+    );
+    assert_ne!(text, TREE);
+    let e = err(&text, None);
+    assert!(e.to_string().contains("link \"side\": <inertia>=\"ixx=0.01 ixy=0.5"), "{e}");
+    assert!(e.to_string().contains("has a negative principal moment"), "{e}");
+    // On a link that never moves (here the root, as TIAGo's antennas) it does not matter.
+    let text = TREE.replace(
+        "<inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/>",
+        "<inertia ixx=\"0.1\" ixy=\"0.5\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/>",
+    );
+    assert_ne!(text, TREE);
+    assert_eq!(import_urdf(&text, "t.urdf", None).unwrap().dropped, ["base"]);
+}

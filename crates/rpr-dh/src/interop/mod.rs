@@ -1,5 +1,5 @@
 //! Interoperability: export a robot to URDF (ROS, Pinocchio, RViz) and MJCF (MuJoCo),
-//! and import serial-chain URDFs back into DH form.
+//! and import URDFs (a serial arm, or one chain of a tree) back as robots.
 //!
 //! ```
 //! use rpr_dh::{Robot, from_urdf_str, to_mjcf, to_urdf};
@@ -14,21 +14,116 @@
 //! assert!((again.joint(1).dh().unwrap().a - 0.8).abs() < 1e-12);
 //! ```
 //!
-//! ## How the DH chain maps to URDF links
+//! [`import_urdf`] takes one chain of a URDF tree, locks the rest and says what it did;
+//! see "Importing a URDF" below and `docs/interop.md`.
 //!
-//! rpr writes joint i's transform as `T(i-1, i)(q) = pre_i · Motion(q) · post_i`
+//! ## How the chain maps to URDF links
+//!
+//! A joint given by an origin and an axis ([`crate::Geometry::Origin`]) is written as it
+//! is: `<origin xyz rpy>` and `<axis>` with the robot file's numbers, and its URDF link
+//! frame is the robot file's frame i (URDF's own convention).
+//!
+//! A DH joint's transform is `T(i-1, i)(q) = pre_i · Motion(q) · post_i`
 //! ([`crate::Placement`]): `pre_i` brings frame i-1 to the joint's axis frame (whose z is
 //! the joint axis), `Motion` turns about or slides along that z, and `post_i` reaches
 //! DH frame i. A URDF joint moves its child link's frame about an axis fixed in that
-//! frame, so each URDF link frame is the *moved axis frame* `A_i = T(0, i-1) · pre_i · Motion(q_i)`:
+//! frame, so the URDF link frame of a DH joint is the *moved axis frame*
+//! `A_i = T(0, i-1) · pre_i · Motion(q_i)`:
 //!
-//! * joint i's `<origin>` is `post_{i-1} · pre_i` (with `post_0` the identity), its `<axis>` is z;
+//! * joint i's `<origin>` is `post_{i-1} · pre_i` (`post_{i-1}` is the identity for the first
+//!   joint and after an origin joint), its `<axis>` is z;
 //! * link i's inertia, given in DH frame i = `A_i · post_i`, is written with its origin at
-//!   `post_i · com` and its axes turned by `post_i`'s rotation;
-//! * the tool becomes a `fixed` joint at `post_n · tool` to a massless link named `tool`.
+//!   `post_i · com` and its axes turned by `post_i`'s rotation.
 //!
-//! In modified DH `post_i` is the identity, so the URDF link frames are the DH frames;
-//! in standard DH they are the frames *before* each row's constant part.
+//! In modified DH `pre_i` is the whole row and `post_i` the identity, so the URDF link
+//! frames are the DH frames. In standard DH `pre_i = RotZ(theta_i) TransZ(d_i)` and
+//! `post_i = TransX(a_i) RotX(alpha_i)`: the URDF link frame is the row's middle frame,
+//! after the motion along z and before the offset along x.
+//!
+//! The tool becomes a `fixed` joint `tool_joint` at `post_n · tool` (the robot file's
+//! `xyz`/`rpy` when the last joint is an origin joint) to a massless link named `tool`
+//! (in MJCF, a `<site name="tool">`). A base offset ([`crate::Robot::base`]) becomes a
+//! root link `world` with a `fixed` joint `base_joint` to `base_link` (frame 0); none is
+//! written when the base is the identity. In MJCF it is composed into the first body's
+//! `pos` and `quat`.
+//!
+//! ## Importing a URDF
+//!
+//! ### Which chain
+//!
+//! A URDF is a tree of links joined by joints. rpr models serial chains, so the import
+//! takes one path of the tree: from the root link to the *tip* link given to
+//! [`import_urdf`] (`rpr import urdf --tip LINK`). Without a tip it takes the root-to-leaf
+//! path with the most movable joints (revolute, continuous, prismatic, and for counting
+//! also floating, planar and mimic joints). Leaves that tie on the same chain of movable
+//! joints (a UR arm's `ee_link` and `tool0`, fixed to the last link) leave the chain
+//! unique: its tip is then the deepest link common to those leaves (there, `wrist_3_link`).
+//! Leaves that tie on different chains (a Panda's two fingers, a humanoid's hands) make the
+//! choice ambiguous: [`ImportError::AmbiguousChain`] lists the candidate tips.
+//!
+//! ### What happens to the rest of the tree
+//!
+//! Following Pinocchio's `buildReducedModel`:
+//!
+//! * Every joint **off the chain** is locked at q = 0 (whatever its type, `mimic` or not),
+//!   and the subtree behind it is a rigid body at that configuration: its links' masses,
+//!   COMs and inertias are summed (parallel-axis theorem) into the chain link it hangs
+//!   from. A Panda imported to `panda_hand` carries the hand and both fingers in link 7.
+//! * **Fixed joints** on the chain merge their child link into the moving link before
+//!   them (inertias combined the same way). Fixed joints between the root and the first
+//!   movable joint form the **base** (`[base]`, or they fold into the first DH row); the
+//!   links on them, the root link and everything hanging from those never move and are
+//!   **dropped** (their names are in [`UrdfImport::dropped`]). The fixed joints after the
+//!   last movable joint, up to the tip link, form the **tool**.
+//! * The `<axis>` of a fixed, floating or planar joint is ignored, whatever it says
+//!   (`0 0 0` is common). A movable joint on or off the chain needs a nonzero axis.
+//! * `continuous` becomes `revolute` with no position limit. A `mimic`, `floating` or
+//!   `planar` joint *on the chain* is an error naming it (rpr joints are independent, one
+//!   degree of freedom each); choose another tip to lock it.
+//!
+//! ### Output form
+//!
+//! When the chain is a DH chain the robot is written in Craig's modified DH (below), so that
+//! a DH robot file exported by [`crate::to_urdf`] imports to the same rows. Otherwise
+//! (a first joint that no DH row reaches from the root link or from the base, or a
+//! transform that the rows do not rebuild to 1e-12) every joint is an
+//! `origin`/`axis` joint that keeps the URDF's own numbers: the joint's `<origin>` (composed
+//! with the fixed joints merged before it, if any), its `<axis>` normalised, each link's
+//! inertia in the URDF link frame (the `<inertial><origin rpy>` turns the tensor), the
+//! fixed joints before the first movable joint as `[base]`, and the tool an `xyz`/`rpy`
+//! offset to the tip link's frame.
+//!
+//! ### From URDF frames to DH rows
+//!
+//! URDF places each joint's frame `C_i` by an arbitrary `<origin>` in the parent link's
+//! frame and moves it about (or along) an arbitrary `<axis>`. The import first turns each
+//! moving link's frame by the constant rotation `R_a` that takes z onto the axis, so every
+//! joint moves about z of its frame. That leaves, for joint i, the constant transform
+//! `X_i` between consecutive z-axis frames (fixed joints folded in), which factors as
+//!
+//! ```text
+//! X_i = Rz(theta'_i) Tz(d'_i) · Rx(alpha_i) Tx(a_i) · Rz(theta''_i) Tz(d''_i)
+//! ```
+//!
+//! with `x` of the middle frame along the common normal of the two z axes (any normal
+//! when they are parallel). The leading `Rz Tz` commutes with joint i-1's motion about z,
+//! so it moves into the previous row: Craig's row i is
+//! `(alpha_i, a_i, d''_i + d'_{i+1}, theta''_i + theta'_{i+1})` and DH frame i is
+//! `C_i · R_a · Rz(theta'_{i+1}) Tz(d'_{i+1})`. The tool (the fixed joints after the last
+//! moving one) factors the same way. The first row cannot borrow from a previous joint:
+//! its transform from the root link, or else from the base (the fixed joints before it),
+//! must already be a row `Rx(alpha) Tx(a) Rz(theta) Tz(d)`. When a transform already has
+//! that pure form it is used as it is, so a modified-DH robot exported by
+//! [`crate::to_urdf`] imports to the same rows.
+//!
+//! The rows must rebuild every URDF transform to 1e-12 (rounding), else the import uses
+//! the `origin`/`axis` form; angles are returned in (-pi, pi].
+//!
+//! ### Cost
+//!
+//! Reading, choosing the chain and folding the tree are linear in the file's size (every
+//! link and joint is visited a bounded number of times); the robot itself is limited to
+//! [`crate::MAX_JOINTS`] joints.
 //!
 //! ## Gravity
 //!

@@ -1,81 +1,5 @@
 //! Import of URDF trees: the chain from the root link to a tip link, as an rpr robot.
-//!
-//! ## Which chain
-//!
-//! A URDF is a tree of links joined by joints. rpr models serial chains, so the import
-//! takes one path of the tree: from the root link to the *tip* link given to
-//! [`import_urdf`] (`rpr import urdf --tip LINK`). Without a tip it takes the root-to-leaf
-//! path with the most movable joints (revolute, continuous, prismatic, and for counting
-//! also floating, planar and mimic joints). Leaves that tie on the same chain of movable
-//! joints (a UR arm's `ee_link` and `tool0`, fixed to the last link) leave the chain
-//! unique: its tip is then the deepest link common to those leaves (there, `wrist_3_link`).
-//! Leaves that tie on different chains (a Panda's two fingers, a humanoid's hands) make the
-//! choice ambiguous: [`ImportError::AmbiguousChain`] lists the candidate tips.
-//!
-//! ## What happens to the rest of the tree
-//!
-//! Following Pinocchio's `buildReducedModel`:
-//!
-//! * Every joint **off the chain** is locked at q = 0 (whatever its type, `mimic` or not),
-//!   and the subtree behind it is a rigid body at that configuration: its links' masses,
-//!   COMs and inertias are summed (parallel-axis theorem) into the chain link it hangs
-//!   from. A Panda's hand and fingers become part of link 7; a UR arm's `base` frame
-//!   link, sensors and tool frames add what mass they carry.
-//! * **Fixed joints** on the chain merge their child link into the moving link before
-//!   them (inertias combined the same way). Fixed joints between the root and the first
-//!   movable joint form the **base** (`[base]`, or they fold into the first DH row); the
-//!   links on them, the root link and everything hanging from those never move and are
-//!   **dropped** (their names are in [`UrdfImport::dropped`]). The fixed joints after the
-//!   last movable joint, up to the tip link, form the **tool**.
-//! * The `<axis>` of a fixed, floating or planar joint is ignored, whatever it says
-//!   (`0 0 0` is common). A movable joint on or off the chain needs a nonzero axis.
-//! * `continuous` becomes `revolute` with no position limit. A `mimic`, `floating` or
-//!   `planar` joint *on the chain* is an error naming it (rpr joints are independent, one
-//!   degree of freedom each); choose another tip to lock it.
-//!
-//! ## Output form
-//!
-//! When the chain is a DH chain the robot is written in Craig's modified DH (below), so that
-//! a DH robot file exported by [`crate::to_urdf`] imports to the same rows. Otherwise
-//! (a first joint that no DH row reaches from the root link or from the base, or a
-//! transform between two joint axes that does not factor to 1e-9) every joint is an
-//! `origin`/`axis` joint that keeps the URDF's own numbers: the joint's `<origin>` (composed
-//! with the fixed joints merged before it, if any), its `<axis>` normalised, each link's
-//! inertia in the URDF link frame (the `<inertial><origin rpy>` turns the tensor), the
-//! fixed joints before the first movable joint as `[base]`, and the tool an `xyz`/`rpy`
-//! offset to the tip link's frame.
-//!
-//! ## From URDF frames to DH rows
-//!
-//! URDF places each joint's frame `C_i` by an arbitrary `<origin>` in the parent link's
-//! frame and moves it about (or along) an arbitrary `<axis>`. The import first turns each
-//! moving link's frame by the constant rotation `R_a` that takes z onto the axis, so every
-//! joint moves about z of its frame. That leaves, for joint i, the constant transform
-//! `X_i` between consecutive z-axis frames (fixed joints folded in), which factors as
-//!
-//! ```text
-//! X_i = Rz(theta'_i) Tz(d'_i) · Rx(alpha_i) Tx(a_i) · Rz(theta''_i) Tz(d''_i)
-//! ```
-//!
-//! with `x` of the middle frame along the common normal of the two z axes (any normal
-//! when they are parallel). The leading `Rz Tz` commutes with joint i-1's motion about z,
-//! so it moves into the previous row: Craig's row i is
-//! `(alpha_i, a_i, d''_i + d'_{i+1}, theta''_i + theta'_{i+1})` and DH frame i is
-//! `C_i · R_a · Rz(theta'_{i+1}) Tz(d'_{i+1})`. The tool (the fixed joints after the last
-//! moving one) factors the same way. The first row cannot borrow from a previous joint:
-//! its transform from the root link, or else from the base (the fixed joints before it),
-//! must already be a row `Rx(alpha) Tx(a) Rz(theta) Tz(d)`. When a transform already has
-//! that pure form it is used as it is, so a modified-DH robot exported by
-//! [`crate::to_urdf`] imports to the same rows.
-//!
-//! The rows must rebuild every URDF transform to 1e-12 (rounding), else the import uses
-//! the `origin`/`axis` form; angles are returned in (-pi, pi].
-//!
-//! ## Cost
-//!
-//! Reading, choosing the chain and folding the tree are linear in the file's size (every
-//! link and joint is visited a bounded number of times); the robot itself is limited to
-//! [`crate::MAX_JOINTS`] joints.
+//! What it does is documented in the [module docs](crate::interop) ("Importing a URDF").
 
 // The error carries the file, line, element, attribute, value and reason as values; an
 // import fails at most once, so the size of the `Err` does not matter.
@@ -84,7 +8,7 @@
 use std::collections::HashMap;
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, SymmetricEigen, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::xml::{self, Element};
 use super::{read_limit, rpy, z_onto};
@@ -254,7 +178,7 @@ pub enum ImportError {
     /// lower limit above the upper, an invalid inertia, more than [`crate::MAX_JOINTS`]
     /// joints, ...). The rule's location names the file, the URDF line of the joint or link
     /// and the rpr joint.
-    #[error("{source} (in the robot imported from {file})")]
+    #[error("{source}")]
     Robot {
         /// The file name.
         file: String,
@@ -523,6 +447,14 @@ struct Ctx<'f> {
     file: &'f str,
 }
 
+/// The chain as modified-DH rows: the base, each joint's row with its link in the DH frame,
+/// and the tool row.
+struct DhForm {
+    base: Offset,
+    rows: Vec<(DhRow, Link)>,
+    tool: DhRow,
+}
+
 /// Adds link `l`'s inertia `body`, at `frame` in the current moving body's frame, to that
 /// body; before the first moving joint it never moves, and a link with mass is dropped.
 fn add_body(moving: &mut [Moving], dropped: &mut Vec<usize>, l: usize, body: Link, frame: &Isometry3<f64>) {
@@ -711,14 +643,31 @@ impl Ctx<'_> {
         Ok(Offset::new(Vector3::from(xyz), Vector3::from(rpy)))
     }
 
-    /// A link's `<inertial>` in the link's frame (massless when absent).
-    fn inertial(&self, link: &UrdfLink<'_>) -> Result<Link, ImportError> {
+    /// A link's `<inertial>` in the link's frame (massless when absent). A negative mass is
+    /// an error; so is a tensor that is not positive semi-definite when `kept` (the link
+    /// goes into the robot, where a sum with other links could hide it; links that are
+    /// dropped with the root are not checked: TIAGo's antennas have such tensors).
+    fn inertial(&self, link: &UrdfLink<'_>, kept: bool) -> Result<Link, ImportError> {
         let who = format!("link {:?}", link.name);
         let Some(el) = link.el.child("inertial") else { return Ok(Link::MASSLESS) };
         let frame = self.origin(el, &who)?;
         let mass = match el.child("mass") {
             Some(m) => {
-                self.number(m, "value", &who)?.ok_or_else(|| self.missing(m, who.clone(), "<mass value>"))?
+                let v = self
+                    .number(m, "value", &who)?
+                    .ok_or_else(|| self.missing(m, who.clone(), "<mass value>"))?;
+                if v < 0.0 {
+                    // Checked here: merged into another link, it could hide behind its mass.
+                    let text = m.attr("value").unwrap_or("");
+                    return Err(self.bad(
+                        m,
+                        &who,
+                        "<mass value>".into(),
+                        text,
+                        "is negative; a mass must be >= 0 kg",
+                    ));
+                }
+                v
             }
             None => 0.0,
         };
@@ -728,7 +677,22 @@ impl Ctx<'_> {
                 for (o, k) in v.iter_mut().zip(["ixx", "ixy", "ixz", "iyy", "iyz", "izz"]) {
                     *o = self.number(i, k, &who)?.unwrap_or(0.0);
                 }
-                Matrix3::new(v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5])
+                let t = Matrix3::new(v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5]);
+                let tol = 1e-9 * t.abs().max();
+                if kept && SymmetricEigen::new(t).eigenvalues.iter().any(|&e| e < -tol) {
+                    let text = format!(
+                        "ixx={} ixy={} ixz={} iyy={} iyz={} izz={}",
+                        v[0], v[1], v[2], v[3], v[4], v[5]
+                    );
+                    return Err(self.bad(
+                        i,
+                        &who,
+                        "<inertia>".into(),
+                        &text,
+                        "has a negative principal moment; an inertia tensor must be positive semi-definite",
+                    ));
+                }
+                t
             }
             None => Matrix3::zeros(),
         };
@@ -983,7 +947,7 @@ impl Ctx<'_> {
             let next = path.get(k).copied();
             // This link and the subtrees hanging from it off the chain, as one rigid body at
             // q = 0, in the frame of the body they move with.
-            let own = self.inertial(&tree.links[link])?;
+            let own = self.inertial(&tree.links[link], !moving.is_empty())?;
             add_body(&mut moving, &mut dropped, link, own, &acc);
             let mut stack: Vec<(usize, Isometry3<f64>)> = Vec::new();
             let mut hang = |stack: &mut Vec<_>, j: usize, at: &Isometry3<f64>| {
@@ -1000,7 +964,7 @@ impl Ctx<'_> {
                 for &j in &tree.children[l] {
                     hang(&mut stack, j, &t);
                 }
-                let body = self.inertial(&tree.links[l])?;
+                let body = self.inertial(&tree.links[l], !moving.is_empty())?;
                 add_body(&mut moving, &mut dropped, l, body, &t);
             }
         }
@@ -1039,7 +1003,7 @@ impl Ctx<'_> {
 
     /// The chain as modified-DH rows, when it is a DH chain: the base, each joint's row
     /// and its link moved into the DH frame, and the tool row.
-    fn dh_rows(&self, tree: &Tree<'_>, chain: &Chain) -> Option<(Offset, Vec<(DhRow, Link)>, DhRow)> {
+    fn dh_rows(&self, tree: &Tree<'_>, chain: &Chain) -> Option<DhForm> {
         let n = chain.moving.len();
         let turn = |q: UnitQuaternion<f64>| Isometry3::from_parts(Translation3::identity(), q);
         // Turn each moving frame so that its joint moves about z: C'_i = C_i R_a.
@@ -1086,7 +1050,7 @@ impl Ctx<'_> {
             rows.push((dh, link));
         }
         let t = tool_split.row;
-        Some((base, rows, DhRow::new(wrap(t.alpha), t.a + 0.0, t.d + 0.0, wrap(t.theta))))
+        Some(DhForm { base, rows, tool: DhRow::new(wrap(t.alpha), t.a + 0.0, t.d + 0.0, wrap(t.theta)) })
     }
 
     fn robot(&self, root: &Element, tree: &Tree<'_>, chain: Chain) -> Result<UrdfImport, ImportError> {
@@ -1101,7 +1065,7 @@ impl Ctx<'_> {
             let j = &tree.joints[m.joint];
             let kind = if j.kind == Kind::Prismatic { JointKind::Prismatic } else { JointKind::Revolute };
             let (geometry, link) = match &dh {
-                Some((_, rows, _)) => (Geometry::Dh(rows[i].0), rows[i].1),
+                Some(f) => (Geometry::Dh(f.rows[i].0), f.rows[i].1),
                 None => {
                     // The axis was normalised when read.
                     let origin = Origin { offset: m.offset, axis: Unit::new_unchecked(j.axis) };
@@ -1111,7 +1075,7 @@ impl Ctx<'_> {
             joints.push(Joint { name: j.name.to_string(), kind, geometry, limits: self.limits(j)?, link });
         }
         let (base, tool) = match &dh {
-            Some((base, _, tool)) => (*base, Tool::Dh(*tool)),
+            Some(f) => (f.base, Tool::Dh(f.tool)),
             None => (chain.base_offset, Tool::Offset(chain.tool_offset)),
         };
         // Errors and warnings name the URDF line of the joint (limits) or of its link (mass data).
