@@ -363,3 +363,48 @@ fn a_negative_mass_or_a_non_psd_inertia_is_an_error_even_off_the_chain() {
     assert_ne!(text, TREE);
     assert_eq!(import_urdf(&text, "t.urdf", None).unwrap().dropped, ["base"]);
 }
+
+#[test]
+fn deep_and_wide_trees_import_in_one_pass() {
+    // One revolute joint, then a chain of 10 000 fixed joints (the tool) and, off the chain, a
+    // locked branch 10 000 links deep and 10 000 fixed leaves: nothing recurses, and the text
+    // is scanned once (line numbers were found by rescanning it from the start per element).
+    let n = 10_000;
+    let mut s = String::from("<robot name=\"deep\">\n<link name=\"root\"/>\n<link name=\"a\"/>\n");
+    s += "<joint name=\"q\" type=\"revolute\"><parent link=\"root\"/><child link=\"a\"/><axis xyz=\"0 0 1\"/></joint>\n";
+    let link =
+        |name: String| format!("<link name=\"{name}\"><inertial><mass value=\"0.5\"/></inertial></link>\n");
+    let fixed = |name: String, parent: &str, child: &str, x: f64| {
+        format!(
+            "<joint name=\"{name}\" type=\"fixed\"><parent link=\"{parent}\"/><child link=\"{child}\"/><origin xyz=\"{x} 0 0\"/></joint>\n"
+        )
+    };
+    let mut parent = "a".to_string();
+    for i in 0..n {
+        s += &link(format!("t{i}"));
+        s += &fixed(format!("tf{i}"), &parent, &format!("t{i}"), 0.001);
+        parent = format!("t{i}");
+    }
+    parent = "a".to_string();
+    for i in 0..n {
+        s += &link(format!("b{i}"));
+        s += &format!(
+            "<joint name=\"bj{i}\" type=\"continuous\"><parent link=\"{parent}\"/><child link=\"b{i}\"/><axis xyz=\"0 1 0\"/></joint>\n"
+        );
+        parent = format!("b{i}");
+        s += &link(format!("w{i}"));
+        s += &fixed(format!("wf{i}"), "a", &format!("w{i}"), 0.0);
+    }
+    s += "</robot>\n";
+    // The locked branch has 10 000 movable joints, more than the chain to the tool: name the tip.
+    let t = import_urdf(&s, "deep.urdf", Some(&format!("t{}", n - 1))).unwrap();
+    assert_eq!(t.robot.dof(), 1);
+    assert_eq!(t.locked.len(), n);
+    // Every link but the root moves with q: 3 n links of 0.5 kg.
+    assert!((t.robot.total_mass() - 0.5 * 3.0 * n as f64).abs() < 1e-9);
+    // The tool: 10 000 steps of 1 mm along x.
+    assert!((t.robot.tool_transform().translation.vector.x - 0.001 * n as f64).abs() < 1e-9);
+    // Without a tip, the longest chain is the locked branch: 10 001 joints, more than rpr takes.
+    let e = import_urdf(&s, "deep.urdf", None).unwrap_err();
+    assert!(e.to_string().ends_with("value 10001 joints is more than the 64 joints rpr supports"), "{e}");
+}
