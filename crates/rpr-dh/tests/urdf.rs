@@ -405,6 +405,7 @@ fn other_import_errors_name_what_is_wrong() {
     let cases: Vec<(String, &str)> = vec![
         ("<robot><link name=\"a\">\n</robot>".into(), "bad.urdf:2:"),
         ("<sdf/>".into(), "the root element is <sdf>"),
+        ("<robot name=\"empty\"/>".into(), "bad.urdf: the URDF has no <link>"),
         (
             format!("{HEAD}{}</robot>", joint("j", "revolute", "a", "zz", "")),
             "its child link \"zz\" is not defined",

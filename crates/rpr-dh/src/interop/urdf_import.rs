@@ -787,6 +787,7 @@ impl Ctx<'_> {
         let roots: Vec<usize> = (0..links.len()).filter(|&l| parent_joint[l].is_none()).collect();
         let root_link = match roots.as_slice() {
             [one] => *one,
+            [] if links.is_empty() => return Err(self.not_a_tree("the URDF has no <link>".into())),
             [] => {
                 return Err(self.not_a_tree(
                     "every link is some joint's child, so the joints form a cycle and there is no root link"
