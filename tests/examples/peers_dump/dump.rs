@@ -11,6 +11,7 @@ use nalgebra::Isometry3;
 use proptest::strategy::{Strategy, ValueTree};
 use proptest::test_runner::TestRunner;
 use rpr_dh::Robot;
+use rpr_tests::SplitMix64 as Rng;
 use serde_json::{Value, json};
 
 /// What to write.
@@ -27,24 +28,6 @@ pub struct DumpOptions {
 impl Default for DumpOptions {
     fn default() -> Self {
         DumpOptions { random: 10, states: 100, seed: 452 }
-    }
-}
-
-/// splitmix64: reproducible uniform numbers without another dependency.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
     }
 }
 
@@ -186,7 +169,7 @@ fn states(robot: &Robot, n: usize, rng: &mut Rng, with_links: bool) -> Result<Ve
 /// only the tool pose is compared for FK (`link_frames` is empty).
 pub fn dump(dir: &Path, opts: DumpOptions) -> Result<Vec<String>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let mut rng = Rng(opts.seed);
+    let mut rng = Rng::new(opts.seed);
     let mut all: Vec<(String, Robot, String, bool)> = robots(opts.random)
         .into_iter()
         .map(|(n, r)| {
