@@ -1,7 +1,8 @@
 # Sourced by scripts/peers/pinocchio-urdf-bench.sh and scripts/peers/import-bench-robots.sh:
 # a cache venv with Pinocchio 4.1 (C++ headers and the compiled URDF parser), Eigen, the
 # urdfdom headers and example-robot-data (the URDFs of the benchmarked arms), all from PyPI.
-# Sets BENCH_VENV, BENCH_PREFIX (the wheels' cmeel.prefix) and ERD_ROBOTS (the URDFs).
+# Sets BENCH_VENV, BENCH_PREFIX (the wheels' cmeel.prefix), ERD_ROBOTS (the URDFs) and
+# BENCH_ARMS (name|URDF under ERD_ROBOTS|tip link: the arms of configs/NAME.toml).
 #
 # Environment: RPR_BENCH_PY (default ~/.cache/rpr-bench-py); the versions below can be
 # overridden with PIN_VERSION, EIGEN_VERSION, URDFDOM_HEADERS_VERSION, ERD_VERSION.
@@ -32,3 +33,7 @@ ERD_ROBOTS="$BENCH_PREFIX/share/example-robot-data/robots"
 for need in include/pinocchio include/eigen3 include/urdfdom_headers lib/libpinocchio_parsers.so share/example-robot-data/robots; do
   [ -e "$BENCH_PREFIX/$need" ] || { echo "bench-venv: $BENCH_PREFIX/$need not found" >&2; exit 1; }
 done
+BENCH_ARMS=(
+  "ur5|ur_description/urdf/ur5_robot.urdf|tool0"
+  "panda|panda_description/urdf/panda.urdf|panda_link8"
+)

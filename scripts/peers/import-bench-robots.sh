@@ -38,12 +38,15 @@ fi
 [ -n "$REV" ] || REV="$(git -C "$ROOT" describe --always --dirty 2>/dev/null || echo '?')"
 "$RPR" import --help | grep -q -- '--tip' || { echo "import-bench-robots.sh: $RPR has no 'import urdf --tip'" >&2; exit 1; }
 
-ARMS=(
-  "ur5|UR5|ur_description/urdf/ur5_robot.urdf|tool0|the tool flange (the URDF: 'Frame coincident with all-zeros TCP on UR controller'); ee_link is the legacy x-forward frame"
-  "panda|Franka Emika Panda|panda_description/urdf/panda.urdf|panda_link8|the flange, 0.107 m along joint 7's axis; the hand (panda_hand, fingers locked at 0) is a tool on it, its mass folded into link 7 as Pinocchio's buildReducedModel does"
+# Why each tip (bench-venv.sh's BENCH_ARMS names the arms, their URDFs and tips).
+declare -A TITLE=([ur5]="UR5" [panda]="Franka Emika Panda")
+declare -A WHY=(
+  [ur5]="the tool flange (the URDF: 'Frame coincident with all-zeros TCP on UR controller'); ee_link is the legacy x-forward frame"
+  [panda]="the flange, 0.107 m along joint 7's axis; the hand (panda_hand, fingers locked at 0) is a tool on it, its mass folded into link 7 as Pinocchio's buildReducedModel does"
 )
-for arm in "${ARMS[@]}"; do
-  IFS='|' read -r name title rel tip why <<<"$arm"
+for arm in "${BENCH_ARMS[@]}"; do
+  IFS='|' read -r name rel tip <<<"$arm"
+  title="${TITLE[$name]}" why="${WHY[$name]}"
   urdf="$ERD_ROBOTS/$rel"
   tmp="$(mktemp)"
   "$RPR" import urdf "$urdf" --tip "$tip" --out "$tmp" 2>"$tmp.log" || { cat "$tmp.log" >&2; exit 1; }
