@@ -19,7 +19,7 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use rpr_dh::{Robot, check_len};
 
 use crate::DynError;
-use crate::workspace::{DynWorkspace, cross, place};
+use crate::workspace::{Body, DynWorkspace, Node, cross, place};
 
 /// The mass matrix `M(q)` (n×n, symmetric positive definite for a chain whose every
 /// sub-chain has mass; entries in kg, kg m, kg m^2) into the workspace. Allocates nothing.
@@ -53,87 +53,109 @@ pub fn crba_alloc(robot: &Robot, q: &[f64]) -> Result<DMatrix<f64>, DynError> {
 /// known, then the composite is moved into the parent's frame. Two shortcuts that change
 /// no value: the composite of the whole chain is only needed for `M_11` (one quadratic
 /// form), and a force carried down to joint 1 is only needed for one component.
+///
+/// Chains of up to 8 joints run a copy of the loops compiled for their length (see
+/// `workspace::by_dof`).
 #[inline(always)]
 pub(crate) fn composite(ws: &mut DynWorkspace) {
     let n = ws.bodies.len();
+    let (bodies, nodes, mass) = (&ws.bodies[..], &ws.nodes[..], ws.mass.as_mut_slice());
+    crate::workspace::by_dof!(n, |k| composite_in(&bodies[..k], &nodes[..k], &mut mass[..k * k]));
+}
+
+/// [`composite`] on `n` bodies and nodes; `mass` is M, column-major (`M_rc` at `r + c n`).
+#[inline(always)]
+fn composite_in(bodies: &[Body], nodes: &[Node], mass: &mut [f64]) {
+    let n = bodies.len();
     let last = n - 1;
-    let lb = &ws.bodies[last];
+    let lb = &bodies[last];
     let (mut cm, mut ch, mut ci) = (lb.mass, lb.h, lb.io);
     if n == 1 {
-        ws.mass[(0, 0)] = if lb.revolute { ci[(2, 2)] } else { cm };
+        mass[0] = if lb.revolute { ci[(2, 2)] } else { cm };
         return;
     }
-    let mut i = last;
-    loop {
-        column(ws, i, cm, &ch, &ci);
+    for i in (1..=last).rev() {
+        column(bodies, nodes, mass, i, cm, &ch, &ci);
         // Move the composite (cm, ch, ci) of bodies i..n from J_i to J_{i-1}.
-        let (child, cb) = (&ws.nodes[i], &ws.bodies[i]);
+        let (child, cb) = (&nodes[i], &bodies[i]);
         let p = child.p;
         let hr = cb.rot(child, &ch);
-        let hp = hr.dot(&p);
-        let diag = 2.0 * hp + cm * p.norm_squared();
-        let b = &ws.bodies[i - 1];
+        // With u = h_r + m p / 2: p h_rᵀ + h_r pᵀ + m p pᵀ = p uᵀ + u pᵀ and
+        // 2 (h_r·p) + m |p|² = 2 p·u, so I' = R I Rᵀ + 2 (p·u) E − (p uᵀ + u pᵀ).
+        let u = hr + p * (0.5 * cm);
+        let (px, py, pz) = (p.x * u.x, p.y * u.y, p.z * u.z);
+        let b = &bodies[i - 1];
         if i == 1 {
             // Only M_11 is left: (R ci Rᵀ)_zz is the quadratic form of R's last row.
-            ws.mass[(0, 0)] = if b.revolute {
+            mass[0] = if b.revolute {
                 let rz = cb.rot_row_z(child);
-                rz.dot(&(ci * rz)) + diag - 2.0 * p.z * hr.z - cm * p.z * p.z + b.io[(2, 2)]
+                rz.dot(&(ci * rz)) + 2.0 * (px + py) + b.io[(2, 2)]
             } else {
                 cm + b.mass
             };
             return;
         }
         let ir = cb.rot_sym(child, &ci);
-        // I' = R I Rᵀ + 2 (h_r·p) E − (p h_rᵀ + h_r pᵀ) + m (|p|² E − p pᵀ)
-        let e = |r: usize, c: usize| -(p[r] * hr[c] + hr[r] * p[c]) - cm * p[r] * p[c];
-        let (xx, yy, zz) =
-            (ir[(0, 0)] + diag + e(0, 0), ir[(1, 1)] + diag + e(1, 1), ir[(2, 2)] + diag + e(2, 2));
-        let (xy, xz, yz) = (ir[(0, 1)] + e(0, 1), ir[(0, 2)] + e(0, 2), ir[(1, 2)] + e(1, 2));
-        ci = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz) + b.io;
+        let io = &b.io;
+        let xx = ir[(0, 0)] + 2.0 * (py + pz) + io[(0, 0)];
+        let yy = ir[(1, 1)] + 2.0 * (px + pz) + io[(1, 1)];
+        let zz = ir[(2, 2)] + 2.0 * (px + py) + io[(2, 2)];
+        let xy = ir[(0, 1)] - (p.x * u.y + u.x * p.y) + io[(0, 1)];
+        let xz = ir[(0, 2)] - (p.x * u.z + u.x * p.z) + io[(0, 2)];
+        let yz = ir[(1, 2)] - (p.y * u.z + u.y * p.z) + io[(1, 2)];
+        ci = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
         ch = hr + p * cm + b.h;
         cm += b.mass;
-        i -= 1;
     }
 }
 
 /// Column (and row) i >= 1 of M from the composite inertia of bodies i..n in `J_i`.
 #[inline(always)]
-fn column(ws: &mut DynWorkspace, i: usize, cm: f64, ch: &Vector3<f64>, ci: &Matrix3<f64>) {
-    let m = &mut ws.mass;
+fn column(
+    bodies: &[Body],
+    nodes: &[Node],
+    m: &mut [f64],
+    i: usize,
+    cm: f64,
+    ch: &Vector3<f64>,
+    ci: &Matrix3<f64>,
+) {
+    let n = bodies.len();
+    let mut set = |r: usize, c: usize, v: f64| {
+        m[r + c * n] = v;
+        m[c + r * n] = v;
+    };
     // F = I^c S_i as (f, t): force and moment about the origin of J_i.
-    let (mut f, mut t) = if ws.bodies[i].revolute {
+    let (mut f, mut t) = if bodies[i].revolute {
         (Vector3::new(-ch.y, ch.x, 0.0), ci.column(2).into_owned())
     } else {
         (Vector3::new(0.0, 0.0, cm), Vector3::new(ch.y, -ch.x, 0.0))
     };
-    m[(i, i)] = if ws.bodies[i].revolute { t.z } else { f.z };
+    set(i, i, if bodies[i].revolute { t.z } else { f.z });
     for j in (1..i).rev() {
-        let (below, bb) = (&ws.nodes[j + 1], &ws.bodies[j + 1]);
-        let rf = bb.rot(below, &f);
-        t = bb.rot(below, &t) + cross(&below.p, &rf);
+        let (below, bb) = (&nodes[j + 1], &bodies[j + 1]);
+        let [rf, rt] = bb.rot_n(below, [&f, &t]);
+        t = rt + cross(&below.p, &rf);
         f = rf;
-        let mij = if ws.bodies[j].revolute { t.z } else { f.z };
-        m[(i, j)] = mij;
-        m[(j, i)] = mij;
+        set(i, j, if bodies[j].revolute { t.z } else { f.z });
     }
     // Joint 1: one component of the force carried into J_1.
-    let (below, bb) = (&ws.nodes[1], &ws.bodies[1]);
-    if bb.general {
+    let (below, bb) = (&nodes[1], &bodies[1]);
+    if bb.general() {
         let rf = bb.rot(below, &f);
-        let mi0 = if ws.bodies[0].revolute {
+        let mi0 = if bodies[0].revolute {
             bb.rot_row_z(below).dot(&t) + below.p.x * rf.y - below.p.y * rf.x
         } else {
             rf.z
         };
-        m[(i, 0)] = mi0;
-        m[(0, i)] = mi0;
+        set(i, 0, mi0);
         return;
     }
     let (s, c) = (below.s, below.c);
     let fx = c * f.x - s * f.y;
     let fy_ = s * f.x + c * f.y;
     let rfz = bb.sa * fy_ + bb.ca * f.z;
-    let mi0 = if ws.bodies[0].revolute {
+    let mi0 = if bodies[0].revolute {
         let rfy = bb.ca * fy_ - bb.sa * f.z;
         let ty_ = s * t.x + c * t.y;
         let rtz = bb.sa * ty_ + bb.ca * t.z;
@@ -141,6 +163,5 @@ fn column(ws: &mut DynWorkspace, i: usize, cm: f64, ch: &Vector3<f64>, ci: &Matr
     } else {
         rfz
     };
-    m[(i, 0)] = mi0;
-    m[(0, i)] = mi0;
+    set(i, 0, mi0);
 }

@@ -174,9 +174,7 @@ pub(crate) fn outward<const VEL: bool, const ACC: bool>(
         let qddi = if ACC { qdd[i] } else { 0.0 };
         if VEL {
             let ap = a + cross(&wd, p) + cross(&w, &cross(&w, p));
-            let wl = b.rot_t(node, &w);
-            let wdl = b.rot_t(node, &wd);
-            let al = b.rot_t(node, &ap);
+            let [wl, wdl, al] = b.rot_t_n(node, [&w, &wd, &ap]);
             if b.revolute {
                 w = Vector3::new(wl.x, wl.y, wl.z + qdi);
                 wd = Vector3::new(wdl.x + wl.y * qdi, wdl.y - wl.x * qdi, wdl.z + qddi);
@@ -190,8 +188,7 @@ pub(crate) fn outward<const VEL: bool, const ACC: bool>(
         } else if ACC {
             // No velocity: w = 0 throughout; wd and a only from qdd and gravity.
             let ap = a + cross(&wd, p);
-            wd = b.rot_t(node, &wd);
-            a = b.rot_t(node, &ap);
+            [wd, a] = b.rot_t_n(node, [&wd, &ap]);
             if b.revolute {
                 wd.z += qddi;
             } else {
@@ -240,9 +237,9 @@ pub(crate) fn inward(ws: &mut DynWorkspace) {
     for i in (0..last).rev() {
         let node = &ws.nodes[i];
         let (child, cb) = (&ws.nodes[i + 1], &ws.bodies[i + 1]);
-        let rf = cb.rot(child, &fc);
+        let [rf, rn] = cb.rot_n(child, [&fc, &nc]);
         let f = node.f + rf;
-        let m = node.n + cb.rot(child, &nc) + cross(&child.p, &rf);
+        let m = node.n + rn + cross(&child.p, &rf);
         ws.tau[i] = if ws.bodies[i].revolute { m.z } else { f.z };
         fc = f;
         nc = m;

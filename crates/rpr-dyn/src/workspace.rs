@@ -21,18 +21,72 @@ use crate::DynError;
 /// `TransX(a_i) RotX(alpha_i)` moves into the next row, so standard tables are too; so is
 /// any URDF origin that happens to have Craig's form. Rotations by the DH form cost 12
 /// flops, by the general form 21. The link data are moved into `J_i` once.
+/// How a body's placement rotation is applied: `R = RotX(alpha) RotZ(theta)` (DH) with
+/// the twist's quarter turns recognised, so that `RotX` costs sign flips and swaps instead
+/// of multiplications (a twist within 1e-15 of 0, ±pi/2 or pi is taken as exact, as
+/// rpr-kin's FK does; rpr-dh snaps recognised rows onto those angles), or `R0 RotZ(q)`
+/// (general).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Form {
+    /// DH, alpha = 0: `R = RotZ(theta)`.
+    Zero,
+    /// DH, alpha = +pi/2 (sin 1, cos 0).
+    Up,
+    /// DH, alpha = -pi/2 (sin -1, cos 0).
+    Down,
+    /// DH, alpha = pi (sin 0, cos -1).
+    Half,
+    /// DH, any other twist (`sa`, `ca`).
+    Twist,
+    /// A general placement rotation `r0`.
+    General,
+}
+
+impl Form {
+    /// The form of a DH twist, and its (sin, cos) (exact for the recognised angles).
+    fn of_twist(alpha: f64) -> (Form, f64, f64) {
+        let (sa, ca) = alpha.sin_cos();
+        if alpha == 0.0 {
+            (Form::Zero, 0.0, 1.0)
+        } else if ca.abs() < 1e-15 {
+            if sa > 0.0 { (Form::Up, 1.0, 0.0) } else { (Form::Down, -1.0, 0.0) }
+        } else if sa.abs() < 1e-15 && ca < 0.0 {
+            (Form::Half, 0.0, -1.0)
+        } else {
+            (Form::Twist, sa, ca)
+        }
+    }
+}
+
+/// Constant data of body i, expressed in its *motion frame* `J_i` (rpr-dh's
+/// [`MotionChain`](rpr_dh::MotionChain) frame `M_i`), in which the joint axis is z and
+/// the transform from `J_{i-1}` is a constant placement followed by the joint's motion.
+/// Two forms:
+///
+/// ```text
+/// DH:       T(J_{i-1}, J_i) = RotX(alpha) · TransX(a) · RotZ(theta) · TransZ(d)
+/// general:  T(J_{i-1}, J_i) = (R0, p0) · RotZ(q) or TransZ(q)
+/// ```
+///
+/// with the joint variable added to `theta` (revolute) or `d` (prismatic) in the first.
+/// Modified DH rows are of the DH form (`J_i` = frame i); a standard row's
+/// `TransX(a_i) RotX(alpha_i)` moves into the next row, so standard tables are too; so is
+/// any URDF origin that happens to have Craig's form. Rotations by the DH form cost 12
+/// flops (6 for a twist of 0, ±pi/2 or pi: see [`Form`]), by the general form 21. The
+/// link data are moved into `J_i` once.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Body {
     /// Revolute (true) or prismatic (false).
     pub revolute: bool,
-    /// The placement is a general rotation `r0` (else the DH form with `sa`, `ca`).
-    pub general: bool,
+    /// How the rotation is applied (the placement is general iff `Form::General`).
+    pub form: Form,
     /// The placement's rotation (general form; `RotX(alpha)` for the DH form).
     pub r0: Matrix3<f64>,
     /// Change of the origin of `J_i` per unit of a prismatic joint's variable, in
     /// `J_{i-1}`: the joint axis, `R0 z`.
     pub pz: Vector3<f64>,
-    /// sin, cos of the canonical twist alpha, and its squares and product.
+    /// sin, cos of the canonical twist alpha (exact for the forms of [`Form`]), and their
+    /// squares and product.
     pub sa: f64,
     pub ca: f64,
     pub sa2: f64,
@@ -54,31 +108,84 @@ pub(crate) struct Body {
 }
 
 impl Body {
+    /// True when the placement is a general rotation (not a DH row).
+    #[inline(always)]
+    pub fn general(&self) -> bool {
+        self.form == Form::General
+    }
+
     /// `R v` with `R` the rotation of `J_i` in `J_{i-1}`: `RotX(alpha) RotZ(theta)` (DH)
     /// or `R0 RotZ(q)` (general).
     #[inline(always)]
     pub fn rot(&self, node: &Node, v: &Vector3<f64>) -> Vector3<f64> {
+        let [r] = self.rot_n(node, [v]);
+        r
+    }
+
+    /// `R v` for each of `N` vectors, with one dispatch on the form for all of them.
+    #[inline(always)]
+    pub fn rot_n<const N: usize>(&self, node: &Node, vs: [&Vector3<f64>; N]) -> [Vector3<f64>; N] {
         let (s, c) = (node.s, node.c);
-        let ux = c * v.x - s * v.y;
-        let uy = s * v.x + c * v.y;
-        if self.general {
-            self.r0 * Vector3::new(ux, uy, v.z)
-        } else {
-            Vector3::new(ux, self.ca * uy - self.sa * v.z, self.sa * uy + self.ca * v.z)
+        // RotZ(theta) v, as (x, y) and the unchanged z.
+        let z = move |v: &Vector3<f64>| (c * v.x - s * v.y, s * v.x + c * v.y, v.z);
+        match self.form {
+            Form::Zero => vs.map(|v| {
+                let (x, y, z) = z(v);
+                Vector3::new(x, y, z)
+            }),
+            Form::Up => vs.map(|v| {
+                let (x, y, z) = z(v);
+                Vector3::new(x, -z, y)
+            }),
+            Form::Down => vs.map(|v| {
+                let (x, y, z) = z(v);
+                Vector3::new(x, z, -y)
+            }),
+            Form::Half => vs.map(|v| {
+                let (x, y, z) = z(v);
+                Vector3::new(x, -y, -z)
+            }),
+            Form::Twist => {
+                let (sa, ca) = (self.sa, self.ca);
+                vs.map(|v| {
+                    let (x, y, z) = z(v);
+                    Vector3::new(x, ca * y - sa * z, sa * y + ca * z)
+                })
+            }
+            Form::General => vs.map(|v| {
+                let (x, y, z) = z(v);
+                self.r0 * Vector3::new(x, y, z)
+            }),
         }
     }
 
     /// `Rᵀ v`.
     #[inline(always)]
     pub fn rot_t(&self, node: &Node, v: &Vector3<f64>) -> Vector3<f64> {
+        let [r] = self.rot_t_n(node, [v]);
+        r
+    }
+
+    /// `Rᵀ v` for each of `N` vectors, with one dispatch on the form for all of them.
+    #[inline(always)]
+    pub fn rot_t_n<const N: usize>(&self, node: &Node, vs: [&Vector3<f64>; N]) -> [Vector3<f64>; N] {
         let (s, c) = (node.s, node.c);
-        if self.general {
-            let u = self.r0.tr_mul(v);
-            Vector3::new(c * u.x + s * u.y, c * u.y - s * u.x, u.z)
-        } else {
-            let uy = self.ca * v.y + self.sa * v.z;
-            let uz = self.ca * v.z - self.sa * v.y;
-            Vector3::new(c * v.x + s * uy, c * uy - s * v.x, uz)
+        // RotZ(theta)ᵀ (x, y, z).
+        let z = move |x: f64, y: f64, z: f64| Vector3::new(c * x + s * y, c * y - s * x, z);
+        match self.form {
+            Form::Zero => vs.map(|v| z(v.x, v.y, v.z)),
+            // RotX(alpha)ᵀ v = (x, ca y + sa z, ca z - sa y).
+            Form::Up => vs.map(|v| z(v.x, v.z, -v.y)),
+            Form::Down => vs.map(|v| z(v.x, -v.z, v.y)),
+            Form::Half => vs.map(|v| z(v.x, -v.y, -v.z)),
+            Form::Twist => {
+                let (sa, ca) = (self.sa, self.ca);
+                vs.map(|v| z(v.x, ca * v.y + sa * v.z, ca * v.z - sa * v.y))
+            }
+            Form::General => vs.map(|v| {
+                let u = self.r0.tr_mul(v);
+                z(u.x, u.y, u.z)
+            }),
         }
     }
 
@@ -86,7 +193,7 @@ impl Body {
     #[inline(always)]
     pub fn rot_row_z(&self, node: &Node) -> Vector3<f64> {
         let (s, c) = (node.s, node.c);
-        if self.general {
+        if self.general() {
             let r = &self.r0;
             Vector3::new(r[(2, 0)] * c + r[(2, 1)] * s, r[(2, 1)] * c - r[(2, 0)] * s, r[(2, 2)])
         } else {
@@ -99,7 +206,7 @@ impl Body {
     pub fn rot_matrix(&self, node: &Node) -> Matrix3<f64> {
         let (s, c, sa, ca) = (node.s, node.c, self.sa, self.ca);
         let rz = Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
-        if self.general {
+        if self.general() {
             self.r0 * rz
         } else {
             Matrix3::new(c, -s, 0.0, ca * s, ca * c, -sa, sa * s, sa * c, ca)
@@ -107,11 +214,11 @@ impl Body {
     }
 
     /// `R S Rᵀ` for a symmetric `S`: a rotation about z by theta, then about x by alpha,
-    /// each acting on a 2×2 block and a 2-vector of the tensor (DH); `M S Mᵀ` with
-    /// `M = R` (general).
+    /// each acting on a 2×2 block and a 2-vector of the tensor (DH; the quarter and half
+    /// twists of [`Form`] only move and negate entries); `M S Mᵀ` with `M = R` (general).
     #[inline(always)]
     pub fn rot_sym(&self, node: &Node, m: &Matrix3<f64>) -> Matrix3<f64> {
-        if self.general {
+        if self.general() {
             let r = self.rot_matrix(node);
             let out = r * m * r.transpose();
             return (out + out.transpose()) * 0.5;
@@ -127,13 +234,23 @@ impl Body {
         let xz1 = c * xz - s * yz;
         let yz1 = s * xz + c * yz;
         // RotX(alpha): the y-z block and the (xy, xz) vector turn.
-        let (ca2, sa2, sca) = (self.ca2, self.sa2, self.sca);
-        let cross_term = 2.0 * sca * yz1;
-        let yy2 = ca2 * yy1 - cross_term + sa2 * zz;
-        let zz2 = sa2 * yy1 + cross_term + ca2 * zz;
-        let yz2 = sca * (yy1 - zz) + (ca2 - sa2) * yz1;
-        let xy2 = self.ca * xy1 - self.sa * xz1;
-        let xz2 = self.sa * xy1 + self.ca * xz1;
+        let (yy2, zz2, yz2, xy2, xz2) = match self.form {
+            Form::Zero => (yy1, zz, yz1, xy1, xz1),
+            Form::Up => (zz, yy1, -yz1, -xz1, xy1),
+            Form::Down => (zz, yy1, -yz1, xz1, -xy1),
+            Form::Half => (yy1, zz, yz1, -xy1, -xz1),
+            _ => {
+                let (ca2, sa2, sca) = (self.ca2, self.sa2, self.sca);
+                let cross_term = 2.0 * sca * yz1;
+                (
+                    ca2 * yy1 - cross_term + sa2 * zz,
+                    sa2 * yy1 + cross_term + ca2 * zz,
+                    sca * (yy1 - zz) + (ca2 - sa2) * yz1,
+                    self.ca * xy1 - self.sa * xz1,
+                    self.sa * xy1 + self.ca * xz1,
+                )
+            }
+        };
         Matrix3::new(xx1, xy2, xz2, xy2, yy2, yz2, xz2, yz2, zz2)
     }
 }
@@ -216,22 +333,21 @@ impl DynWorkspace {
             let (c, ic) = chain.link_in_motion_frame(i, &link.com, &link.inertia);
             let io = ic + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * link.mass;
             let revolute = joint.kind == JointKind::Revolute;
-            let (general, r0, p0, alpha, theta) = match chain.rows[i] {
+            let (form, sa, ca, r0, p0, theta) = match chain.rows[i] {
                 MotionRow::Dh { alpha, a, theta, d } => {
-                    let (sa, ca) = alpha.sin_cos();
+                    let (form, sa, ca) = Form::of_twist(alpha);
                     let r0 = Matrix3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
-                    (false, r0, Vector3::new(a, -sa * d, ca * d), alpha, theta)
+                    (form, sa, ca, r0, Vector3::new(a, -sa * d, ca * d), theta)
                 }
                 MotionRow::General(p) => {
                     let r0 = *p.rotation.to_rotation_matrix().matrix();
-                    (true, r0, p.translation.vector, 0.0, 0.0)
+                    (Form::General, 0.0, 1.0, r0, p.translation.vector, 0.0)
                 }
             };
-            let (sa, ca) = alpha.sin_cos();
             let (st, ct) = theta.sin_cos();
             bodies.push(Body {
                 revolute,
-                general,
+                form,
                 r0,
                 pz: r0.column(2).into_owned(),
                 sa,
@@ -293,6 +409,58 @@ impl DynWorkspace {
         }
     }
 }
+
+/// `by_dof!(n, |k| expr)`: evaluates `expr` with `k` a constant equal to `n` for chains of
+/// 1 to 8 joints (so an `#[inline(always)]` loop over slices of length `k`
+/// is compiled for that length: no bounds checks, short loops unrolled), else with `k = n`.
+macro_rules! by_dof {
+    ($n:expr, |$k:ident| $body:expr) => {
+        match $n {
+            1 => {
+                #[allow(non_upper_case_globals)]
+                const $k: usize = 1;
+                $body
+            }
+            2 => {
+                #[allow(non_upper_case_globals)]
+                const $k: usize = 2;
+                $body
+            }
+            3 => {
+                #[allow(non_upper_case_globals)]
+                const $k: usize = 3;
+                $body
+            }
+            4 => {
+                #[allow(non_upper_case_globals)]
+                const $k: usize = 4;
+                $body
+            }
+            5 => {
+                #[allow(non_upper_case_globals)]
+                const $k: usize = 5;
+                $body
+            }
+            6 => {
+                #[allow(non_upper_case_globals)]
+                const $k: usize = 6;
+                $body
+            }
+            7 => {
+                #[allow(non_upper_case_globals)]
+                const $k: usize = 7;
+                $body
+            }
+            8 => {
+                #[allow(non_upper_case_globals)]
+                const $k: usize = 8;
+                $body
+            }
+            $k => $body,
+        }
+    };
+}
+pub(crate) use by_dof;
 
 /// Fills `s`, `c`, `p` of every node for joint vector `q` (lengths already checked):
 /// one [`rpr_dh::trig::sin_cos`] per revolute joint.
