@@ -49,7 +49,10 @@ fn bench(c: &mut Criterion) {
                 i = (i + 1) & (STATES - 1);
                 let (q, qd, _) = st.get(i);
                 let tau = &taus[i * n..(i + 1) * n];
-                black_box(forward_dynamics(&robot, &mut ws, black_box(q), black_box(qd), black_box(tau)).unwrap()[0])
+                black_box(
+                    forward_dynamics(&robot, &mut ws, black_box(q), black_box(qd), black_box(tau)).unwrap()
+                        [0],
+                )
             })
         });
     }

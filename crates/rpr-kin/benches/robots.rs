@@ -27,7 +27,9 @@ fn bench(c: &mut Criterion) {
         g.bench_function(format!("{name}/fk"), |b| {
             b.iter(|| {
                 i = (i + 1) & (STATES - 1);
-                black_box(forward_kinematics(&robot, &mut ws, black_box(st.get(i).0)).unwrap()[n].translation.x)
+                black_box(
+                    forward_kinematics(&robot, &mut ws, black_box(st.get(i).0)).unwrap()[n].translation.x,
+                )
             })
         });
     }

@@ -15,7 +15,8 @@ pub const ROBOTS: [(&str, &str); 2] = [
 
 /// The robot of one [`ROBOTS`] entry.
 pub fn robot(name: &str, text: &str) -> Robot {
-    Robot::from_toml_str_named(text, &format!("configs/{name}.toml")).expect("the benchmarked robot file loads")
+    Robot::from_toml_str_named(text, &format!("configs/{name}.toml"))
+        .expect("the benchmarked robot file loads")
 }
 
 /// `STATES` random states within the robot's limits, joint vectors back to back
