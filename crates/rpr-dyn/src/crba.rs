@@ -65,7 +65,7 @@ pub(crate) fn composite(ws: &mut DynWorkspace) {
 
 /// [`composite`] on `n` bodies and nodes; `mass` is M, column-major (`M_rc` at `r + c n`).
 #[inline(always)]
-fn composite_in(bodies: &[Body], nodes: &[Node], mass: &mut [f64]) {
+pub(crate) fn composite_in(bodies: &[Body], nodes: &[Node], mass: &mut [f64]) {
     let n = bodies.len();
     let last = n - 1;
     let lb = &bodies[last];

@@ -10,9 +10,9 @@
 use rpr_dh::{Robot, check_len};
 
 use crate::DynError;
-use crate::crba::composite;
+use crate::crba::composite_in;
 use crate::rnea::{inward, outward};
-use crate::workspace::{DynWorkspace, place};
+use crate::workspace::{DynWorkspace, by_dof, place_in};
 
 /// Joint accelerations (rad/s^2 or m/s^2) for torques `tau` (N m or N) at the state
 /// `(q, qd)`, into the workspace (also [`DynWorkspace::qdd`]). Leaves `M(q)` in
@@ -42,34 +42,23 @@ pub fn forward_dynamics<'w>(
     check_len("q", n, q.len())?;
     check_len("qd", n, qd.len())?;
     check_len("tau", n, tau.len())?;
-    place(ws, q);
-    outward::<true, false>(ws, qd, qd, -robot.motion_chain().gravity);
-    inward(ws);
-    composite(ws);
-    // rhs = tau - b
-    for i in 0..n {
-        ws.qdd[i] = tau[i] - ws.tau[i];
-    }
-    cholesky_in_place(robot, ws)?;
-    let l = &ws.chol;
-    let x = &mut ws.qdd;
-    // L y = rhs
-    for i in 0..n {
-        let mut s = x[i];
-        for k in 0..i {
-            s -= l[(i, k)] * x[k];
+    let a0 = -robot.motion_chain().gravity;
+    let DynWorkspace { bodies, nodes, tau: b, qdd, mass, chol, .. } = ws;
+    let (mass, chol) = (mass.as_mut_slice(), chol.as_mut_slice());
+    let solved = by_dof!(n, |k| {
+        let (bodies, nodes) = (&bodies[..k], &mut nodes[..k]);
+        place_in(bodies, nodes, &q[..k]);
+        outward::<true, false>(bodies, nodes, &qd[..k], &qd[..k], a0);
+        inward(bodies, nodes, &mut b[..k]);
+        composite_in(bodies, nodes, &mut mass[..k * k]);
+        solve(&mass[..k * k], &mut chol[..k * k], &tau[..k], &b[..k], &mut qdd[..k])
+    });
+    match solved {
+        Ok(()) => Ok(&ws.qdd),
+        Err((index, pivot)) => {
+            Err(DynError::NotPositiveDefinite { index, joint: robot.joints()[index].name.clone(), pivot })
         }
-        x[i] = s / l[(i, i)];
     }
-    // Lᵀ qdd = y
-    for i in (0..n).rev() {
-        let mut s = x[i];
-        for k in i + 1..n {
-            s -= l[(k, i)] * x[k];
-        }
-        x[i] = s / l[(i, i)];
-    }
-    Ok(&ws.qdd)
 }
 
 /// The allocating twin of [`forward_dynamics`].
@@ -83,32 +72,45 @@ pub fn forward_dynamics_alloc(
     Ok(forward_dynamics(robot, &mut ws, q, qd, tau)?.to_vec())
 }
 
-/// Lower Cholesky factor of `ws.mass` into the lower triangle of `ws.chol`.
-fn cholesky_in_place(robot: &Robot, ws: &mut DynWorkspace) -> Result<(), DynError> {
-    let n = ws.bodies.len();
-    let m = &ws.mass;
-    let l = &mut ws.chol;
+/// `qdd = M⁻¹ (tau − b)` for `M` (n×n, column-major: `M_rc` at `r + c n`): the lower
+/// Cholesky factor `L` into `chol` (same layout), then `L y = tau − b`, `Lᵀ qdd = y`.
+/// Fails with the index of the first pivot that is not positive (or NaN) and that pivot.
+#[inline(always)]
+fn solve(m: &[f64], l: &mut [f64], tau: &[f64], b: &[f64], x: &mut [f64]) -> Result<(), (usize, f64)> {
+    let n = x.len();
     for j in 0..n {
-        let mut d = m[(j, j)];
+        let mut d = m[j + j * n];
         for k in 0..j {
-            d -= l[(j, k)] * l[(j, k)];
+            d -= l[j + k * n] * l[j + k * n];
         }
         if d.is_nan() || d <= 0.0 {
-            return Err(DynError::NotPositiveDefinite {
-                index: j,
-                joint: robot.joints()[j].name.clone(),
-                pivot: d,
-            });
+            return Err((j, d));
         }
         let ljj = d.sqrt();
-        l[(j, j)] = ljj;
+        l[j + j * n] = ljj;
         for i in j + 1..n {
-            let mut s = m[(i, j)];
+            let mut s = m[i + j * n];
             for k in 0..j {
-                s -= l[(i, k)] * l[(j, k)];
+                s -= l[i + k * n] * l[j + k * n];
             }
-            l[(i, j)] = s / ljj;
+            l[i + j * n] = s / ljj;
         }
+    }
+    // L y = tau - b
+    for i in 0..n {
+        let mut s = tau[i] - b[i];
+        for k in 0..i {
+            s -= l[i + k * n] * x[k];
+        }
+        x[i] = s / l[i + i * n];
+    }
+    // Lᵀ qdd = y
+    for i in (0..n).rev() {
+        let mut s = x[i];
+        for k in i + 1..n {
+            s -= l[k + i * n] * x[k];
+        }
+        x[i] = s / l[i + i * n];
     }
     Ok(())
 }

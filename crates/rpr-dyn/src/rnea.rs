@@ -29,7 +29,7 @@ use nalgebra::Vector3;
 use rpr_dh::{Robot, check_len};
 
 use crate::DynError;
-use crate::workspace::{DynWorkspace, cross, place};
+use crate::workspace::{Body, DynWorkspace, Node, by_dof, cross, place_in};
 
 /// Inverse dynamics `tau = M(q) qdd + C(q, qd) qd + G(q)` by RNEA, into the workspace.
 ///
@@ -122,7 +122,8 @@ fn check(robot: &Robot, ws: &DynWorkspace, q: &[f64], qd: &[f64], qdd: &[f64]) -
 }
 
 /// One RNEA pass. `VEL`: use `qd` (else qd = 0); `ACC`: use `qdd` (else qdd = 0).
-/// `a0` is the base acceleration (`-g` for gravity). Result in `ws.tau`.
+/// `a0` is the base acceleration (`-g` for gravity). Result in `ws.tau`. Chains of up to
+/// 8 joints run a copy compiled for their length (`workspace::by_dof`).
 #[inline(always)]
 pub(crate) fn pass<const VEL: bool, const ACC: bool>(
     ws: &mut DynWorkspace,
@@ -131,28 +132,34 @@ pub(crate) fn pass<const VEL: bool, const ACC: bool>(
     qdd: &[f64],
     a0: Vector3<f64>,
 ) {
-    place(ws, q);
-    outward::<VEL, ACC>(ws, qd, qdd, a0);
-    inward(ws);
+    let n = ws.bodies.len();
+    let DynWorkspace { bodies, nodes, tau, .. } = ws;
+    by_dof!(n, |k| {
+        let (bodies, nodes) = (&bodies[..k], &mut nodes[..k]);
+        place_in(bodies, nodes, &q[..k]);
+        outward::<VEL, ACC>(bodies, nodes, &qd[..k], &qdd[..k], a0);
+        inward(bodies, nodes, &mut tau[..k]);
+    });
 }
 
 /// Outward pass on placed nodes (`s`, `c`, `p` filled): velocities, accelerations, body
 /// forces. The first body, whose parent is the still base, is handled on its own.
 #[inline(always)]
 pub(crate) fn outward<const VEL: bool, const ACC: bool>(
-    ws: &mut DynWorkspace,
+    bodies: &[Body],
+    nodes: &mut [Node],
     qd: &[f64],
     qdd: &[f64],
     a0: Vector3<f64>,
 ) {
-    let n = ws.bodies.len();
+    let n = bodies.len();
     let mut w;
     let mut wd;
     let mut a;
     {
         // Body 1: w_0 = wd_0 = 0, a_0 = -g.
-        let b = &ws.bodies[0];
-        let node = &mut ws.nodes[0];
+        let b = &bodies[0];
+        let node = &mut nodes[0];
         let qdi = if VEL { qd[0] } else { 0.0 };
         let qddi = if ACC { qdd[0] } else { 0.0 };
         a = b.rot_t(node, &a0);
@@ -167,8 +174,8 @@ pub(crate) fn outward<const VEL: bool, const ACC: bool>(
         forces::<VEL, ACC>(b, node, &w, &wd, &a);
     }
     for i in 1..n {
-        let b = &ws.bodies[i];
-        let node = &mut ws.nodes[i];
+        let b = &bodies[i];
+        let node = &mut nodes[i];
         let p = &node.p;
         let qdi = if VEL { qd[i] } else { 0.0 };
         let qddi = if ACC { qdd[i] } else { 0.0 };
@@ -204,8 +211,8 @@ pub(crate) fn outward<const VEL: bool, const ACC: bool>(
 /// Net force and moment (about the origin) on a body from its motion.
 #[inline(always)]
 fn forces<const VEL: bool, const ACC: bool>(
-    b: &crate::workspace::Body,
-    node: &mut crate::workspace::Node,
+    b: &Body,
+    node: &mut Node,
     w: &Vector3<f64>,
     wd: &Vector3<f64>,
     a: &Vector3<f64>,
@@ -226,21 +233,21 @@ fn forces<const VEL: bool, const ACC: bool>(
     node.a = *a;
 }
 
-/// Inward pass: joint forces from body forces; writes `ws.tau`.
+/// Inward pass: joint forces from body forces, into `tau`.
 #[inline(always)]
-pub(crate) fn inward(ws: &mut DynWorkspace) {
-    let n = ws.bodies.len();
+pub(crate) fn inward(bodies: &[Body], nodes: &[Node], tau: &mut [f64]) {
+    let n = bodies.len();
     let last = n - 1;
-    let mut fc = ws.nodes[last].f;
-    let mut nc = ws.nodes[last].n;
-    ws.tau[last] = if ws.bodies[last].revolute { nc.z } else { fc.z };
+    let mut fc = nodes[last].f;
+    let mut nc = nodes[last].n;
+    tau[last] = if bodies[last].revolute { nc.z } else { fc.z };
     for i in (0..last).rev() {
-        let node = &ws.nodes[i];
-        let (child, cb) = (&ws.nodes[i + 1], &ws.bodies[i + 1]);
+        let node = &nodes[i];
+        let (child, cb) = (&nodes[i + 1], &bodies[i + 1]);
         let [rf, rn] = cb.rot_n(child, [&fc, &nc]);
         let f = node.f + rf;
         let m = node.n + rn + cross(&child.p, &rf);
-        ws.tau[i] = if ws.bodies[i].revolute { m.z } else { f.z };
+        tau[i] = if bodies[i].revolute { m.z } else { f.z };
         fc = f;
         nc = m;
     }

@@ -466,7 +466,13 @@ pub(crate) use by_dof;
 /// one [`rpr_dh::trig::sin_cos`] per revolute joint.
 #[inline(always)]
 pub(crate) fn place(ws: &mut DynWorkspace, q: &[f64]) {
-    for ((node, b), &qi) in ws.nodes.iter_mut().zip(ws.bodies.iter()).zip(q) {
+    place_in(&ws.bodies, &mut ws.nodes, q);
+}
+
+/// [`place`] on slices of bodies and nodes.
+#[inline(always)]
+pub(crate) fn place_in(bodies: &[Body], nodes: &mut [Node], q: &[f64]) {
+    for ((node, b), &qi) in nodes.iter_mut().zip(bodies).zip(q) {
         if b.revolute {
             let (s, c) = rpr_dh::trig::sin_cos(b.theta + qi);
             node.s = s;
