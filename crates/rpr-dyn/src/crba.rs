@@ -19,7 +19,7 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use rpr_dh::{Robot, check_len};
 
 use crate::DynError;
-use crate::workspace::{Body, DynWorkspace, Node, cross, place};
+use crate::workspace::{Body, DynWorkspace, Node, cross, place, with_v3};
 
 /// The mass matrix `M(q)` (n×n, symmetric positive definite for a chain whose every
 /// sub-chain has mass; entries in kg, kg m, kg m^2) into the workspace. Allocates nothing.
@@ -36,8 +36,13 @@ use crate::workspace::{Body, DynWorkspace, Node, cross, place};
 pub fn crba<'w>(robot: &Robot, ws: &'w mut DynWorkspace, q: &[f64]) -> Result<&'w DMatrix<f64>, DynError> {
     ws.check(robot)?;
     check_len("q", robot.dof(), q.len())?;
-    place(ws, q);
-    composite(ws);
+    with_v3(
+        #[inline(always)]
+        || {
+            place(ws, q);
+            composite(ws);
+        },
+    );
     Ok(&ws.mass)
 }
 

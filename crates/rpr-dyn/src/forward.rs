@@ -12,7 +12,7 @@ use rpr_dh::{Robot, check_len};
 use crate::DynError;
 use crate::crba::composite_in;
 use crate::rnea::{inward, outward};
-use crate::workspace::{DynWorkspace, by_dof, place_in};
+use crate::workspace::{DynWorkspace, by_dof, place_in, with_v3};
 
 /// Joint accelerations (rad/s^2 or m/s^2) for torques `tau` (N m or N) at the state
 /// `(q, qd)`, into the workspace (also [`DynWorkspace::qdd`]). Leaves `M(q)` in
@@ -45,14 +45,19 @@ pub fn forward_dynamics<'w>(
     let a0 = -robot.motion_chain().gravity;
     let DynWorkspace { bodies, nodes, tau: b, qdd, mass, chol, .. } = ws;
     let (mass, chol) = (mass.as_mut_slice(), chol.as_mut_slice());
-    let solved = by_dof!(n, |k| {
-        let (bodies, nodes) = (&bodies[..k], &mut nodes[..k]);
-        place_in(bodies, nodes, &q[..k]);
-        outward::<true, false>(bodies, nodes, &qd[..k], &qd[..k], a0);
-        inward(bodies, nodes, &mut b[..k]);
-        composite_in(bodies, nodes, &mut mass[..k * k]);
-        solve(&mass[..k * k], &mut chol[..k * k], &tau[..k], &b[..k], &mut qdd[..k])
-    });
+    let solved = with_v3(
+        #[inline(always)]
+        || {
+            by_dof!(n, |k| {
+                let (bodies, nodes) = (&bodies[..k], &mut nodes[..k]);
+                place_in(bodies, nodes, &q[..k]);
+                outward::<true, false>(bodies, nodes, &qd[..k], &qd[..k], a0);
+                inward(bodies, nodes, &mut b[..k]);
+                composite_in(bodies, nodes, &mut mass[..k * k]);
+                solve(&mass[..k * k], &mut chol[..k * k], &tau[..k], &b[..k], &mut qdd[..k])
+            })
+        },
+    );
     match solved {
         Ok(()) => Ok(&ws.qdd),
         Err((index, pivot)) => {

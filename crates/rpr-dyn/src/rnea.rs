@@ -29,7 +29,7 @@ use nalgebra::Vector3;
 use rpr_dh::{Robot, check_len};
 
 use crate::DynError;
-use crate::workspace::{Body, DynWorkspace, Node, by_dof, cross, place_in};
+use crate::workspace::{Body, DynWorkspace, Node, by_dof, cross, place_in, with_v3};
 
 /// Inverse dynamics `tau = M(q) qdd + C(q, qd) qd + G(q)` by RNEA, into the workspace.
 ///
@@ -53,7 +53,11 @@ pub fn rnea<'w>(
     qdd: &[f64],
 ) -> Result<&'w [f64], DynError> {
     check(robot, ws, q, qd, qdd)?;
-    pass::<true, true>(ws, q, qd, qdd, -robot.motion_chain().gravity);
+    let a0 = -robot.motion_chain().gravity;
+    with_v3(
+        #[inline(always)]
+        || pass::<true, true>(ws, q, qd, qdd, a0),
+    );
     Ok(&ws.tau)
 }
 

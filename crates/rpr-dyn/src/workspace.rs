@@ -410,6 +410,23 @@ impl DynWorkspace {
     }
 }
 
+/// Runs `f` compiled for AVX2 and FMA (x86-64-v3) when the CPU has them (run-time dispatch
+/// by `pulp`, which keeps the `unsafe` of `#[target_feature]` inside it; the batch kernels
+/// do the same), else as built. `f` must be an `#[inline(always)]` closure whose callees
+/// are `#[inline(always)]` too, so that they are compiled inside the dispatched function.
+/// The arithmetic is the same on both paths (no fused multiply-adds: Rust does not contract
+/// `a * b + c`), so results are bit for bit the same; what changes is the encoding (VEX's
+/// three-operand forms need no register copies: about a fifth of the SSE2 build's
+/// instructions in CRBA) and the width of the vectorised pairs.
+#[inline(always)]
+pub(crate) fn with_v3<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        return simd.vectorize(f);
+    }
+    f()
+}
+
 /// `by_dof!(n, |k| expr)`: evaluates `expr` with `k` a constant equal to `n` for chains of
 /// 1 to 8 joints (so an `#[inline(always)]` loop over slices of length `k`
 /// is compiled for that length: no bounds checks, short loops unrolled), else with `k = n`.
