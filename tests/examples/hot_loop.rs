@@ -18,8 +18,8 @@ fn main() {
         None => rpr_dh::Robot::report_arm(),
     };
     let dof = robot.dof();
-    let mut dws = rpr_dyn::DynWorkspace::new(&robot);
-    let mut kws = rpr_kin::Workspace::new(&robot);
+    let mut dws = rpr_dyn::DynData::new(&robot);
+    let mut kws = rpr_kin::KinData::new(&robot);
     let qs: Vec<Vec<f64>> =
         (0..1024).map(|k| (0..dof).map(|i| 0.5 + 0.001 * k as f64 + 0.3 * i as f64).collect()).collect();
     let mut acc = 0.0;

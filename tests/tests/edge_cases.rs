@@ -17,8 +17,8 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use nalgebra::{DVector, Vector3};
 use rpr_dh::Robot;
 use rpr_dh::strategy::RprParams;
-use rpr_dyn::{DynWorkspace, RprClosedForm, coriolis_matrix, crba, gravity, rnea};
-use rpr_kin::{KinError, PlanarPose, Workspace, ik_closed_form, planar_joint_rates, planar_pose, wrap_angle};
+use rpr_dyn::{DynData, RprClosedForm, coriolis_matrix, crba, gravity, rnea};
+use rpr_kin::{KinData, KinError, PlanarPose, ik_closed_form, planar_joint_rates, planar_pose, wrap_angle};
 
 const SCALES: [f64; 5] = [1e-6, 1e-3, 1.0, 1e3, 1e6];
 const MASSES: [f64; 3] = [1e-6, 1.0, 1e6];
@@ -47,7 +47,7 @@ fn states(l: f64) -> Vec<[f64; 3]> {
 fn fk_of_ik_is_accurate_relative_to_scale() {
     for l in SCALES {
         let robot = arm(l, 1.0);
-        let ws = Workspace::new(&robot);
+        let ws = KinData::new(&robot);
         for q in states(l) {
             let target = planar_pose(&robot, &ws, &q).unwrap();
             let sols =
@@ -74,7 +74,7 @@ fn workspace_boundary_exactly_is_d2_zero_on_both_branches() {
     // Wrist point at distance exactly l1 from the base axis: x'^2 + y'^2 = l1^2.
     for l in SCALES {
         let robot = arm(l, 1.0);
-        let ws = Workspace::new(&robot);
+        let ws = KinData::new(&robot);
         let l3 = 0.75 * l;
         for phi in [0.0, FRAC_PI_2, PI, -PI, 2.5] {
             // (x', y') = (l1, 0), (0, l1), (-l1, 0)... all exactly representable distances.
@@ -104,7 +104,7 @@ fn workspace_boundary_exactly_is_d2_zero_on_both_branches() {
 #[test]
 fn d2_zero_is_singular_not_nan() {
     let robot = Robot::report_arm();
-    let mut ws = Workspace::new(&robot);
+    let mut ws = KinData::new(&robot);
     for q in [[0.0, 0.0, 0.0], [1.0, 0.0, -2.0], [0.3, 1e-300, 0.1]] {
         match planar_joint_rates(&robot, &mut ws, &q, [0.1, 0.2, 0.3], [0.0; 3]) {
             Err(KinError::Singular { .. }) => {}
@@ -112,7 +112,7 @@ fn d2_zero_is_singular_not_nan() {
         }
     }
     // The dynamics are regular there: M stays positive definite, torques finite.
-    let mut dws = DynWorkspace::new(&robot);
+    let mut dws = DynData::new(&robot);
     let m = crba(&robot, &mut dws, &[0.0, 0.0, 0.0]).unwrap().clone();
     assert!(m.clone().cholesky().is_some(), "M(d2 = 0) must be positive definite: {m}");
     let tau = rnea(&robot, &mut dws, &[0.0, 0.0, 0.0], &[1.0, 1.0, 1.0], &[1.0, 1.0, 1.0]).unwrap();
@@ -122,7 +122,7 @@ fn d2_zero_is_singular_not_nan() {
 #[test]
 fn angles_near_plus_minus_pi_wrap_consistently() {
     let robot = Robot::report_arm();
-    let ws = Workspace::new(&robot);
+    let ws = KinData::new(&robot);
     let eps = f64::EPSILON;
     for phi in [PI, -PI, PI - eps, -PI + eps, PI + 4.0 * eps, 3.0 * PI, -5.0 * PI, 1e6 * PI] {
         let target = PlanarPose::new(1.5, 2.0, phi);
@@ -156,7 +156,7 @@ fn mass_matrix_and_torque_agree_over_scales() {
         for m in MASSES {
             let robot = arm(l, m);
             let cf = RprClosedForm::from_robot(&robot).unwrap();
-            let mut ws = DynWorkspace::new(&robot);
+            let mut ws = DynData::new(&robot);
             for q in states(l) {
                 for rate in [0.0, 1.0, 1e3] {
                     // Revolute rates in rad/s, the prismatic one in units of l per second.
@@ -212,7 +212,7 @@ fn extreme_masses_and_lengths_load_from_toml() {
 #[test]
 fn non_finite_states_are_errors_not_nan() {
     let robot = Robot::report_arm();
-    let ws = Workspace::new(&robot);
+    let ws = KinData::new(&robot);
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         assert!(ik_closed_form(&robot, &ws, PlanarPose::new(bad, 2.0, 0.0)).is_err());
         assert!(ik_closed_form(&robot, &ws, PlanarPose::new(1.5, 2.0, bad)).is_err());

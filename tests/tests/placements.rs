@@ -8,8 +8,8 @@ use proptest::prelude::*;
 use rpr_dh::strategy::{as_placed, placed_robots, robots};
 use rpr_dh::strategy::{reference_frames, reference_tool_pose};
 use rpr_dh::{Offset, Robot};
-use rpr_dyn::{DynWorkspace, RprClosedForm, crba, gravity, rnea};
-use rpr_kin::{RprArm, Workspace, forward_kinematics, jacobian, to_isometry};
+use rpr_dyn::{DynData, RprClosedForm, crba, gravity, rnea};
+use rpr_kin::{KinData, RprArm, forward_kinematics, jacobian, to_isometry};
 
 fn lcg(seed: u64) -> impl FnMut() -> f64 {
     let mut g = rpr_dh::test_rng::Lcg::stepped(seed);
@@ -42,10 +42,10 @@ type Everything = (Isometry3<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
 
 /// Tool pose, Jacobian, tau, M and G of a robot at a state.
 fn everything(robot: &Robot, [q, qd, qdd]: &[Vec<f64>; 3]) -> Everything {
-    let mut kw = Workspace::new(robot);
+    let mut kw = KinData::new(robot);
     let tool = to_isometry(&forward_kinematics(robot, &mut kw, q).unwrap()[robot.dof()]);
     let j = jacobian(robot, &mut kw, q).unwrap().as_slice().to_vec();
-    let mut dw = DynWorkspace::new(robot);
+    let mut dw = DynData::new(robot);
     let tau = rnea(robot, &mut dw, q, qd, qdd).unwrap().to_vec();
     let m = crba(robot, &mut dw, q).unwrap().as_slice().to_vec();
     let g = gravity(robot, &mut dw, q).unwrap().to_vec();
@@ -77,7 +77,7 @@ proptest! {
     fn fast_fk_equals_placement_products(robot in placed_robots(1..=7), seed in any::<u64>()) {
         let [q, _, _] = state(robot.dof(), seed);
         let reference = reference_frames(&robot, &q).unwrap();
-        let mut ws = Workspace::new(&robot);
+        let mut ws = KinData::new(&robot);
         let fast = forward_kinematics(&robot, &mut ws, &q).unwrap();
         for (i, (a, b)) in reference.iter().zip(fast).enumerate() {
             let b = to_isometry(b);
@@ -151,14 +151,14 @@ fn origin_axis_base_and_tool_fields_mean_what_they_say() {
     let q = [std::f64::consts::FRAC_PI_2, 0.2];
     let tool = reference_tool_pose(&robot, &q).unwrap().translation.vector;
     assert!((tool - Vector3::new(1.1, 0.0, 0.2)).norm() < 1e-12, "{tool}");
-    let mut ws = Workspace::new(&robot);
+    let mut ws = KinData::new(&robot);
     let fast = forward_kinematics(&robot, &mut ws, &q).unwrap()[2].translation.vector;
     assert!((fast - tool).norm() < 1e-12);
     // Round trip through the robot file keeps the meaning.
     let again = Robot::from_toml_str(&robot.to_toml_string()).unwrap();
     assert_eq!(again, robot);
     // Massless links: no torque anywhere.
-    let mut dw = DynWorkspace::new(&robot);
+    let mut dw = DynData::new(&robot);
     assert!(
         DVector::from_column_slice(rnea(&robot, &mut dw, &q, &[0.0; 2], &[0.0; 2]).unwrap()).norm() == 0.0
     );

@@ -8,7 +8,7 @@
 //! toolbox's values to 1e-9 of each quantity's scale.
 
 use rpr_dh::{JointKind, Robot};
-use rpr_dyn::{DynWorkspace, crba, gravity, rnea};
+use rpr_dyn::{DynData, crba, gravity, rnea};
 use serde_json::Value;
 
 const TOL: f64 = 1e-9;
@@ -52,8 +52,8 @@ struct Errors {
 /// rpr's dynamics of `robot` against every state of the fixture: the worst relative errors.
 fn compare(robot: &Robot, fixture: &Value) -> Errors {
     let n = robot.dof();
-    let mut ws = DynWorkspace::new(robot);
-    let mut kin = rpr_kin::Workspace::new(robot);
+    let mut ws = DynData::new(robot);
+    let mut kin = rpr_kin::KinData::new(robot);
     let mut worst = Errors { tau: 0.0, m: 0.0, g: 0.0, fk: 0.0, j: 0.0 };
     for s in fixture["states"].as_array().unwrap() {
         let (q, qd, qdd) = (vec_of(&s["q"]), vec_of(&s["qd"]), vec_of(&s["qdd"]));

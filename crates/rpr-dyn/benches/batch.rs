@@ -13,7 +13,7 @@ use std::hint::black_box;
 use criterion::{Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
 use nalgebra::Vector3;
 use rpr_dh::Robot;
-use rpr_dyn::batch::{BatchWorkspace, RprBatch, rnea_batch, rnea_batch_loop, rnea_batch_par};
+use rpr_dyn::batch::{BatchData, RprBatch, rnea_batch, rnea_batch_loop, rnea_batch_par};
 
 const N: usize = 100_000;
 
@@ -88,7 +88,7 @@ fn bench(c: &mut Criterion) {
             black_box(tau[7])
         })
     });
-    let mut ws = BatchWorkspace::new(&robot);
+    let mut ws = BatchData::new(&robot);
     group.bench_function("rnea", |b| {
         b.iter(|| {
             rnea_batch(&robot, &mut ws, black_box(&q), &qd, &qdd, &mut tau).unwrap();

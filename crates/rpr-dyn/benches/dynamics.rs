@@ -33,7 +33,7 @@ fn states() -> Vec<State> {
 fn bench(c: &mut Criterion) {
     let robot = Robot::report_arm();
     let st = states();
-    let mut ws = DynWorkspace::new(&robot);
+    let mut ws = DynData::new(&robot);
     let cf = RprClosedForm::from_robot(&robot).unwrap();
     let taus: Vec<[f64; 3]> = st
         .iter()

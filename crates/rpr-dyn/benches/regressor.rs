@@ -12,7 +12,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rpr_dh::Robot;
-use rpr_dyn::{BaseParameters, RegressorOptions, RegressorWorkspace, regressor};
+use rpr_dyn::{BaseParameters, RegressorData, RegressorOptions, regressor};
 
 #[path = "common/robots.rs"]
 mod common;
@@ -24,7 +24,7 @@ fn bench(c: &mut Criterion) {
     let arms = ROBOTS.iter().map(|(name, text)| (*name, common::robot(name, text)));
     for (name, robot) in std::iter::once(report).chain(arms) {
         let st = States::new(&robot, 0x5eed_0000 ^ robot.dof() as u64);
-        let mut ws = RegressorWorkspace::new(&robot);
+        let mut ws = RegressorData::new(&robot);
         let n = robot.dof();
         let opts = RegressorOptions::RIGID;
         let p = opts.columns(n);

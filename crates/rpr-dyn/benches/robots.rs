@@ -11,7 +11,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use rpr_dyn::{DynWorkspace, crba, forward_dynamics, rnea};
+use rpr_dyn::{DynData, crba, forward_dynamics, rnea};
 
 #[path = "common/robots.rs"]
 mod common;
@@ -22,7 +22,7 @@ fn bench(c: &mut Criterion) {
     for (name, text) in ROBOTS {
         let robot = common::robot(name, text);
         let st = States::new(&robot, 0x5eed_0000 ^ robot.dof() as u64);
-        let mut ws = DynWorkspace::new(&robot);
+        let mut ws = DynData::new(&robot);
         let n = robot.dof();
         let taus: Vec<f64> = (0..STATES)
             .flat_map(|i| {

@@ -15,7 +15,7 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use proptest::strategy::{Strategy, ValueTree};
 use proptest::test_runner::TestRunner;
 use rpr_dh::{Convention, DhRow, JointKind, Robot};
-use rpr_dyn::{DynWorkspace, crba, rnea};
+use rpr_dyn::{DynData, crba, rnea};
 
 const STATES: usize = 256;
 
@@ -59,7 +59,7 @@ fn bench(c: &mut Criterion) {
     for dof in [3, 6, 12, 24] {
         let robot = chain(dof);
         let st = states(dof);
-        let mut ws = DynWorkspace::new(&robot);
+        let mut ws = DynData::new(&robot);
         let mut i = 0usize;
         group.bench_function(BenchmarkId::new("rnea", dof), |b| {
             b.iter(|| {

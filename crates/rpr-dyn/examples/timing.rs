@@ -42,7 +42,7 @@ fn main() -> Result<(), DynError> {
             ]
         })
         .collect();
-    let mut ws = DynWorkspace::new(&robot);
+    let mut ws = DynData::new(&robot);
     let cf = RprClosedForm::from_robot(&robot)?;
     let fixed: Vec<_> =
         st.iter().map(|s| (Vector3::from(s[0]), Vector3::from(s[1]), Vector3::from(s[2]))).collect();

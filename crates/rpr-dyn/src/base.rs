@@ -40,9 +40,7 @@ use nalgebra::DMatrix;
 use rpr_dh::{JointKind, Robot, check_len};
 
 use crate::DynError;
-use crate::regressor::{
-    LINK_PARAMETERS, RegressorOptions, RegressorWorkspace, parameter_names, regressor_into,
-};
+use crate::regressor::{LINK_PARAMETERS, RegressorData, RegressorOptions, parameter_names, regressor_into};
 
 /// Relative threshold of the rank and of the independent-column test (unit-norm columns).
 const RANK_TOL: f64 = 1e-8;
@@ -85,7 +83,7 @@ impl BaseParameters {
             });
         }
         let mut rng = SplitMix(seed);
-        let mut ws = RegressorWorkspace::new(robot);
+        let mut ws = RegressorData::new(robot);
         let mut w = Mat::<f64>::zeros(states * n, p);
         let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         for s in 0..states {

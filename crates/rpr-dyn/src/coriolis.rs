@@ -31,7 +31,7 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use rpr_dh::{Robot, check_len};
 
 use crate::DynError;
-use crate::workspace::{DynWorkspace, cross, place, place_world};
+use crate::data::{DynData, cross, place, place_world};
 
 /// World-frame spatial data of one body, for the Coriolis matrix.
 #[derive(Debug, Clone, Copy)]
@@ -88,13 +88,13 @@ fn cross_force(
 }
 
 /// The Coriolis matrix `C(q, qd)` (n×n; entry units: N m s/rad, N s/m, ...) into the
-/// workspace. Satisfies `C qd = V = RNEA(q, qd, 0) - G` and `Mdot - 2C` skew-symmetric.
+/// `DynData`. Satisfies `C qd = V = RNEA(q, qd, 0) - G` and `Mdot - 2C` skew-symmetric.
 /// Allocates nothing.
 ///
 /// ```
-/// use rpr_dyn::{DynWorkspace, coriolis_matrix, velocity_terms};
+/// use rpr_dyn::{DynData, coriolis_matrix, velocity_terms};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = DynWorkspace::new(&robot);
+/// let mut ws = DynData::new(&robot);
 /// let (q, qd) = ([0.3, 2.0, -0.4], [0.5, -0.2, 1.0]);
 /// let c = coriolis_matrix(&robot, &mut ws, &q, &qd).unwrap().clone();
 /// let v = velocity_terms(&robot, &mut ws, &q, &qd).unwrap();
@@ -103,7 +103,7 @@ fn cross_force(
 /// ```
 pub fn coriolis_matrix<'w>(
     robot: &Robot,
-    ws: &'w mut DynWorkspace,
+    ws: &'w mut DynData,
     q: &[f64],
     qd: &[f64],
 ) -> Result<&'w DMatrix<f64>, DynError> {
@@ -179,6 +179,6 @@ pub fn coriolis_matrix<'w>(
 
 /// The allocating twin of [`coriolis_matrix`].
 pub fn coriolis_matrix_alloc(robot: &Robot, q: &[f64], qd: &[f64]) -> Result<DMatrix<f64>, DynError> {
-    let mut ws = DynWorkspace::new(robot);
+    let mut ws = DynData::new(robot);
     Ok(coriolis_matrix(robot, &mut ws, q, qd)?.clone())
 }

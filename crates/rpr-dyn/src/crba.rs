@@ -19,21 +19,21 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use rpr_dh::{Robot, check_len};
 
 use crate::DynError;
-use crate::workspace::{Body, DynWorkspace, Node, cross, place, with_v3};
+use crate::data::{Body, DynData, Node, cross, place, with_v3};
 
 /// The mass matrix `M(q)` (n×n, symmetric positive definite for a chain whose every
-/// sub-chain has mass; entries in kg, kg m, kg m^2) into the workspace. Allocates nothing.
+/// sub-chain has mass; entries in kg, kg m, kg m^2) into the `DynData`. Allocates nothing.
 ///
 /// ```
-/// use rpr_dyn::{DynWorkspace, crba};
+/// use rpr_dyn::{DynData, crba};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = DynWorkspace::new(&robot);
+/// let mut ws = DynData::new(&robot);
 /// let m = crba(&robot, &mut ws, &[0.0, 2.0, 0.0]).unwrap();
 /// // M22 = m2 + m3 = 2 kg; M33 = m3 l3^2 / 3.
 /// assert!((m[(1, 1)] - 2.0).abs() < 1e-12);
 /// assert!((m[(2, 2)] - 0.64 / 3.0).abs() < 1e-12);
 /// ```
-pub fn crba<'w>(robot: &Robot, ws: &'w mut DynWorkspace, q: &[f64]) -> Result<&'w DMatrix<f64>, DynError> {
+pub fn crba<'w>(robot: &Robot, ws: &'w mut DynData, q: &[f64]) -> Result<&'w DMatrix<f64>, DynError> {
     ws.check(robot)?;
     check_len("q", robot.dof(), q.len())?;
     with_v3(
@@ -48,7 +48,7 @@ pub fn crba<'w>(robot: &Robot, ws: &'w mut DynWorkspace, q: &[f64]) -> Result<&'
 
 /// The allocating twin of [`crba`].
 pub fn crba_alloc(robot: &Robot, q: &[f64]) -> Result<DMatrix<f64>, DynError> {
-    let mut ws = DynWorkspace::new(robot);
+    let mut ws = DynData::new(robot);
     Ok(crba(robot, &mut ws, q)?.clone())
 }
 
@@ -60,12 +60,12 @@ pub fn crba_alloc(robot: &Robot, q: &[f64]) -> Result<DMatrix<f64>, DynError> {
 /// form), and a force carried down to joint 1 is only needed for one component.
 ///
 /// Chains of up to 8 joints run a copy of the loops compiled for their length (see
-/// `workspace::by_dof`).
+/// `data::by_dof`).
 #[inline(always)]
-pub(crate) fn composite(ws: &mut DynWorkspace) {
+pub(crate) fn composite(ws: &mut DynData) {
     let n = ws.bodies.len();
     let (bodies, nodes, mass) = (&ws.bodies[..], &ws.nodes[..], ws.mass.as_mut_slice());
-    crate::workspace::by_dof!(n, |k| composite_in(&bodies[..k], &nodes[..k], &mut mass[..k * k]));
+    crate::data::by_dof!(n, |k| composite_in(&bodies[..k], &nodes[..k], &mut mass[..k * k]));
 }
 
 /// [`composite`] on `n` bodies and nodes; `mass` is M, column-major (`M_rc` at `r + c n`).

@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 use rpr_dh::{Robot, check_len};
 
 use crate::DynError;
-use crate::workspace::{DynWorkspace, cross, place, place_world};
+use crate::data::{DynData, cross, place, place_world};
 
 /// Kinetic, potential and total energy, J.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -25,7 +25,7 @@ pub struct Energy {
 }
 
 /// Kinetic energy `½ qdᵀ M(q) qd`, J. Allocates nothing.
-pub fn kinetic_energy(robot: &Robot, ws: &mut DynWorkspace, q: &[f64], qd: &[f64]) -> Result<f64, DynError> {
+pub fn kinetic_energy(robot: &Robot, ws: &mut DynData, q: &[f64], qd: &[f64]) -> Result<f64, DynError> {
     ws.check(robot)?;
     check_len("q", robot.dof(), q.len())?;
     check_len("qd", robot.dof(), qd.len())?;
@@ -33,7 +33,7 @@ pub fn kinetic_energy(robot: &Robot, ws: &mut DynWorkspace, q: &[f64], qd: &[f64
     Ok(kinetic_placed(ws, qd))
 }
 
-fn kinetic_placed(ws: &DynWorkspace, qd: &[f64]) -> f64 {
+fn kinetic_placed(ws: &DynData, qd: &[f64]) -> f64 {
     let mut w = Vector3::zeros();
     let mut v = Vector3::zeros();
     let mut t = 0.0;
@@ -52,7 +52,7 @@ fn kinetic_placed(ws: &DynWorkspace, qd: &[f64]) -> f64 {
 }
 
 /// Potential energy `U = −Σ m_i g·p_com_i`, J. Allocates nothing.
-pub fn potential_energy(robot: &Robot, ws: &mut DynWorkspace, q: &[f64]) -> Result<f64, DynError> {
+pub fn potential_energy(robot: &Robot, ws: &mut DynData, q: &[f64]) -> Result<f64, DynError> {
     ws.check(robot)?;
     check_len("q", robot.dof(), q.len())?;
     place(ws, q);
@@ -61,13 +61,13 @@ pub fn potential_energy(robot: &Robot, ws: &mut DynWorkspace, q: &[f64]) -> Resu
 }
 
 /// `U` with positions in the world frame: the base frame's part plus the base offset's.
-fn potential_world(robot: &Robot, ws: &DynWorkspace) -> f64 {
+fn potential_world(robot: &Robot, ws: &DynData) -> f64 {
     let chain = robot.motion_chain();
     let mass: f64 = ws.bodies.iter().map(|b| b.mass).sum();
     potential_placed(ws, &chain.gravity) - mass * robot.gravity().dot(&chain.base.translation.vector)
 }
 
-fn potential_placed(ws: &DynWorkspace, g: &Vector3<f64>) -> f64 {
+fn potential_placed(ws: &DynData, g: &Vector3<f64>) -> f64 {
     // Σ m p_com = Σ (m p_origin + R h)
     let mut first_moment = Vector3::zeros();
     for (b, node) in ws.bodies.iter().zip(&ws.nodes) {
@@ -79,9 +79,9 @@ fn potential_placed(ws: &DynWorkspace, g: &Vector3<f64>) -> f64 {
 /// Kinetic, potential and total energy at `(q, qd)`. Allocates nothing.
 ///
 /// ```
-/// use rpr_dyn::{DynWorkspace, energy};
+/// use rpr_dyn::{DynData, energy};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = DynWorkspace::new(&robot);
+/// let mut ws = DynData::new(&robot);
 /// // At rest at q = 0 the COMs are at y = 0, 0 and 0: U = 0.
 /// let e = energy(&robot, &mut ws, &[0.0, 0.0, 0.0], &[0.0; 3]).unwrap();
 /// assert!(e.total.abs() < 1e-12);
@@ -89,7 +89,7 @@ fn potential_placed(ws: &DynWorkspace, g: &Vector3<f64>) -> f64 {
 /// let e = energy(&robot, &mut ws, &[std::f64::consts::FRAC_PI_2, 0.0, 0.0], &[0.0; 3]).unwrap();
 /// assert!((e.potential - 9.81 * (0.4 + 0.8 + 1.2)).abs() < 1e-12);
 /// ```
-pub fn energy(robot: &Robot, ws: &mut DynWorkspace, q: &[f64], qd: &[f64]) -> Result<Energy, DynError> {
+pub fn energy(robot: &Robot, ws: &mut DynData, q: &[f64], qd: &[f64]) -> Result<Energy, DynError> {
     ws.check(robot)?;
     check_len("q", robot.dof(), q.len())?;
     check_len("qd", robot.dof(), qd.len())?;

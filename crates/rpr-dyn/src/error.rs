@@ -11,13 +11,13 @@ pub enum DynError {
     /// ([`DhError::Dimension`] names the vector, the expected and the given length).
     #[error(transparent)]
     Robot(#[from] DhError),
-    /// A workspace used with a robot of another size than the one it was built for.
+    /// Dynamics data used with a robot of another size than the one it was built for.
     #[error(
-        "the dynamics workspace was built for a robot with {workspace} joints but is used with one of {robot}"
+        "the dynamics data (DynData) was built for a robot with {built_for} joints but is used with one of {robot}"
     )]
-    WorkspaceMismatch {
-        /// Joints of the robot the workspace was built for.
-        workspace: usize,
+    DataMismatch {
+        /// Joints of the robot this data was built for.
+        built_for: usize,
         /// Joints of the robot it is used with.
         robot: usize,
     },

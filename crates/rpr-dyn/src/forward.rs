@@ -2,7 +2,7 @@
 //!
 //! One placement of the joint frames is shared by the RNEA pass that gives the
 //! nonlinear effects `b = RNEA(q, qd, 0) = V + G` and by the CRBA that gives `M`; then
-//! `M = L Lᵀ` is factorised in place (Cholesky, in the workspace) and `L Lᵀ qdd = tau − b`
+//! `M = L Lᵀ` is factorised in place (Cholesky, in the `DynData`) and `L Lᵀ qdd = tau − b`
 //! is solved by forward and back substitution. O(n³) in the factorisation, which for the
 //! chains this crate targets (n ≤ 7) is cheaper than the O(n) articulated-body algorithm's
 //! larger constant. Allocates nothing.
@@ -11,20 +11,20 @@ use rpr_dh::{Robot, check_len};
 
 use crate::DynError;
 use crate::crba::composite_in;
+use crate::data::{DynData, by_dof, place_in, with_v3};
 use crate::rnea::{inward, outward};
-use crate::workspace::{DynWorkspace, by_dof, place_in, with_v3};
 
 /// Joint accelerations (rad/s^2 or m/s^2) for torques `tau` (N m or N) at the state
-/// `(q, qd)`, into the workspace (also [`DynWorkspace::qdd`]). Leaves `M(q)` in
-/// [`DynWorkspace::mass_matrix`]. Allocates nothing.
+/// `(q, qd)`, into the `DynData` (also [`DynData::qdd`]). Leaves `M(q)` in
+/// [`DynData::mass_matrix`]. Allocates nothing.
 ///
 /// Fails with [`DynError::NotPositiveDefinite`] when `M` is singular (a joint that moves
 /// no mass) or the state is not finite.
 ///
 /// ```
-/// use rpr_dyn::{DynWorkspace, forward_dynamics, rnea};
+/// use rpr_dyn::{DynData, forward_dynamics, rnea};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = DynWorkspace::new(&robot);
+/// let mut ws = DynData::new(&robot);
 /// let (q, qd, qdd) = ([0.3, 2.0, -0.4], [0.5, -0.2, 1.0], [1.0, 2.0, 3.0]);
 /// let tau = rnea(&robot, &mut ws, &q, &qd, &qdd).unwrap().to_vec();
 /// let back = forward_dynamics(&robot, &mut ws, &q, &qd, &tau).unwrap();
@@ -32,7 +32,7 @@ use crate::workspace::{DynWorkspace, by_dof, place_in, with_v3};
 /// ```
 pub fn forward_dynamics<'w>(
     robot: &Robot,
-    ws: &'w mut DynWorkspace,
+    ws: &'w mut DynData,
     q: &[f64],
     qd: &[f64],
     tau: &[f64],
@@ -43,7 +43,7 @@ pub fn forward_dynamics<'w>(
     check_len("qd", n, qd.len())?;
     check_len("tau", n, tau.len())?;
     let a0 = -robot.motion_chain().gravity;
-    let DynWorkspace { bodies, nodes, tau: b, qdd, mass, chol, .. } = ws;
+    let DynData { bodies, nodes, tau: b, qdd, mass, chol, .. } = ws;
     let (mass, chol) = (mass.as_mut_slice(), chol.as_mut_slice());
     let solved = with_v3(
         #[inline(always)]
@@ -73,7 +73,7 @@ pub fn forward_dynamics_alloc(
     qd: &[f64],
     tau: &[f64],
 ) -> Result<Vec<f64>, DynError> {
-    let mut ws = DynWorkspace::new(robot);
+    let mut ws = DynData::new(robot);
     Ok(forward_dynamics(robot, &mut ws, q, qd, tau)?.to_vec())
 }
 

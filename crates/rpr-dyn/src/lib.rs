@@ -7,10 +7,10 @@
 //! ```
 //!
 //! for any `rpr_dh::Robot` (either DH convention), with an immutable robot and a
-//! caller-owned [`DynWorkspace`] (Pinocchio's Model/Data split): the workspace functions
+//! caller-owned [`DynData`] (Pinocchio's Model/Data split): the in-place functions
 //! allocate nothing; each has an allocating `*_alloc` twin for one-off calls.
 //!
-//! | quantity | workspace function | file |
+//! | quantity | in-place function (`DynData`) | file |
 //! |---|---|---|
 //! | `tau(q, qd, qdd)` (RNEA) | [`rnea`] | `rnea.rs` |
 //! | `G(q) = RNEA(q, 0, 0)` | [`gravity`] | `rnea.rs` |
@@ -37,10 +37,10 @@
 //! use nalgebra::{DVector, Vector3};
 //! use rpr_dyn::*;
 //! let robot = rpr_dh::Robot::report_arm();
-//! let mut ws = DynWorkspace::new(&robot);
+//! let mut ws = DynData::new(&robot);
 //! let (q, qd, qdd) = ([0.3, 2.0, -0.2], [0.1, 0.2, 0.3], [1.0, 0.0, -1.0]);
 //!
-//! // Inverse dynamics by RNEA (allocation-free; the slice borrows the workspace).
+//! // Inverse dynamics by RNEA (allocation-free; the slice borrows the `DynData`).
 //! let tau = rnea(&robot, &mut ws, &q, &qd, &qdd)?.to_vec();
 //!
 //! // The same torque from its parts: M qdd + C qd + G.
@@ -66,7 +66,7 @@
 //! Internally each body is handled in its joint's motion frame, where the joint axis is z
 //! and the transform from the previous one has Craig's form
 //! `RotX(alpha) TransX(a) RotZ(theta) TransZ(d)` in either DH convention (see
-//! [`DynWorkspace`]); the tests check that it places every link where `rpr_dh`'s
+//! [`DynData`]); the tests check that it places every link where `rpr_dh`'s
 //! `Robot::frames` does (potential energy on random robots of both conventions).
 #![deny(missing_docs)]
 // Joint-indexed numerics read more clearly with index loops over several arrays.
@@ -77,6 +77,7 @@ pub mod batch;
 mod closed_form;
 mod coriolis;
 mod crba;
+mod data;
 mod dopri5;
 mod energy;
 mod error;
@@ -86,21 +87,20 @@ pub mod regressor;
 mod rk4;
 mod rnea;
 mod simulate;
-mod workspace;
 
 pub use base::BaseParameters;
 pub use closed_form::RprClosedForm;
 pub use coriolis::{coriolis_matrix, coriolis_matrix_alloc};
 pub use crba::{crba, crba_alloc};
+pub use data::DynData;
 pub use energy::{Energy, energy, kinetic_energy, potential_energy, power};
 pub use error::DynError;
 pub use forward::{forward_dynamics, forward_dynamics_alloc};
 pub use regressor::{
-    RegressorOptions, RegressorWorkspace, parameter_names, regressor, regressor_alloc, regressor_into,
+    RegressorData, RegressorOptions, parameter_names, regressor, regressor_alloc, regressor_into,
     set_standard_parameters, standard_parameters,
 };
 pub use rnea::{
     gravity, gravity_alloc, nonlinear_effects, rnea, rnea_alloc, velocity_terms, velocity_terms_alloc,
 };
 pub use simulate::{ClampEvent, Integrator, LimitPolicy, SimOptions, SimSample, Simulation, simulate};
-pub use workspace::DynWorkspace;

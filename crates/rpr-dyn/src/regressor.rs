@@ -64,8 +64,8 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use rpr_dh::{Link, Robot, check_len};
 
 use crate::DynError;
+use crate::data::{DynData, Node, by_dof, cross, place_in, with_v3};
 use crate::rnea::{check, outward};
-use crate::workspace::{DynWorkspace, Node, by_dof, cross, place_in, with_v3};
 
 /// Standard inertial parameters per link.
 pub const LINK_PARAMETERS: usize = 10;
@@ -151,18 +151,18 @@ struct Post {
     p: Vector3<f64>,
 }
 
-/// The caller-owned workspace of [`regressor`]: a [`DynWorkspace`] (geometry and the
+/// The caller-owned scratch data of [`regressor`]: a [`DynData`] (geometry and the
 /// outward pass's buffers) and the constant placement of each link frame in its joint's
 /// motion frame. Build it once per robot; the regressor then allocates nothing.
 #[derive(Debug, Clone)]
-pub struct RegressorWorkspace {
-    dynamics: DynWorkspace,
+pub struct RegressorData {
+    dynamics: DynData,
     post: Vec<Option<Post>>,
 }
 
-impl RegressorWorkspace {
+impl RegressorData {
     /// Precomputes the constants of `robot`.
-    pub fn new(robot: &Robot) -> RegressorWorkspace {
+    pub fn new(robot: &Robot) -> RegressorData {
         let post = robot
             .motion_chain()
             .to_frame
@@ -171,10 +171,10 @@ impl RegressorWorkspace {
                 t.map(|t| Post { r: *t.rotation.to_rotation_matrix().matrix(), p: t.translation.vector })
             })
             .collect();
-        RegressorWorkspace { dynamics: DynWorkspace::new(robot), post }
+        RegressorData { dynamics: DynData::new(robot), post }
     }
 
-    /// Number of joints of the robot the workspace was built for.
+    /// Number of joints of the robot this data was built for.
     pub fn dof(&self) -> usize {
         self.post.len()
     }
@@ -213,7 +213,7 @@ impl Sink for MatMut<'_, f64> {
 /// ```
 /// use rpr_dyn::regressor::*;
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = RegressorWorkspace::new(&robot);
+/// let mut ws = RegressorData::new(&robot);
 /// let (q, qd, qdd) = ([0.3, 2.0, -0.2], [0.1, 0.2, 0.3], [1.0, 0.0, -1.0]);
 /// let p = RegressorOptions::RIGID.columns(3);
 /// let mut y = vec![0.0; 3 * p];
@@ -228,7 +228,7 @@ impl Sink for MatMut<'_, f64> {
 /// ```
 pub fn regressor(
     robot: &Robot,
-    ws: &mut RegressorWorkspace,
+    ws: &mut RegressorData,
     opts: RegressorOptions,
     q: &[f64],
     qd: &[f64],
@@ -244,7 +244,7 @@ pub fn regressor(
 /// `s n .. (s + 1) n` of a stacked identification matrix). Allocates nothing.
 pub fn regressor_into(
     robot: &Robot,
-    ws: &mut RegressorWorkspace,
+    ws: &mut RegressorData,
     opts: RegressorOptions,
     q: &[f64],
     qd: &[f64],
@@ -265,7 +265,7 @@ pub fn regressor_alloc(
     qd: &[f64],
     qdd: &[f64],
 ) -> Result<DMatrix<f64>, DynError> {
-    let mut ws = RegressorWorkspace::new(robot);
+    let mut ws = RegressorData::new(robot);
     let n = robot.dof();
     let p = opts.columns(n);
     let mut y = vec![0.0; n * p];
@@ -273,11 +273,11 @@ pub fn regressor_alloc(
     Ok(DMatrix::from_row_slice(n, p, &y))
 }
 
-/// Checks the joint vectors and the workspace, then fills `out` (its shape checked by the
+/// Checks the joint vectors and the `RegressorData`, then fills `out` (its shape checked by the
 /// caller), under the robot's gravity.
 fn run<S: Sink>(
     robot: &Robot,
-    ws: &mut RegressorWorkspace,
+    ws: &mut RegressorData,
     opts: RegressorOptions,
     q: &[f64],
     qd: &[f64],
@@ -297,7 +297,7 @@ fn run<S: Sink>(
 /// compiled for their length.
 #[inline(always)]
 fn fill<S: Sink>(
-    ws: &mut RegressorWorkspace,
+    ws: &mut RegressorData,
     opts: RegressorOptions,
     q: &[f64],
     qd: &[f64],
@@ -306,8 +306,8 @@ fn fill<S: Sink>(
     out: &mut S,
 ) {
     let n = ws.post.len();
-    let RegressorWorkspace { dynamics, post } = ws;
-    let DynWorkspace { bodies, nodes, .. } = dynamics;
+    let RegressorData { dynamics, post } = ws;
+    let DynData { bodies, nodes, .. } = dynamics;
     by_dof!(n, |k| {
         let (bodies, nodes, post) = (&bodies[..k], &mut nodes[..k], &post[..k]);
         place_in(bodies, nodes, &q[..k]);

@@ -4,7 +4,7 @@
 //! `RNEA(q, qd, 0) = V + G`.
 //!
 //! Each body is handled in its motion frame `J_i` (joint axis = z; see
-//! [`DynWorkspace`]). Outward pass, for body i with parent quantities in `J_{i-1}`
+//! [`DynData`]). Outward pass, for body i with parent quantities in `J_{i-1}`
 //! (Craig, *Introduction to Robotics*, §6.5; Featherstone, *Rigid Body Dynamics
 //! Algorithms*, §5.3), with `R`, `p` the rotation and origin of `J_i` in `J_{i-1}`:
 //!
@@ -29,25 +29,25 @@ use nalgebra::Vector3;
 use rpr_dh::{Robot, check_len};
 
 use crate::DynError;
-use crate::workspace::{Body, DynWorkspace, Node, by_dof, cross, place_in, with_v3};
+use crate::data::{Body, DynData, Node, by_dof, cross, place_in, with_v3};
 
-/// Inverse dynamics `tau = M(q) qdd + C(q, qd) qd + G(q)` by RNEA, into the workspace.
+/// Inverse dynamics `tau = M(q) qdd + C(q, qd) qd + G(q)` by RNEA, into the `DynData`.
 ///
 /// `q` (rad or m), `qd` (rad/s or m/s), `qdd` (rad/s^2 or m/s^2) have `robot.dof()`
 /// entries each; the result holds the joint torques (N m) or forces (N) and stays in
-/// `ws` (also [`DynWorkspace::tau`]). Allocates nothing.
+/// `ws` (also [`DynData::tau`]). Allocates nothing.
 ///
 /// ```
-/// use rpr_dyn::{DynWorkspace, rnea};
+/// use rpr_dyn::{DynData, rnea};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = DynWorkspace::new(&robot);
+/// let mut ws = DynData::new(&robot);
 /// // At rest, tau = G(q); G2 = -(m2 + m3) g cos(theta1) = -2 * 9.81 at theta1 = 0.
 /// let tau = rnea(&robot, &mut ws, &[0.0, 2.0, 0.0], &[0.0; 3], &[0.0; 3]).unwrap();
 /// assert!((tau[1] + 2.0 * 9.81).abs() < 1e-12);
 /// ```
 pub fn rnea<'w>(
     robot: &Robot,
-    ws: &'w mut DynWorkspace,
+    ws: &'w mut DynData,
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
@@ -63,14 +63,14 @@ pub fn rnea<'w>(
 
 /// The allocating twin of [`rnea`], for one-off calls.
 pub fn rnea_alloc(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<Vec<f64>, DynError> {
-    let mut ws = DynWorkspace::new(robot);
+    let mut ws = DynData::new(robot);
     Ok(rnea(robot, &mut ws, q, qd, qdd)?.to_vec())
 }
 
 /// The generalized gravity `G(q) = RNEA(q, 0, 0)` (N m or N): the torques that hold the arm
 /// still at `q`, `G = ∂U/∂q` with `U = -Σ m_i g·p_com_i`. Skips every velocity term.
 /// Allocates nothing.
-pub fn gravity<'w>(robot: &Robot, ws: &'w mut DynWorkspace, q: &[f64]) -> Result<&'w [f64], DynError> {
+pub fn gravity<'w>(robot: &Robot, ws: &'w mut DynData, q: &[f64]) -> Result<&'w [f64], DynError> {
     ws.check(robot)?;
     check_len("q", robot.dof(), q.len())?;
     pass::<false, false>(ws, q, q, q, -robot.motion_chain().gravity);
@@ -79,7 +79,7 @@ pub fn gravity<'w>(robot: &Robot, ws: &'w mut DynWorkspace, q: &[f64]) -> Result
 
 /// The allocating twin of [`gravity`].
 pub fn gravity_alloc(robot: &Robot, q: &[f64]) -> Result<Vec<f64>, DynError> {
-    let mut ws = DynWorkspace::new(robot);
+    let mut ws = DynData::new(robot);
     Ok(gravity(robot, &mut ws, q)?.to_vec())
 }
 
@@ -88,7 +88,7 @@ pub fn gravity_alloc(robot: &Robot, q: &[f64]) -> Result<Vec<f64>, DynError> {
 /// acceleration. Allocates nothing.
 pub fn velocity_terms<'w>(
     robot: &Robot,
-    ws: &'w mut DynWorkspace,
+    ws: &'w mut DynData,
     q: &[f64],
     qd: &[f64],
 ) -> Result<&'w [f64], DynError> {
@@ -99,7 +99,7 @@ pub fn velocity_terms<'w>(
 
 /// The allocating twin of [`velocity_terms`].
 pub fn velocity_terms_alloc(robot: &Robot, q: &[f64], qd: &[f64]) -> Result<Vec<f64>, DynError> {
-    let mut ws = DynWorkspace::new(robot);
+    let mut ws = DynData::new(robot);
     Ok(velocity_terms(robot, &mut ws, q, qd)?.to_vec())
 }
 
@@ -107,7 +107,7 @@ pub fn velocity_terms_alloc(robot: &Robot, q: &[f64], qd: &[f64]) -> Result<Vec<
 /// `nonLinearEffects`): the torque needed for zero acceleration. Allocates nothing.
 pub fn nonlinear_effects<'w>(
     robot: &Robot,
-    ws: &'w mut DynWorkspace,
+    ws: &'w mut DynData,
     q: &[f64],
     qd: &[f64],
 ) -> Result<&'w [f64], DynError> {
@@ -116,13 +116,7 @@ pub fn nonlinear_effects<'w>(
     Ok(&ws.tau)
 }
 
-pub(crate) fn check(
-    robot: &Robot,
-    ws: &DynWorkspace,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-) -> Result<(), DynError> {
+pub(crate) fn check(robot: &Robot, ws: &DynData, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<(), DynError> {
     ws.check(robot)?;
     let n = robot.dof();
     check_len("q", n, q.len())?;
@@ -133,17 +127,17 @@ pub(crate) fn check(
 
 /// One RNEA pass. `VEL`: use `qd` (else qd = 0); `ACC`: use `qdd` (else qdd = 0).
 /// `a0` is the base acceleration (`-g` for gravity). Result in `ws.tau`. Chains of up to
-/// 8 joints run a copy compiled for their length (`workspace::by_dof`).
+/// 8 joints run a copy compiled for their length (`data::by_dof`).
 #[inline(always)]
 pub(crate) fn pass<const VEL: bool, const ACC: bool>(
-    ws: &mut DynWorkspace,
+    ws: &mut DynData,
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
     a0: Vector3<f64>,
 ) {
     let n = ws.bodies.len();
-    let DynWorkspace { bodies, nodes, tau, .. } = ws;
+    let DynData { bodies, nodes, tau, .. } = ws;
     by_dof!(n, |k| {
         let (bodies, nodes) = (&bodies[..k], &mut nodes[..k]);
         place_in(bodies, nodes, &q[..k]);

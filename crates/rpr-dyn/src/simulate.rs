@@ -24,9 +24,9 @@
 use rpr_dh::{Robot, check_len};
 
 use crate::DynError;
+use crate::data::DynData;
 use crate::energy::{Energy, energy};
 use crate::forward::forward_dynamics;
-use crate::workspace::DynWorkspace;
 
 /// The integration method.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -133,7 +133,7 @@ pub struct Simulation {
 /// The right-hand side `dy/dt` of the state `y = (q, qd)`, with its own buffers.
 pub(crate) struct Rhs<'r, F> {
     pub robot: &'r Robot,
-    pub ws: DynWorkspace,
+    pub ws: DynData,
     pub torque: F,
     pub tau: Vec<f64>,
 }
@@ -199,12 +199,12 @@ where
     y.extend_from_slice(qd0);
     check_finite(&y, n, 0.0)?;
     let mut sim = Simulation::default();
-    let mut rec = Recorder { robot, ws: DynWorkspace::new(robot), every: options.record_every, count: 0 };
+    let mut rec = Recorder { robot, ws: DynData::new(robot), every: options.record_every, count: 0 };
     // The initial state must be inside the limits too.
     let prev = y.clone();
     apply_limits(robot, options.limits, 0.0, 0.0, &prev, &mut y, &mut sim.clamps)?;
     rec.push(&mut sim, 0.0, &y, true)?;
-    let rhs = Rhs { robot, ws: DynWorkspace::new(robot), torque, tau: vec![0.0; n] };
+    let rhs = Rhs { robot, ws: DynData::new(robot), torque, tau: vec![0.0; n] };
     let run = Run { rhs, options, sim: &mut sim, rec: &mut rec };
     match *integrator {
         Integrator::Rk4 { dt } => crate::rk4::run(run, y, dt)?,
@@ -258,7 +258,7 @@ pub(crate) fn check_finite(y: &[f64], n: usize, t: f64) -> Result<(), DynError> 
 /// Records samples with their energy.
 pub(crate) struct Recorder<'r> {
     robot: &'r Robot,
-    ws: DynWorkspace,
+    ws: DynData,
     every: usize,
     count: usize,
 }

@@ -28,7 +28,7 @@ proptest! {
     #[test]
     fn rnea_equals_m_qdd_plus_c_qd_plus_g(robot in rpr_dh::strategy::any_robots(1..=7), seed in any::<u64>()) {
         let (q, qd, qdd) = state(&robot, seed);
-        let mut ws = DynWorkspace::new(&robot);
+        let mut ws = DynData::new(&robot);
         let tau = rnea(&robot, &mut ws, &q, &qd, &qdd).unwrap().to_vec();
         let m = crba(&robot, &mut ws, &q).unwrap().clone();
         let c = coriolis_matrix(&robot, &mut ws, &q, &qd).unwrap().clone();
@@ -48,7 +48,7 @@ proptest! {
     fn crba_columns_are_rnea_of_unit_accelerations(robot in rpr_dh::strategy::any_robots(1..=7), seed in any::<u64>()) {
         let (q, _, _) = state(&robot, seed);
         let n = robot.dof();
-        let mut ws = DynWorkspace::new(&robot);
+        let mut ws = DynData::new(&robot);
         let m = crba(&robot, &mut ws, &q).unwrap().clone();
         let g = gravity(&robot, &mut ws, &q).unwrap().to_vec();
         for i in 0..n {
@@ -93,7 +93,7 @@ proptest! {
     #[test]
     fn forward_inverts_inverse(robot in rpr_dh::strategy::any_robots(1..=7), seed in any::<u64>()) {
         let (q, qd, qdd) = state(&robot, seed);
-        let mut ws = DynWorkspace::new(&robot);
+        let mut ws = DynData::new(&robot);
         let tau = rnea(&robot, &mut ws, &q, &qd, &qdd).unwrap().to_vec();
         let back = forward_dynamics(&robot, &mut ws, &q, &qd, &tau).unwrap().to_vec();
         let m = ws.mass_matrix().clone();
@@ -108,7 +108,7 @@ proptest! {
 #[test]
 fn wrong_lengths_are_errors_naming_the_vector() {
     let robot = Robot::report_arm();
-    let mut ws = DynWorkspace::new(&robot);
+    let mut ws = DynData::new(&robot);
     let err = rnea(&robot, &mut ws, &[0.0; 3], &[0.0; 2], &[0.0; 3]).unwrap_err();
     assert_eq!(err.to_string(), "qd has 2 entries but the robot has 3");
     let err = forward_dynamics(&robot, &mut ws, &[0.0; 3], &[0.0; 3], &[0.0; 4]).unwrap_err();
@@ -123,7 +123,7 @@ fn wrong_lengths_are_errors_naming_the_vector() {
     )
     .unwrap();
     let err = crba(&two, &mut ws, &[0.0; 2]).unwrap_err();
-    assert!(matches!(err, DynError::WorkspaceMismatch { workspace: 3, robot: 2 }), "{err}");
+    assert!(matches!(err, DynError::DataMismatch { built_for: 3, robot: 2 }), "{err}");
 }
 
 #[test]
@@ -154,7 +154,7 @@ proptest! {
         let frames = reference_frames(&robot, &q).unwrap();
         let g = robot.gravity();
         let u: f64 = (0..n).map(|i| -robot.joints()[i].link.mass * g.dot(&(frames[i] * nalgebra::Point3::from(robot.joints()[i].link.com)).coords)).sum();
-        let mut ws = DynWorkspace::new(&robot);
+        let mut ws = DynData::new(&robot);
         let e = energy(&robot, &mut ws, &q, &qd).unwrap();
         prop_assert!((e.potential - u).abs() < 1e-10 * (1.0 + u.abs()), "{} vs {u}", e.potential);
         let m = crba_alloc(&robot, &q).unwrap();

@@ -14,7 +14,7 @@ fn hot_paths_allocate_nothing() {
     // One test function, so no other test thread allocates while we count.
     for robot in [Robot::report_arm(), seven_dof()] {
         let n = robot.dof();
-        let mut ws = DynWorkspace::new(&robot);
+        let mut ws = DynData::new(&robot);
         let q: Vec<f64> = (0..n).map(|i| 0.3 + 0.1 * i as f64).collect();
         let qd: Vec<f64> = (0..n).map(|i| 0.5 - 0.2 * i as f64).collect();
         let qdd: Vec<f64> = (0..n).map(|i| 1.0 - 0.3 * i as f64).collect();

@@ -24,7 +24,7 @@ fn check_base_regressor(robot: &Robot, base: &BaseParameters, pi: &[f64], seed: 
     let opts = base.options();
     let (p, b) = (opts.columns(n), base.count());
     let beta = base.base_from_standard(pi).unwrap();
-    let mut ws = RegressorWorkspace::new(robot);
+    let mut ws = RegressorData::new(robot);
     let mut rand = lcg(seed);
     let (mut y, mut yb) = (vec![0.0; n * p], vec![0.0; n * b]);
     for _ in 0..20 {

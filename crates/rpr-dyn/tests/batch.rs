@@ -11,9 +11,9 @@ use rpr_dh::trig::kernel::sin_cos_fused;
 use rpr_dh::trig::{SINCOS_LIMIT, sin_cos};
 use rpr_dh::{DhError, Robot};
 use rpr_dyn::batch::{
-    BatchWorkspace, PAR_CHUNK, RNEA_PAR_CHUNK, RprBatch, rnea_batch, rnea_batch_loop, rnea_batch_par,
+    BatchData, PAR_CHUNK, RNEA_PAR_CHUNK, RprBatch, rnea_batch, rnea_batch_loop, rnea_batch_par,
 };
-use rpr_dyn::{DynError, DynWorkspace, RprClosedForm, rnea};
+use rpr_dyn::{DynData, DynError, RprClosedForm, rnea};
 
 #[global_allocator]
 static ALLOC: rpr_dh::alloc_count::CountingAlloc = rpr_dh::alloc_count::CountingAlloc;
@@ -168,7 +168,7 @@ proptest! {
         let [q, qd, qdd] = rpr_states(n, PI, seed);
         let mut tau = vec![0.0; 3 * n];
         batch.tau(split(&q), split(&qd), split(&qdd), split_mut(&mut tau)).unwrap();
-        let mut ws = DynWorkspace::new(&robot);
+        let mut ws = DynData::new(&robot);
         for i in 0..n {
             let want = rnea(&robot, &mut ws, at(&q, i).as_slice(), at(&qd, i).as_slice(), at(&qdd, i).as_slice()).unwrap();
             let got = at(&tau, i);
@@ -283,10 +283,10 @@ proptest! {
         }
         let mut tau = vec![f64::NAN; dof * n];
         let mut looped = vec![f64::NAN; dof * n];
-        let mut ws = BatchWorkspace::new(&robot);
+        let mut ws = BatchData::new(&robot);
         rnea_batch(&robot, &mut ws, &q, &qd, &qdd, &mut tau).unwrap();
         rnea_batch_loop(&robot, &mut ws, &q, &qd, &qdd, &mut looped).unwrap();
-        let mut dws = DynWorkspace::new(&robot);
+        let mut dws = DynData::new(&robot);
         for i in 0..n {
             let want = rnea(&robot, &mut dws, &column(&q, dof, i), &column(&qd, dof, i), &column(&qdd, dof, i)).unwrap();
             let got = column(&tau, dof, i);
@@ -310,7 +310,7 @@ proptest! {
         let [q, qd, qdd] = random_states(dof, n, seed);
         let mut serial = vec![0.0; dof * n];
         let mut parallel = vec![1.0; dof * n];
-        rnea_batch(&robot, &mut BatchWorkspace::new(&robot), &q, &qd, &qdd, &mut serial).unwrap();
+        rnea_batch(&robot, &mut BatchData::new(&robot), &q, &qd, &qdd, &mut serial).unwrap();
         rnea_batch_par(&robot, &q, &qd, &qdd, &mut parallel).unwrap();
         for (i, (s, p)) in serial.iter().zip(&parallel).enumerate() {
             prop_assert_eq!(s.to_bits(), p.to_bits(), "entry {}: serial {} parallel {}", i, s, p);
@@ -321,7 +321,7 @@ proptest! {
 #[test]
 fn rnea_batch_rejects_mismatched_lengths_and_workspaces() {
     let robot = Robot::report_arm();
-    let mut ws = BatchWorkspace::new(&robot);
+    let mut ws = BatchData::new(&robot);
     let (a, mut tau) = (vec![0.0; 12], vec![0.0; 12]);
     let err = rnea_batch(&robot, &mut ws, &a, &a[..9], &a, &mut tau).unwrap_err();
     assert!(
@@ -341,9 +341,9 @@ fn rnea_batch_rejects_mismatched_lengths_and_workspaces() {
     )
     .unwrap();
     let err = rnea_batch(&two, &mut ws, &a, &a, &a, &mut tau).unwrap_err();
-    assert!(matches!(err, DynError::WorkspaceMismatch { workspace: 3, robot: 2 }), "{err}");
+    assert!(matches!(err, DynError::DataMismatch { built_for: 3, robot: 2 }), "{err}");
     let err = rnea_batch_loop(&two, &mut ws, &a, &a, &a, &mut tau).unwrap_err();
-    assert!(matches!(err, DynError::WorkspaceMismatch { workspace: 3, robot: 2 }), "{err}");
+    assert!(matches!(err, DynError::DataMismatch { built_for: 3, robot: 2 }), "{err}");
 }
 
 // ---- allocation
@@ -356,7 +356,7 @@ fn serial_batch_paths_allocate_nothing() {
     let [mut q, qd, qdd] = rpr_states(n, PI, 5);
     q[10] = 1e7; // the scalar fix-up path too
     let mut tau = vec![0.0; 3 * n];
-    let mut ws = BatchWorkspace::new(&robot);
+    let mut ws = BatchData::new(&robot);
     // Warm up (run-time CPU feature detection caches its answer on first use).
     batch.tau(split(&q), split(&qd), split(&qdd), split_mut(&mut tau)).unwrap();
     let count = allocations_in(|| {

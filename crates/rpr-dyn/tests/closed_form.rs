@@ -53,7 +53,7 @@ fn agree(
     qdd: &Vector3<f64>,
 ) -> Result<(), TestCaseError> {
     let cf = RprClosedForm::from_robot(robot).unwrap();
-    let mut ws = DynWorkspace::new(robot);
+    let mut ws = DynData::new(robot);
     let tol = |x: f64| 1e-10 * (1.0 + x.abs());
     let tau = cf.tau(q, qd, qdd);
     let want = rnea(robot, &mut ws, q.as_slice(), qd.as_slice(), qdd.as_slice()).unwrap();

@@ -50,7 +50,7 @@ const TABLE: [[f64; 3]; 5] = [
 #[test]
 fn mass_matrix_and_gravity_match_physics_md_on_the_pick_and_place_states() {
     let robot = Robot::report_arm();
-    let mut ws = DynWorkspace::new(&robot);
+    let mut ws = DynData::new(&robot);
     for q in TABLE.iter().chain([[0.0, 2.0, 0.0], [-2.1, 0.3, 2.9]].iter()) {
         let m = crba(&robot, &mut ws, q).unwrap();
         let want = physics_m(q);
@@ -134,7 +134,7 @@ fn torques_along_pick_and_place_match_the_physics_md_table() {
         (2.0, true, [32.573074, 4.405353, 0.0]),
     ];
     let robot = Robot::report_arm();
-    let mut ws = DynWorkspace::new(&robot);
+    let mut ws = DynData::new(&robot);
     for (t, right, want) in rows {
         let (x, xd, xdd) = task(t, right);
         let (xp, yp) = (x[0] - L3 * phi.cos(), x[1] - L3 * phi.sin());

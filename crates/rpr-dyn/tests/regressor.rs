@@ -50,7 +50,7 @@ proptest! {
     fn y_pi_equals_rnea(robot in rpr_dh::strategy::any_robots(1..=9), seed in any::<u64>()) {
         let n = robot.dof();
         let (q, qd, qdd) = state(n, seed);
-        let mut ws = RegressorWorkspace::new(&robot);
+        let mut ws = RegressorData::new(&robot);
         let opts = RegressorOptions::RIGID;
         let p = opts.columns(n);
         let mut y = vec![f64::NAN; n * p];
@@ -103,7 +103,7 @@ proptest! {
         let n = robot.dof();
         let opts = RegressorOptions::ALL;
         let p = opts.columns(n);
-        let mut ws = RegressorWorkspace::new(&robot);
+        let mut ws = RegressorData::new(&robot);
         let mut stacked = Mat::<f64>::from_fn(2 * n, p, |_, _| f64::NAN);
         for s in 0..2 {
             let (q, qd, qdd) = state(n, seed.wrapping_add(s as u64));
@@ -188,7 +188,7 @@ fn bad_parameters_and_buffers_are_errors() {
     pi[4] = f64::NAN;
     assert!(set_standard_parameters(&robot, &pi).unwrap_err().to_string().contains("Ixx1"));
     assert!(set_standard_parameters(&robot, &pi[..29]).is_err());
-    let mut ws = RegressorWorkspace::new(&robot);
+    let mut ws = RegressorData::new(&robot);
     let mut y = vec![0.0; 3 * 30 - 1];
     let e = regressor(&robot, &mut ws, RegressorOptions::RIGID, &[0.0; 3], &[0.0; 3], &[0.0; 3], &mut y);
     assert!(e.unwrap_err().to_string().contains("regressor buffer"));
@@ -197,7 +197,7 @@ fn bad_parameters_and_buffers_are_errors() {
     let seven = Robot::from_toml_str(&"[[joint]]\nkind = \"revolute\"\n".repeat(7)).unwrap();
     let mut y = vec![0.0; 7 * 70];
     let e = regressor(&seven, &mut ws, RegressorOptions::RIGID, &[0.0; 7], &[0.0; 7], &[0.0; 7], &mut y);
-    assert!(matches!(e, Err(DynError::WorkspaceMismatch { .. })));
+    assert!(matches!(e, Err(DynError::DataMismatch { .. })));
 }
 
 #[test]
@@ -210,7 +210,7 @@ fn regressor_allocates_nothing() {
         let n = robot.dof();
         let opts = RegressorOptions::ALL;
         let p = opts.columns(n);
-        let mut ws = RegressorWorkspace::new(&robot);
+        let mut ws = RegressorData::new(&robot);
         let mut y = vec![0.0; n * p];
         let mut stacked = Mat::<f64>::zeros(3 * n, p);
         let (q, qd, qdd) = state(n, 7);

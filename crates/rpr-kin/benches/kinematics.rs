@@ -35,7 +35,7 @@ fn states() -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
 
 fn kinematics(c: &mut Criterion) {
     let robot = Robot::report_arm();
-    let mut ws = Workspace::new(&robot);
+    let mut ws = KinData::new(&robot);
     let (qs, qds) = states();
     let targets: Vec<PlanarPose> = qs.iter().map(|q| planar_pose(&robot, &ws, q).unwrap()).collect();
     let mut g = c.benchmark_group("kinematics");

@@ -9,7 +9,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use rpr_kin::{Workspace, forward_kinematics};
+use rpr_kin::{KinData, forward_kinematics};
 
 #[path = "../../rpr-dyn/benches/common/robots.rs"]
 #[allow(dead_code)]
@@ -21,7 +21,7 @@ fn bench(c: &mut Criterion) {
     for (name, text) in ROBOTS {
         let robot = common::robot(name, text);
         let st = States::new(&robot, 0x5eed_0000 ^ robot.dof() as u64);
-        let mut ws = Workspace::new(&robot);
+        let mut ws = KinData::new(&robot);
         let n = robot.dof();
         let mut i = 0usize;
         g.bench_function(format!("{name}/fk"), |b| {

@@ -9,7 +9,7 @@
 //! an origin/axis joint).
 //!
 //! The recursion runs on rpr-dh's [`MotionChain`](rpr_dh::MotionChain), compiled once in
-//! [`Workspace::new`]: each Craig row is applied as its elementary factors in place on the
+//! [`KinData::new`]: each Craig row is applied as its elementary factors in place on the
 //! rotation's columns (RotX: two columns, free for alpha = ±pi/2 or pi; TransX/TransZ: one
 //! column, skipped when zero; RotZ(theta + q): two columns), the joint variable merged
 //! into theta or d; a general placement is one product. One `sin_cos` per revolute joint
@@ -17,16 +17,16 @@
 //! (standard DH, origin/axis joints with an axis other than z) cost one product more.
 //!
 //! Entry points, by the rule of every rpr crate: [`forward_kinematics`] and [`tool_pose`]
-//! compute into a caller-owned [`Workspace`] and allocate nothing;
+//! compute into a caller-owned [`KinData`] and allocate nothing;
 //! [`forward_kinematics_alloc`] and [`tool_pose_alloc`] are their one-off twins. The
 //! test witness is `rpr_dh::strategy::reference_frames` (full products of placements).
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Vector3};
 use rpr_dh::{JointKind, MotionRow, Robot};
 
+use crate::data::KinData;
 use crate::error::{KinError, check_vec};
 use crate::pose::{Pose, from_isometry};
-use crate::workspace::Workspace;
 use rpr_dh::trig;
 
 /// A rigid transform as plain arrays (the hot-path form): the rotation's columns x, y, z
@@ -298,7 +298,7 @@ pub(crate) struct Axis {
     pub p: Vector3<f64>,
 }
 
-/// The robot's motion chain in hot-path form (done once, in [`Workspace::new`]): the
+/// The robot's motion chain in hot-path form (done once, in [`KinData::new`]): the
 /// joints, then the tool. The base transform is folded into the first joint's placement.
 pub(crate) fn compile(robot: &Robot) -> Compiled {
     let chain = robot.motion_chain();
@@ -365,30 +365,26 @@ pub(crate) fn fk_core<const PLAIN: bool>(
     tool_frame[0] = t.to_pose();
 }
 
-/// Every joint frame and the tool pose, into the workspace: entry i of the returned slice
+/// Every joint frame and the tool pose, into the `KinData`: entry i of the returned slice
 /// is `T(0, i+1)` (the frame after joint i+1's row) and the last entry (index `dof()`) is
 /// the tool pose. Allocates nothing.
 ///
 /// ```
-/// use rpr_kin::{Workspace, forward_kinematics};
+/// use rpr_kin::{KinData, forward_kinematics};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = Workspace::new(&robot);
+/// let mut ws = KinData::new(&robot);
 /// let frames = forward_kinematics(&robot, &mut ws, &[0.0, 2.0, 0.0]).unwrap();
 /// let tool = frames[3].translation.vector;
 /// assert!((tool.x - 1.6).abs() < 1e-12 && (tool.y + 2.0).abs() < 1e-12);
 /// ```
-pub fn forward_kinematics<'w>(
-    robot: &Robot,
-    ws: &'w mut Workspace,
-    q: &[f64],
-) -> Result<&'w [Pose], KinError> {
+pub fn forward_kinematics<'w>(robot: &Robot, ws: &'w mut KinData, q: &[f64]) -> Result<&'w [Pose], KinError> {
     ws.check(robot);
     check_vec("q", ws.dof, q)?;
     ws.run_fk(q, false);
     Ok(&ws.frames)
 }
 
-/// The allocating twin of [`forward_kinematics`], for one-off calls: builds a workspace
+/// The allocating twin of [`forward_kinematics`], for one-off calls: builds a `KinData`
 /// and returns the frames (every joint frame, then the tool).
 ///
 /// ```
@@ -397,19 +393,19 @@ pub fn forward_kinematics<'w>(
 /// assert!((frames[3].translation.vector.x - 1.6).abs() < 1e-12);
 /// ```
 pub fn forward_kinematics_alloc(robot: &Robot, q: &[f64]) -> Result<Vec<Pose>, KinError> {
-    Ok(forward_kinematics(robot, &mut Workspace::new(robot), q)?.to_vec())
+    Ok(forward_kinematics(robot, &mut KinData::new(robot), q)?.to_vec())
 }
 
-/// The tool pose `T(world, tool)`, with the workspace's buffers. Allocates nothing.
+/// The tool pose `T(world, tool)`, with the `KinData`'s buffers. Allocates nothing.
 ///
 /// ```
-/// use rpr_kin::{Workspace, tool_pose};
+/// use rpr_kin::{KinData, tool_pose};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = Workspace::new(&robot);
+/// let mut ws = KinData::new(&robot);
 /// let t = tool_pose(&robot, &mut ws, &[0.0, 2.0, 0.0]).unwrap();
 /// assert!((t.translation.vector.y + 2.0).abs() < 1e-12);
 /// ```
-pub fn tool_pose(robot: &Robot, ws: &mut Workspace, q: &[f64]) -> Result<Pose, KinError> {
+pub fn tool_pose(robot: &Robot, ws: &mut KinData, q: &[f64]) -> Result<Pose, KinError> {
     ws.check(robot);
     check_vec("q", ws.dof, q)?;
     ws.run_fk(q, false);
@@ -418,5 +414,5 @@ pub fn tool_pose(robot: &Robot, ws: &mut Workspace, q: &[f64]) -> Result<Pose, K
 
 /// The allocating twin of [`tool_pose`], for one-off calls.
 pub fn tool_pose_alloc(robot: &Robot, q: &[f64]) -> Result<Pose, KinError> {
-    tool_pose(robot, &mut Workspace::new(robot), q)
+    tool_pose(robot, &mut KinData::new(robot), q)
 }

@@ -25,22 +25,22 @@
 use nalgebra::{Matrix3xX, Matrix6xX};
 use rpr_dh::{JointKind, Robot};
 
+use crate::data::KinData;
 use crate::error::{KinError, check_vec};
 use crate::planar::perp;
-use crate::workspace::Workspace;
 
 /// The geometric Jacobian at `q` (6 x dof, rows `[v; ω]` of the tool in the base frame,
-/// see the module docs), left in the workspace. Allocates nothing.
+/// see the module docs), left in the `KinData`. Allocates nothing.
 ///
 /// ```
-/// use rpr_kin::{Workspace, jacobian};
+/// use rpr_kin::{KinData, jacobian};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = Workspace::new(&robot);
+/// let mut ws = KinData::new(&robot);
 /// let j = jacobian(&robot, &mut ws, &[0.0, 2.0, 0.0]).unwrap();
 /// // The prismatic joint slides the tool along -y at theta1 = 0.
 /// assert!((j[(1, 1)] + 1.0).abs() < 1e-12);
 /// ```
-pub fn jacobian<'w>(robot: &Robot, ws: &'w mut Workspace, q: &[f64]) -> Result<&'w Matrix6xX<f64>, KinError> {
+pub fn jacobian<'w>(robot: &Robot, ws: &'w mut KinData, q: &[f64]) -> Result<&'w Matrix6xX<f64>, KinError> {
     ws.check(robot);
     check_vec("q", ws.dof, q)?;
     fill_jacobian(ws, q);
@@ -48,7 +48,7 @@ pub fn jacobian<'w>(robot: &Robot, ws: &'w mut Workspace, q: &[f64]) -> Result<&
 }
 
 /// FK with axes, then the columns of J into `ws.j6`.
-pub(crate) fn fill_jacobian(ws: &mut Workspace, q: &[f64]) {
+pub(crate) fn fill_jacobian(ws: &mut KinData, q: &[f64]) {
     ws.run_fk(q, true);
     let pe = ws.frames[ws.dof].translation.vector;
     for i in 0..ws.dof {
@@ -68,23 +68,23 @@ pub(crate) fn fill_jacobian(ws: &mut Workspace, q: &[f64]) {
     }
 }
 
-/// The planar task Jacobian `d(x, y, phi)/dq` (3 x dof) at `q`, left in the workspace.
+/// The planar task Jacobian `d(x, y, phi)/dq` (3 x dof) at `q`, left in the `KinData`.
 /// Allocates nothing.
 ///
 /// Errors: [`KinError::NotPlanar`] for an arm that is not planar (never a wrong answer),
 /// [`KinError::Dimension`], [`KinError::NotFinite`].
 ///
 /// ```
-/// use rpr_kin::{Workspace, planar_jacobian};
+/// use rpr_kin::{KinData, planar_jacobian};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = Workspace::new(&robot);
+/// let mut ws = KinData::new(&robot);
 /// let j = planar_jacobian(&robot, &mut ws, &[0.3, 1.7, -0.4]).unwrap();
 /// let det = j.fixed_view::<3, 3>(0, 0).determinant();
 /// assert!((det + 1.7).abs() < 1e-12); // det J = -d2
 /// ```
 pub fn planar_jacobian<'w>(
     robot: &Robot,
-    ws: &'w mut Workspace,
+    ws: &'w mut KinData,
     q: &[f64],
 ) -> Result<&'w Matrix3xX<f64>, KinError> {
     ws.check(robot);
@@ -94,7 +94,7 @@ pub fn planar_jacobian<'w>(
 }
 
 /// The planar pose and Jacobian into `ws.jp`, current centres into `ws.pc`.
-pub(crate) fn fill_planar_jacobian(ws: &mut Workspace, q: &[f64]) -> Result<crate::PlanarPose, KinError> {
+pub(crate) fn fill_planar_jacobian(ws: &mut KinData, q: &[f64]) -> Result<crate::PlanarPose, KinError> {
     let model = match &ws.planar {
         Ok(m) => m,
         Err(reason) => return Err(KinError::NotPlanar { robot: ws.name.clone(), reason: reason.clone() }),

@@ -26,18 +26,18 @@
 use nalgebra::{Matrix3xX, Matrix6xX, Vector3};
 use rpr_dh::{JointKind, Robot};
 
+use crate::data::KinData;
 use crate::error::{KinError, check_vec};
 use crate::jacobian::{fill_jacobian, fill_planar_jacobian};
 use crate::planar::perp;
-use crate::workspace::Workspace;
 
-/// `Jdot(q, qd)` of the geometric Jacobian (6 x dof), left in the workspace together with
-/// `J(q)` (read it with [`Workspace::jacobian`]). Allocates nothing.
+/// `Jdot(q, qd)` of the geometric Jacobian (6 x dof), left in the `KinData` together with
+/// `J(q)` (read it with [`KinData::jacobian`]). Allocates nothing.
 ///
 /// ```
-/// use rpr_kin::{Workspace, jacobian_dot};
+/// use rpr_kin::{KinData, jacobian_dot};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = Workspace::new(&robot);
+/// let mut ws = KinData::new(&robot);
 /// let jd = jacobian_dot(&robot, &mut ws, &[0.0, 2.0, 0.0], &[0.0, 1.0, 0.0]).unwrap();
 /// // Sliding at 1 m/s lengthens the lever of joint 1: d/dt (z × (p_e − p_1)) = z × (0, −1, 0).
 /// assert!((jd[(0, 0)] - 1.0).abs() < 1e-12 && jd[(1, 0)].abs() < 1e-12);
@@ -46,7 +46,7 @@ use crate::workspace::Workspace;
 /// ```
 pub fn jacobian_dot<'w>(
     robot: &Robot,
-    ws: &'w mut Workspace,
+    ws: &'w mut KinData,
     q: &[f64],
     qd: &[f64],
 ) -> Result<&'w Matrix6xX<f64>, KinError> {
@@ -56,7 +56,7 @@ pub fn jacobian_dot<'w>(
 /// `J(q)` and `Jdot(q, qd)` of the geometric Jacobian in one pass. Allocates nothing.
 pub fn jacobian_and_dot<'w>(
     robot: &Robot,
-    ws: &'w mut Workspace,
+    ws: &'w mut KinData,
     q: &[f64],
     qd: &[f64],
 ) -> Result<(&'w Matrix6xX<f64>, &'w Matrix6xX<f64>), KinError> {
@@ -100,22 +100,22 @@ pub fn jacobian_and_dot<'w>(
     Ok((&ws.j6, &ws.j6dot))
 }
 
-/// `Jdot(q, qd)` of the planar task Jacobian (3 x dof), left in the workspace together
-/// with `J(q)` ([`Workspace::planar_jacobian`]). Allocates nothing.
+/// `Jdot(q, qd)` of the planar task Jacobian (3 x dof), left in the `KinData` together
+/// with `J(q)` ([`KinData::planar_jacobian`]). Allocates nothing.
 ///
 /// For a task-space motion x(t) the joint accelerations follow from
 /// `qdd = J⁻¹ (xddot − Jdot qd)`; see [`planar_joint_rates`](crate::planar_joint_rates).
 ///
 /// ```
-/// use rpr_kin::{Workspace, planar_jacobian_dot};
+/// use rpr_kin::{KinData, planar_jacobian_dot};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = Workspace::new(&robot);
+/// let mut ws = KinData::new(&robot);
 /// let jd = planar_jacobian_dot(&robot, &mut ws, &[0.2, 2.0, 0.1], &[1.0, 0.0, 0.0]).unwrap();
 /// assert_eq!(jd.row(2).iter().filter(|v| **v != 0.0).count(), 0); // phi is linear in q
 /// ```
 pub fn planar_jacobian_dot<'w>(
     robot: &Robot,
-    ws: &'w mut Workspace,
+    ws: &'w mut KinData,
     q: &[f64],
     qd: &[f64],
 ) -> Result<&'w Matrix3xX<f64>, KinError> {
@@ -125,7 +125,7 @@ pub fn planar_jacobian_dot<'w>(
 /// The planar `J(q)` and `Jdot(q, qd)` in one pass. Allocates nothing.
 pub fn planar_jacobian_and_dot<'w>(
     robot: &Robot,
-    ws: &'w mut Workspace,
+    ws: &'w mut KinData,
     q: &[f64],
     qd: &[f64],
 ) -> Result<(&'w Matrix3xX<f64>, &'w Matrix3xX<f64>), KinError> {

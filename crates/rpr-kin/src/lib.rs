@@ -6,17 +6,17 @@
 //! numeric for any chain) and the reachable and dexterous workspace, for any chain of
 //! revolute and prismatic joints described by an [`rpr_dh::Robot`].
 //!
-//! The robot is immutable; the hot paths take a caller-owned [`Workspace`] built once per
+//! The robot is immutable; the hot paths take a caller-owned [`KinData`] built once per
 //! robot and allocate nothing (as Pinocchio's `Model` / `Data`); each `X` has an allocating
 //! twin `X_alloc` for one-off calls (the rule of every rpr crate). Units: m, rad, s.
 //!
 //! ```
 //! use std::f64::consts::FRAC_PI_2;
 //! use rpr_dh::Robot;
-//! use rpr_kin::{PlanarPose, Workspace, ik_closed_form, planar_jacobian, planar_pose};
+//! use rpr_kin::{PlanarPose, KinData, ik_closed_form, planar_jacobian, planar_pose};
 //!
 //! let robot = Robot::report_arm(); // the ME-452 RPR arm, q = (theta1, d2, theta3)
-//! let mut ws = Workspace::new(&robot);
+//! let mut ws = KinData::new(&robot);
 //!
 //! // Forward kinematics: q = (0, 2 m, 0) puts the tool at (1.6, -2.0) with phi = 0.
 //! let p = planar_pose(&robot, &ws, &[0.0, 2.0, 0.0]).unwrap();
@@ -56,6 +56,7 @@
 #![deny(missing_docs)]
 
 mod boundary;
+mod data;
 mod error;
 mod forward;
 pub mod ik;
@@ -67,8 +68,8 @@ mod pose;
 mod reachable;
 mod resolved_rate;
 mod singularity;
-mod workspace;
 
+pub use data::KinData;
 pub use error::KinError;
 pub use forward::{forward_kinematics, forward_kinematics_alloc, tool_pose, tool_pose_alloc};
 pub use ik::numeric::{IkTarget, NumericIkOptions, NumericIkReport, NumericSolution, ik_numeric};
@@ -91,4 +92,3 @@ pub use singularity::{
     SINGULAR_TOLERANCE, Singularity, condition_number, manipulability, planar_singularity, singularity,
     spatial_singularity,
 };
-pub use workspace::Workspace;

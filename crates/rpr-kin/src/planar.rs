@@ -4,7 +4,7 @@
 //! For a planar arm ([`Robot::is_planar`]) every revolute axis is `s_i · z` (`s_i = ±1`)
 //! through a point `c_i` and every prismatic axis a direction `u_i` in the plane. At q = 0
 //! these, the tool point `p0` and the tool x-axis angle `phi0` are read off the 3-D forward
-//! kinematics once (in [`Workspace::new`](crate::Workspace::new)). Then
+//! kinematics once (in [`KinData::new`](crate::KinData::new)). Then
 //!
 //! ```text
 //! G(q) = g_1(q_1) · g_2(q_2) ··· g_n(q_n),   (x, y) = G(q) p0,   phi = phi0 + Σ_revolute s_i q_i
@@ -18,10 +18,10 @@
 
 use rpr_dh::{JointKind, Robot};
 
+use crate::data::KinData;
 use crate::error::{KinError, check_vec};
 use crate::forward::{Axis, Rt, compile, fk_core};
 use crate::pose::{PlanarPose, wrap_angle};
-use crate::workspace::Workspace;
 use rpr_dh::trig;
 
 /// Tolerance of the planar checks on unit vectors.
@@ -165,13 +165,13 @@ impl PlanarModel {
 /// [`KinError::Dimension`], [`KinError::NotFinite`].
 ///
 /// ```
-/// use rpr_kin::{Workspace, planar_pose};
+/// use rpr_kin::{KinData, planar_pose};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = Workspace::new(&robot);
+/// let mut ws = KinData::new(&robot);
 /// let p = planar_pose(&robot, &mut ws, &[0.0, 2.0, 0.0]).unwrap();
 /// assert!((p.x - 1.6).abs() < 1e-12 && (p.y + 2.0).abs() < 1e-12 && p.phi == 0.0);
 /// ```
-pub fn planar_pose(robot: &Robot, ws: &Workspace, q: &[f64]) -> Result<PlanarPose, KinError> {
+pub fn planar_pose(robot: &Robot, ws: &KinData, q: &[f64]) -> Result<PlanarPose, KinError> {
     ws.check(robot);
     check_vec("q", ws.dof, q)?;
     Ok(ws.planar_model()?.eval(q, None))

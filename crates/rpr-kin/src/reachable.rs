@@ -51,10 +51,10 @@ use rayon::prelude::*;
 use rpr_dh::{JointKind, Robot};
 
 use crate::boundary::{signed_area, trace};
+use crate::data::KinData;
 use crate::error::KinError;
 use crate::planar::PlanarModel;
 use crate::pose::{PlanarPose, wrap_angle};
-use crate::workspace::Workspace;
 
 /// Options of the workspace computations.
 #[derive(Debug, Clone, PartialEq)]
@@ -470,7 +470,7 @@ pub fn workspace_analysis_with_progress(
     progress: &SweepProgress,
 ) -> Result<WorkspaceAnalysis, KinError> {
     check_options(phis, opts)?;
-    let ws = Workspace::new(robot);
+    let ws = KinData::new(robot);
     let model = ws.planar_model()?.clone();
     let n = robot.dof();
     let ranges: Vec<(f64, f64)> = (0..n).map(|i| joint_range(robot, i)).collect::<Result<_, _>>()?;
@@ -831,7 +831,7 @@ fn by_rows(
 /// (`None` when no angles were asked or the arm has no closed form); by rows across
 /// rayon's pool when `parallel`.
 fn dexterous_closed_form(
-    ws: &Workspace,
+    ws: &KinData,
     reachable: &Region,
     phis: &[f64],
     parallel: bool,

@@ -4,10 +4,10 @@
 use nalgebra::{Matrix3, Vector3};
 use rpr_dh::Robot;
 
+use crate::data::KinData;
 use crate::error::{KinError, check_vec};
 use crate::jdot::planar_jacobian_and_dot;
 use crate::singularity::SINGULAR_TOLERANCE;
-use crate::workspace::Workspace;
 
 /// Joint velocities and accelerations of a 3-joint planar arm.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,16 +27,16 @@ pub struct JointRates {
 /// this is d2 = 0.
 ///
 /// ```
-/// use rpr_kin::{Workspace, planar_joint_rates};
+/// use rpr_kin::{KinData, planar_joint_rates};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = Workspace::new(&robot);
+/// let mut ws = KinData::new(&robot);
 /// let r = planar_joint_rates(&robot, &mut ws, &[0.3, 2.0, 0.1], [0.0, 0.0, 1.0], [0.0; 3]).unwrap();
 /// assert!(r.qd.iter().all(|v| v.is_finite()));
 /// assert!(planar_joint_rates(&robot, &mut ws, &[0.3, 0.0, 0.1], [1.0, 0.0, 0.0], [0.0; 3]).is_err());
 /// ```
 pub fn planar_joint_rates(
     robot: &Robot,
-    ws: &mut Workspace,
+    ws: &mut KinData,
     q: &[f64],
     xd: [f64; 3],
     xdd: [f64; 3],

@@ -17,8 +17,8 @@
 use nalgebra::{DMatrix, Dim, Matrix, RawStorage};
 use rpr_dh::Robot;
 
+use crate::data::KinData;
 use crate::error::KinError;
-use crate::workspace::Workspace;
 
 /// Relative tolerance of the singularity test: J is singular when its smallest singular
 /// value is at most `SINGULAR_TOLERANCE` times its largest.
@@ -75,17 +75,17 @@ pub fn condition_number<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(j: &Matrix<f64
 /// The singularity measures of the planar task Jacobian at `q` (planar arms).
 ///
 /// ```
-/// use rpr_kin::{Workspace, planar_singularity};
+/// use rpr_kin::{KinData, planar_singularity};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = Workspace::new(&robot);
+/// let mut ws = KinData::new(&robot);
 /// let s = planar_singularity(&robot, &mut ws, &[0.4, 0.0, 1.0]).unwrap();
 /// assert!(s.singular && s.det.unwrap().abs() < 1e-15); // det J = -d2 = 0
 /// ```
-pub fn planar_singularity(robot: &Robot, ws: &mut Workspace, q: &[f64]) -> Result<Singularity, KinError> {
+pub fn planar_singularity(robot: &Robot, ws: &mut KinData, q: &[f64]) -> Result<Singularity, KinError> {
     Ok(singularity(crate::planar_jacobian(robot, ws, q)?))
 }
 
 /// The singularity measures of the geometric 6 x n Jacobian at `q` (any arm).
-pub fn spatial_singularity(robot: &Robot, ws: &mut Workspace, q: &[f64]) -> Result<Singularity, KinError> {
+pub fn spatial_singularity(robot: &Robot, ws: &mut KinData, q: &[f64]) -> Result<Singularity, KinError> {
     Ok(singularity(crate::jacobian(robot, ws, q)?))
 }

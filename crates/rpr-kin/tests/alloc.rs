@@ -17,7 +17,7 @@ fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
 #[test]
 fn hot_paths_allocate_nothing() {
     let robot = Robot::report_arm();
-    let mut ws = Workspace::new(&robot);
+    let mut ws = KinData::new(&robot);
     let q = [0.4, 2.1, -0.3];
     let qd = [0.5, -0.2, 1.0];
     let target = PlanarPose::new(1.5, 2.0, FRAC_PI_2);

@@ -29,7 +29,7 @@ proptest! {
     fn numeric_solutions_reach_the_target(robot in robots(1..=7), u in prop::collection::vec(0.05f64..0.95, 7)) {
         let n = robot.dof();
         let q = q_in_limits(&robot, &u[..n]);
-        let mut ws = Workspace::new(&robot);
+        let mut ws = KinData::new(&robot);
         let goal = tool_pose_alloc(&robot, &q).unwrap();
         for target in [IkTarget::Position(goal.translation.vector), IkTarget::Pose(goal)] {
             let near: Vec<f64> = q.iter().map(|v| v + 1e-3).collect();
@@ -54,7 +54,7 @@ proptest! {
     #[test]
     fn numeric_finds_the_closed_form_branches(robot in rpr_offset_arms(), u in prop::array::uniform3(0.1f64..0.9)) {
         let q = q_in_limits(&robot, &u);
-        let mut ws = Workspace::new(&robot);
+        let mut ws = KinData::new(&robot);
         let target = planar_pose(&robot, &ws, &q).unwrap();
         let closed = ik_closed_form(&robot, &ws, target).unwrap();
         // Near the singularity the two branches merge (d2+ - d2- -> 0) and J is near-singular,
@@ -77,7 +77,7 @@ proptest! {
 #[test]
 fn numeric_matches_closed_form_on_the_report_arm() {
     let robot = Robot::report_arm();
-    let mut ws = Workspace::new(&robot);
+    let mut ws = KinData::new(&robot);
     let target = PlanarPose::new(1.5, 2.0, FRAC_PI_2);
     let report =
         ik_numeric(&robot, &mut ws, &IkTarget::Planar(target), &NumericIkOptions::default()).unwrap();
@@ -103,7 +103,7 @@ fn convergence_rate_on_random_robots() {
         let n = robot.dof();
         let u: Vec<f64> = (0..n).map(|i| ((k * 7 + i * 13) % 17) as f64 / 17.0 * 0.9 + 0.05).collect();
         let q = q_in_limits(&robot, &u);
-        let mut ws = Workspace::new(&robot);
+        let mut ws = KinData::new(&robot);
         let goal = IkTarget::Position(tool_pose_alloc(&robot, &q).unwrap().translation.vector);
         let r =
             ik_numeric(&robot, &mut ws, &goal, &NumericIkOptions { max_solutions: 1, ..Default::default() })
@@ -116,7 +116,7 @@ fn convergence_rate_on_random_robots() {
 #[test]
 fn solve_ik_says_which_solver_it_used() {
     let robot = Robot::report_arm();
-    let mut ws = Workspace::new(&robot);
+    let mut ws = KinData::new(&robot);
     let opts = NumericIkOptions::default();
     let planar = IkTarget::Planar(PlanarPose::new(1.5, 2.0, FRAC_PI_2));
     let r = solve_ik(&robot, &mut ws, &planar, &opts).unwrap();
@@ -151,7 +151,7 @@ fn solve_ik_says_which_solver_it_used() {
 #[test]
 fn bad_options_and_targets_are_errors() {
     let robot = Robot::report_arm();
-    let mut ws = Workspace::new(&robot);
+    let mut ws = KinData::new(&robot);
     let t = IkTarget::Position(Vector3::new(1.0, 2.0, 0.0));
     let bad = NumericIkOptions { tolerance: -1.0, ..Default::default() };
     assert!(matches!(

@@ -14,7 +14,7 @@ use rpr_kin::*;
 #[test]
 fn physics_md_reference_values() {
     let robot = Robot::report_arm();
-    let ws = Workspace::new(&robot);
+    let ws = KinData::new(&robot);
     let [plus, minus] = ik_closed_form(&robot, &ws, PlanarPose::new(1.5, 2.0, FRAC_PI_2)).unwrap();
     let want_plus = [1.8159855, 1.7464249, -0.2451891];
     let want_minus = [-0.4665036, -1.7464249, 2.0372999];
@@ -34,7 +34,7 @@ fn physics_md_reference_values() {
 #[test]
 fn report_table3_answer_misses_the_target() {
     let robot = Robot::report_arm();
-    let ws = Workspace::new(&robot);
+    let ws = KinData::new(&robot);
     let p = planar_pose(&robot, &ws, &[1.5017, 1.7464, 0.0691]).unwrap();
     assert!((p.x - 1.7975).abs() < 1e-4 && (p.y - 1.4776).abs() < 1e-4, "{p}");
     assert!((p.x - 1.5).abs() > 0.29 && (p.y - 2.0).abs() > 0.5);
@@ -52,7 +52,7 @@ fn report_printed_ik(x: f64, y: f64, phi: f64, l1: f64, l3: f64) -> [f64; 3] {
 #[test]
 fn report_printed_formula_is_nan_where_ours_solves() {
     let robot = Robot::report_arm();
-    let ws = Workspace::new(&robot);
+    let ws = KinData::new(&robot);
     let target = PlanarPose::new(1.5, 1.0, FRAC_PI_2);
     let printed = report_printed_ik(target.x, target.y, target.phi, 0.8, 0.8);
     assert!(printed[0].is_nan(), "{printed:?}");
@@ -66,7 +66,7 @@ fn report_printed_formula_is_nan_where_ours_solves() {
 #[test]
 fn unreachable_pose_says_how_far_short() {
     let robot = Robot::report_arm();
-    let ws = Workspace::new(&robot);
+    let ws = KinData::new(&robot);
     // wrist point (0.3, 0.0): 0.5 m short of l1 = 0.8
     let err = ik_closed_form(&robot, &ws, PlanarPose::new(1.1, 0.0, 0.0)).unwrap_err();
     match &err {
@@ -84,7 +84,7 @@ fn unreachable_pose_says_how_far_short() {
 fn boundary_pose_gives_the_double_root() {
     // d2 = 0 is the singular configuration: both branches coincide and are exact.
     let robot = Robot::report_arm();
-    let ws = Workspace::new(&robot);
+    let ws = KinData::new(&robot);
     let q = [0.7, 0.0, -0.3];
     let target = planar_pose(&robot, &ws, &q).unwrap();
     let [a, b] = ik_closed_form(&robot, &ws, target).unwrap();
@@ -98,7 +98,7 @@ fn standard_dh_rpr_arms_are_recognised() {
     let mut runner = proptest::test_runner::TestRunner::deterministic();
     for _ in 0..16 {
         let robot = rpr_standard_arms().new_tree(&mut runner).unwrap().current();
-        let ws = Workspace::new(&robot);
+        let ws = KinData::new(&robot);
         assert!(ws.is_planar() && ws.rpr_arm().is_some(), "{:?}", ws.rpr_rejection());
     }
 }
@@ -124,7 +124,7 @@ fn other_structures_are_rejected_with_the_reason() {
         [(&[R, R], "2 joints"), (&[R, R, R], "revolute, revolute, revolute"), (&[R, P, R], "not planar")];
     for (kinds, why) in cases {
         let robot = mk(kinds);
-        let ws = Workspace::new(&robot);
+        let ws = KinData::new(&robot);
         let err = ik_closed_form(&robot, &ws, PlanarPose::new(1.0, 1.0, 0.0)).unwrap_err();
         assert!(matches!(err, KinError::NotRpr { .. }), "{err}");
         assert!(err.to_string().contains(why), "{err}");
@@ -158,7 +158,7 @@ proptest! {
 
     #[test]
     fn fk_of_every_branch_is_the_target((robot, q) in arm_and_q(), dx in -3.0f64..3.0, dy in -3.0f64..3.0, phi in -PI..PI) {
-        let ws = Workspace::new(&robot);
+        let ws = KinData::new(&robot);
         // targets: the FK of a random q, and a random reachable-or-not pose
         let t_fk = planar_pose(&robot, &ws, &q).unwrap();
         for target in [t_fk, PlanarPose::new(dx, dy, phi)] {
@@ -178,7 +178,7 @@ proptest! {
 
     #[test]
     fn ik_of_fk_contains_q((robot, q) in arm_and_q()) {
-        let ws = Workspace::new(&robot);
+        let ws = KinData::new(&robot);
         let t = planar_pose(&robot, &ws, &q).unwrap();
         let sols = ik_closed_form(&robot, &ws, t).unwrap();
         let found = sols.iter().any(|s| {
@@ -192,7 +192,7 @@ proptest! {
 
     #[test]
     fn non_rpr_robots_are_rejected_or_solved_exactly(robot in robots(1..=4)) {
-        let ws = Workspace::new(&robot);
+        let ws = KinData::new(&robot);
         match ws.rpr_arm() {
             None => {
                 let r = ik_closed_form(&robot, &ws, PlanarPose::new(0.5, 0.5, 0.0));

@@ -13,7 +13,7 @@ use rpr_kin::*;
 #[test]
 fn report_arm_fk_reference() {
     let robot = Robot::report_arm();
-    let mut ws = Workspace::new(&robot);
+    let mut ws = KinData::new(&robot);
     let f = forward_kinematics(&robot, &mut ws, &[0.0, 2.0, 0.0]).unwrap();
     let p = f[3].translation.vector;
     assert!((p - Vector3::new(1.6, -2.0, 0.0)).norm() < 1e-12, "{p}");
@@ -32,7 +32,7 @@ fn report_arm_fk_reference() {
 #[test]
 fn wrong_inputs_are_errors() {
     let robot = Robot::report_arm();
-    let mut ws = Workspace::new(&robot);
+    let mut ws = KinData::new(&robot);
     assert!(matches!(
         forward_kinematics(&robot, &mut ws, &[0.0, 1.0]),
         Err(KinError::Dimension { what: "q", expected: 3, got: 2 })
@@ -56,7 +56,7 @@ fn non_planar_arm_has_no_planar_jacobian() {
     let robot =
         Robot::new("spatial", Convention::Modified, Vector3::zeros(), joints, DhRow::new(0.0, 0.4, 0.0, 0.0))
             .unwrap();
-    let mut ws = Workspace::new(&robot);
+    let mut ws = KinData::new(&robot);
     assert!(!ws.is_planar());
     let err = planar_jacobian(&robot, &mut ws, &[0.1, 0.2]).unwrap_err();
     assert!(matches!(err, KinError::NotPlanar { .. }));
@@ -86,7 +86,7 @@ fn fd_jacobian(robot: &Robot, q: &[f64], h: f64) -> Matrix6xX<f64> {
     j
 }
 
-fn fd_planar_jacobian(robot: &Robot, ws: &Workspace, q: &[f64], h: f64) -> Matrix3xX<f64> {
+fn fd_planar_jacobian(robot: &Robot, ws: &KinData, q: &[f64], h: f64) -> Matrix3xX<f64> {
     let n = q.len();
     let mut j = Matrix3xX::zeros(n);
     for i in 0..n {
@@ -126,7 +126,7 @@ proptest! {
     fn frames_match_rpr_dh((robot, u, _) in robot_and_states()) {
         let q = q_in_limits(&robot, &u);
         let want = rpr_dh::strategy::reference_frames(&robot, &q).unwrap();
-        let mut ws = Workspace::new(&robot);
+        let mut ws = KinData::new(&robot);
         let got = forward_kinematics(&robot, &mut ws, &q).unwrap().to_vec();
         let once = forward_kinematics_alloc(&robot, &q).unwrap();
         prop_assert_eq!(&got, &once);
@@ -143,7 +143,7 @@ proptest! {
     #[test]
     fn geometric_jacobian_is_central_difference_of_fk((robot, u, _) in robot_and_states()) {
         let q = q_in_limits(&robot, &u);
-        let mut ws = Workspace::new(&robot);
+        let mut ws = KinData::new(&robot);
         let j = jacobian(&robot, &mut ws, &q).unwrap().clone();
         let fd = fd_jacobian(&robot, &q, 1e-5);
         let err = (&j - &fd).abs().max();
@@ -153,7 +153,7 @@ proptest! {
     #[test]
     fn jdot_is_central_difference_of_j_along_a_motion((robot, u, qd) in robot_and_states()) {
         let q = q_in_limits(&robot, &u);
-        let mut ws = Workspace::new(&robot);
+        let mut ws = KinData::new(&robot);
         let jd = jacobian_dot(&robot, &mut ws, &q, &qd).unwrap().clone();
         let h = 1e-5;
         let qp: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a + h * b).collect();
@@ -168,7 +168,7 @@ proptest! {
     #[test]
     fn planar_pose_matches_spatial_fk((robot, u, _) in planar_and_states()) {
         let q = q_in_limits(&robot, &u);
-        let ws = Workspace::new(&robot);
+        let ws = KinData::new(&robot);
         let p = planar_pose(&robot, &ws, &q).unwrap();
         let t = tool_pose_alloc(&robot, &q).unwrap();
         prop_assert!((p.x - t.translation.vector.x).abs() < 1e-12);
@@ -181,7 +181,7 @@ proptest! {
     #[test]
     fn planar_jacobian_is_central_difference_and_rows_of_j6((robot, u, _) in planar_and_states()) {
         let q = q_in_limits(&robot, &u);
-        let mut ws = Workspace::new(&robot);
+        let mut ws = KinData::new(&robot);
         let jp = planar_jacobian(&robot, &mut ws, &q).unwrap().clone();
         let fd = fd_planar_jacobian(&robot, &ws, &q, 1e-5);
         prop_assert!((&jp - &fd).abs().max() < 1e-6, "J = {jp}\nFD = {fd}");
@@ -196,7 +196,7 @@ proptest! {
     #[test]
     fn planar_jdot_is_central_difference((robot, u, qd) in planar_and_states()) {
         let q = q_in_limits(&robot, &u);
-        let mut ws = Workspace::new(&robot);
+        let mut ws = KinData::new(&robot);
         let (j0, jd) = planar_jacobian_and_dot(&robot, &mut ws, &q, &qd).unwrap();
         let (j0, jd) = (j0.clone(), jd.clone());
         let h = 1e-5;
@@ -212,7 +212,7 @@ proptest! {
     #[test]
     fn report_arm_det_is_minus_d2(t1 in -3.0f64..3.0, d2 in -5.0f64..5.0, t3 in -3.0f64..3.0) {
         let robot = Robot::report_arm();
-        let mut ws = Workspace::new(&robot);
+        let mut ws = KinData::new(&robot);
         let j = planar_jacobian(&robot, &mut ws, &[t1, d2, t3]).unwrap();
         let det = j.fixed_view::<3, 3>(0, 0).determinant();
         prop_assert!((det + d2).abs() < 1e-12, "det {det} d2 {d2}");
@@ -223,7 +223,7 @@ proptest! {
                                        xd in prop::array::uniform3(-1.0f64..1.0),
                                        xdd in prop::array::uniform3(-1.0f64..1.0)) {
         let robot = Robot::report_arm();
-        let mut ws = Workspace::new(&robot);
+        let mut ws = KinData::new(&robot);
         let q = [t1, d2, t3];
         let r = planar_joint_rates(&robot, &mut ws, &q, xd, xdd).unwrap();
         let (j, jd) = planar_jacobian_and_dot(&robot, &mut ws, &q, &r.qd).unwrap();
@@ -241,7 +241,7 @@ proptest! {
 #[test]
 fn singular_rates_and_measures() {
     let robot = Robot::report_arm();
-    let mut ws = Workspace::new(&robot);
+    let mut ws = KinData::new(&robot);
     let err = planar_joint_rates(&robot, &mut ws, &[0.5, 0.0, 0.2], [0.1, 0.0, 0.0], [0.0; 3]).unwrap_err();
     assert!(matches!(err, KinError::Singular { .. }), "{err}");
     let s = planar_singularity(&robot, &mut ws, &[0.5, 2.0, 0.2]).unwrap();
@@ -259,7 +259,7 @@ fn singular_rates_and_measures() {
 #[test]
 fn allocating_twins_agree() {
     let robot = Robot::report_arm();
-    let mut ws = Workspace::new(&robot);
+    let mut ws = KinData::new(&robot);
     let (q, qd) = ([0.3, 1.5, -0.2], [0.4, -0.1, 0.7]);
     assert_eq!(planar_pose_alloc(&robot, &q).unwrap(), planar_pose(&robot, &ws, &q).unwrap());
     assert_eq!(&jacobian_alloc(&robot, &q).unwrap(), jacobian(&robot, &mut ws, &q).unwrap());

@@ -3,7 +3,7 @@
 use std::f64::consts::PI;
 
 use rpr_dh::strategy::RprParams;
-use rpr_kin::{KinError, PlanarPose, Workspace, ik_closed_form, wrap_angle};
+use rpr_kin::{KinData, KinError, PlanarPose, ik_closed_form, wrap_angle};
 
 /// Huge angles (|a| >= 1e15) were wrapped to `a mod 2pi - pi`, off by pi.
 #[test]
@@ -23,7 +23,7 @@ fn wrap_angle_of_huge_angles_keeps_sin_and_cos() {
 fn micro_scale_hole_is_unreachable() {
     let l = 1e-6;
     let robot = RprParams { l1: l, l3: l, m: [1.0; 3], g: 9.81 }.robot();
-    let ws = Workspace::new(&robot);
+    let ws = KinData::new(&robot);
     // Wrist point at l1/2 from the base axis (phi = 0: the tool is l3 further along x).
     match ik_closed_form(&robot, &ws, PlanarPose::new(0.5 * l + l, 0.0, 0.0)) {
         Err(KinError::Unreachable { short, .. }) => assert!((short - 0.5 * l).abs() < 1e-15, "{short}"),

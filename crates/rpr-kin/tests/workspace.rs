@@ -70,7 +70,7 @@ fn dexterous_region_agrees_with_the_closed_form() {
     assert_eq!(w.dexterity_method, Some(DexterityMethod::ClosedForm));
     let dex = w.dexterous.unwrap();
     assert!(dex.area > 0.0 && dex.area < w.reachable.area);
-    let ws = Workspace::new(&robot);
+    let ws = KinData::new(&robot);
     let (mut inside, mut outside) = (0, 0);
     for iy in 0..dex.ny {
         for ix in 0..dex.nx {

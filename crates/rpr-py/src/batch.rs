@@ -1,5 +1,5 @@
 //! The batch calls: many states of shape (N, n) at once, with the GIL released, split
-//! across rayon's pool. Each task owns its workspaces; the results are those of the single
+//! across rayon's pool. Each task owns its scratch data; the results are those of the single
 //! calls (RNEA to rounding, through rpr-dyn's lane-parallel batch kernel; the others
 //! exactly, through the same functions).
 
@@ -7,8 +7,8 @@ use numpy::{PyArray2, PyArrayDyn, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 use rayon::prelude::*;
 use rpr_dh::Robot;
-use rpr_dyn::batch::{BatchWorkspace, RNEA_PAR_CHUNK, rnea_batch};
-use rpr_dyn::{DynError, DynWorkspace};
+use rpr_dyn::batch::{BatchData, RNEA_PAR_CHUNK, rnea_batch};
+use rpr_dyn::{DynData, DynError};
 
 use crate::arrays::{same_count, states};
 use crate::errors;
@@ -36,13 +36,13 @@ fn per_state(
     count: usize,
     out: &mut [f64],
     width: usize,
-    f: impl Fn(&mut DynWorkspace, usize, &mut [f64]) -> Result<(), DynError> + Sync,
+    f: impl Fn(&mut DynData, usize, &mut [f64]) -> Result<(), DynError> + Sync,
 ) -> Result<(), (usize, DynError)> {
     if count == 0 || width == 0 {
         return Ok(());
     }
     out.par_chunks_mut(CHUNK * width).enumerate().try_for_each_init(
-        || DynWorkspace::new(robot),
+        || DynData::new(robot),
         |ws, (c, block)| {
             for (i, row) in block.chunks_mut(width).enumerate() {
                 let k = c * CHUNK + i;
@@ -83,7 +83,7 @@ fn rnea_rows(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64])
         return Ok(());
     }
     tau.par_chunks_mut(RNEA_PAR_CHUNK * n).enumerate().try_for_each_init(
-        || (BatchWorkspace::new(robot), vec![0.0; 4 * n * RNEA_PAR_CHUNK]),
+        || (BatchData::new(robot), vec![0.0; 4 * n * RNEA_PAR_CHUNK]),
         |(ws, buf), (c, rows)| {
             let m = rows.len() / n;
             let first = c * RNEA_PAR_CHUNK * n;
@@ -129,7 +129,7 @@ fn per_state_call<'py>(
     robot: &Robot,
     args: &[(&str, &Bound<'py, PyAny>)],
     dims: &[usize],
-    f: impl Fn(&mut DynWorkspace, [&[f64]; 3], &mut [f64]) -> Result<(), DynError> + Sync,
+    f: impl Fn(&mut DynData, [&[f64]; 3], &mut [f64]) -> Result<(), DynError> + Sync,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let n = robot.dof();
     let arrays = args.iter().map(|(name, a)| states(a, name, n)).collect::<PyResult<Vec<_>>>()?;

@@ -15,7 +15,7 @@ use crate::arrays::{mat_out, pose_rows, vec_out, vector};
 use crate::batch;
 use crate::errors::{self, argument, from_cli};
 
-/// Locks a workspace; a panic elsewhere never leaves it unusable (every call overwrites it).
+/// Locks a scratch `KinData` or `DynData`; a panic elsewhere never leaves it unusable (every call overwrites it).
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|p| p.into_inner())
 }
@@ -34,16 +34,16 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 #[pyclass(module = "rpr", frozen)]
 pub struct Robot {
     pub(crate) robot: rpr_dh::Robot,
-    kin: Mutex<rpr_kin::Workspace>,
-    dynamics: Mutex<rpr_dyn::DynWorkspace>,
+    kin: Mutex<rpr_kin::KinData>,
+    dynamics: Mutex<rpr_dyn::DynData>,
 }
 
 impl Robot {
-    /// Wraps a robot, with fresh workspaces.
+    /// Wraps a robot, with fresh scratch data.
     pub fn new(robot: rpr_dh::Robot) -> Robot {
         Robot {
-            kin: Mutex::new(rpr_kin::Workspace::new(&robot)),
-            dynamics: Mutex::new(rpr_dyn::DynWorkspace::new(&robot)),
+            kin: Mutex::new(rpr_kin::KinData::new(&robot)),
+            dynamics: Mutex::new(rpr_dyn::DynData::new(&robot)),
             robot,
         }
     }

@@ -67,7 +67,7 @@ fn against_rnea<const D: usize>(
     generated: impl Fn(&[f64; D], &[f64; D], &[f64; D]) -> [f64; D],
 ) {
     let st = states::<D>(&[]);
-    let mut ws = rpr_dyn::DynWorkspace::new(robot);
+    let mut ws = rpr_dyn::DynData::new(robot);
     for (q, qd, qdd) in &st[..16] {
         let t = rpr_dyn::rnea(robot, &mut ws, q, qd, qdd).unwrap().to_vec();
         let g = generated(q, qd, qdd);
@@ -138,7 +138,7 @@ fn report_arm(c: &mut Criterion) {
             black_box(rpr_ne::tau(black_box(q), black_box(qd), black_box(qdd)))
         })
     });
-    let mut ws = rpr_dyn::DynWorkspace::new(&robot);
+    let mut ws = rpr_dyn::DynData::new(&robot);
     c.bench_function("rpr/tau_rnea", |b| {
         b.iter(|| {
             i = (i + 1) & (N - 1);

@@ -58,7 +58,7 @@ fn generated_loop<const D: usize>(
 
 #[inline(always)]
 fn rnea_loop<const D: usize>(st: &[State<D>], robot: &rpr_dh::Robot) -> f64 {
-    let mut ws = rpr_dyn::DynWorkspace::new(robot);
+    let mut ws = rpr_dyn::DynData::new(robot);
     st.iter()
         .map(|(q, qd, qdd)| {
             rpr_dyn::rnea(robot, &mut ws, black_box(q), black_box(qd), black_box(qdd)).unwrap()[0]

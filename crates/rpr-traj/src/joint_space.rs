@@ -31,8 +31,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 use rpr_dh::{JointKind, Robot};
-use rpr_dyn::DynWorkspace;
-use rpr_kin::{IkTarget, KinError, NumericIkOptions, PlanarPose, RprBranch, Workspace};
+use rpr_dyn::DynData;
+use rpr_kin::{IkTarget, KinData, KinError, NumericIkOptions, PlanarPose, RprBranch};
 
 use crate::error::TrajError;
 use crate::law::{Derivatives, Side};
@@ -160,8 +160,8 @@ impl Sample {
 pub struct JointEvaluator<'a> {
     robot: &'a Robot,
     traj: &'a Trajectory,
-    kin: Workspace,
-    dynws: DynWorkspace,
+    kin: KinData,
+    dynws: DynData,
     reference: Derivatives,
     sample: Sample,
     have_prev: bool,
@@ -212,7 +212,7 @@ impl<'a> JointEvaluator<'a> {
             }
             _ => {}
         }
-        let kin = Workspace::new(robot);
+        let kin = KinData::new(robot);
         let closed_form = kin.rpr_arm().is_some();
         if let (Space::Task, Branch::Rpr(b), false) = (traj.space, traj.branch, closed_form) {
             return Err(TrajError::BranchNotApplicable {
@@ -227,7 +227,7 @@ impl<'a> JointEvaluator<'a> {
             robot,
             traj,
             kin,
-            dynws: DynWorkspace::new(robot),
+            dynws: DynData::new(robot),
             reference: Derivatives::zeros(dim),
             sample: Sample::zeros(n),
             have_prev: false,

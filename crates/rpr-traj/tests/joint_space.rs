@@ -2,7 +2,7 @@
 //! FK(q(t)) = x(t), exact qd and qdd against central differences, failures named by time.
 
 use rpr_dh::Robot;
-use rpr_kin::{RprBranch, Workspace, planar_pose};
+use rpr_kin::{KinData, RprBranch, planar_pose};
 use rpr_traj::{
     Branch, JointEvaluator, Motion, Path, PathMotion, Plan, Profile, Sampler, Side, Space, TrajError,
     Trajectory, Via, Waypoint,
@@ -71,7 +71,7 @@ fn pick_place_torques_equal_physics_md() {
 /// FK(q(t)) = x(t) and qd, qdd equal central differences of q(t), qd(t).
 fn check_exact_rates(traj: &Trajectory, skip_near: &[f64]) {
     let robot = Robot::report_arm();
-    let ws = Workspace::new(&robot);
+    let ws = KinData::new(&robot);
     let mut ev = JointEvaluator::new(&robot, traj).unwrap();
     let reference = &traj.motion;
     let h = 1e-5;
@@ -274,7 +274,7 @@ fn planar_3r_arm_follows_a_circle_by_numeric_ik() {
     let file =
         std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../configs/planar-3r-standard.toml");
     let robot = Robot::from_toml_file(file).unwrap();
-    let ws = Workspace::new(&robot);
+    let ws = KinData::new(&robot);
     let q0 = [0.3, 0.8, -0.6];
     let x0 = planar_pose(&robot, &ws, &q0).unwrap();
     let circle = Path::circle([x0.x - 0.1, x0.y], 0.1, 1.0, x0.phi).unwrap();

@@ -185,7 +185,7 @@ fn numeric_ik_arm_falls_back_to_serial_with_equal_results() {
     let robot =
         Robot::from_toml_file(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/planar-3r-standard.toml"))
             .unwrap();
-    let ws = rpr_kin::Workspace::new(&robot);
+    let ws = rpr_kin::KinData::new(&robot);
     let p = rpr_kin::planar_pose(&robot, &ws, &[0.3, 0.6, -0.4]).unwrap();
     let path = Path::circle([p.x - 0.05, p.y], 0.05, 1.0, p.phi).unwrap();
     let motion = Motion::Path(PathMotion::new(path, 0.0, 1.0, Profile::Quintic).unwrap());

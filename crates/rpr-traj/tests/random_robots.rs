@@ -3,7 +3,7 @@
 
 use proptest::prelude::*;
 use rpr_dh::strategy::{any_robots as robots, rpr_params};
-use rpr_kin::{Workspace, planar_pose};
+use rpr_kin::{KinData, planar_pose};
 use rpr_traj::{
     Branch, JointEvaluator, Motion, Path, PathMotion, Plan, Profile, Sampler, Side, Space, Trajectory, Via,
     Waypoint,
@@ -23,7 +23,7 @@ proptest! {
         profile in prop_oneof![Just(Profile::Linear), Just(Profile::Quintic), Just(Profile::Cubic)],
     ) {
         let robot = p.robot();
-        let ws = Workspace::new(&robot);
+        let ws = KinData::new(&robot);
         let q0 = [th1, d2, th3];
         let x0 = planar_pose(&robot, &ws, &q0).unwrap();
         // The wrist point stays at least 3/4 of its margin outside the l1 hole.

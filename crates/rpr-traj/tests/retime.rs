@@ -256,7 +256,7 @@ fn pick_place_simulated_with_its_own_torques_stays_on_the_path() {
         for i in 0..3 {
             dq_max = dq_max.max((s.q[i] - want.q[i]).abs());
         }
-        let p = rpr_kin::planar_pose(robot, &rpr_kin::Workspace::new(robot), &s.q).unwrap();
+        let p = rpr_kin::planar_pose(robot, &rpr_kin::KinData::new(robot), &s.q).unwrap();
         dx_max = dx_max.max((p.x - want.pose[0]).hypot(p.y - want.pose[1]));
     }
     println!(

@@ -27,9 +27,9 @@ fn finite_or_null(x: f64) -> Value {
 fn dump(robot: &Robot, states: usize, seed: u64) -> Result<Value, String> {
     let n = robot.dof();
     let mut rng = SplitMix64::new(seed);
-    let mut kin = rpr_kin::Workspace::new(robot);
-    let mut dy = rpr_dyn::DynWorkspace::new(robot);
-    let mut rw = rpr_dyn::RegressorWorkspace::new(robot);
+    let mut kin = rpr_kin::KinData::new(robot);
+    let mut dy = rpr_dyn::DynData::new(robot);
+    let mut rw = rpr_dyn::RegressorData::new(robot);
     let p = rpr_dyn::RegressorOptions::RIGID.columns(n);
     let mut y = vec![0.0; n * p];
     let mut out = Vec::with_capacity(states);

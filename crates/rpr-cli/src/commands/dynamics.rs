@@ -29,7 +29,7 @@ pub fn dyn_err(e: rpr_dyn::DynError) -> CliError {
 /// The JSON of `rpr dynamics`: `tau`, `M`, `C`, `V`, `G`.
 pub fn dynamics_json(robot: &rpr_dh::Robot, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<Value> {
     let n = robot.dof();
-    let mut ws = rpr_dyn::DynWorkspace::new(robot);
+    let mut ws = rpr_dyn::DynData::new(robot);
     let tau = rpr_dyn::rnea(robot, &mut ws, q, qd, qdd).map_err(dyn_err)?.to_vec();
     let m = rpr_dyn::crba(robot, &mut ws, q).map_err(dyn_err)?.clone();
     let c = rpr_dyn::coriolis_matrix(robot, &mut ws, q, qd).map_err(dyn_err)?.clone();
@@ -68,7 +68,7 @@ pub fn run_inverse(ctx: &mut Ctx<'_>, a: &DynamicsArgs) -> Result<()> {
 
 /// The JSON of `rpr forward`: `qdd`.
 pub fn forward_json(robot: &rpr_dh::Robot, q: &[f64], qd: &[f64], tau: &[f64]) -> Result<Value> {
-    let mut ws = rpr_dyn::DynWorkspace::new(robot);
+    let mut ws = rpr_dyn::DynData::new(robot);
     let qdd = rpr_dyn::forward_dynamics(robot, &mut ws, q, qd, tau).map_err(dyn_err)?.to_vec();
     Ok(json!({ "q": vec_json(q), "qd": vec_json(qd), "tau": vec_json(tau), "qdd": vec_json(&qdd) }))
 }

@@ -191,7 +191,7 @@ pub fn run(ctx: &mut Ctx<'_>, a: &ExciteArgs) -> Result<()> {
                 head.extend((1..=n).map(|i| format!("{p}{i}")));
             }
             let mut s = format!("{}\n", head.join(","));
-            let mut ws = rpr_dyn::DynWorkspace::new(robot);
+            let mut ws = rpr_dyn::DynData::new(robot);
             let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
             let count = samples as usize;
             let mut row = Vec::with_capacity(head.len());

@@ -28,7 +28,7 @@ pub fn fk_json(robot: &rpr_dh::Robot, q: &[f64]) -> Result<Value> {
     });
     if robot.is_planar() {
         // rpr-kin's planar pose: phi continuous in q (not wrapped), e.g. theta1 + theta3.
-        let ws = rpr_kin::Workspace::new(robot);
+        let ws = rpr_kin::KinData::new(robot);
         let pose = rpr_kin::planar_pose(robot, &ws, q).map_err(super::ik::kin_err)?;
         v["phi"] = num(pose.phi);
     }

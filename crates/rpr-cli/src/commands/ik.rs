@@ -52,7 +52,7 @@ pub fn ik_json(
     all: bool,
     seed: Option<Vec<f64>>,
 ) -> Result<(Value, bool)> {
-    let mut ws = rpr_kin::Workspace::new(robot);
+    let mut ws = rpr_kin::KinData::new(robot);
     let options = rpr_kin::NumericIkOptions { initial: seed, ..rpr_kin::NumericIkOptions::default() };
     let result = rpr_kin::solve_ik(robot, &mut ws, target, &options).map_err(|e| match e {
         rpr_kin::KinError::NotConverged { .. } => CliError::Unreachable {

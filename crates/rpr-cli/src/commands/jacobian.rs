@@ -17,7 +17,7 @@ use crate::output::{emit, mat_json, num, vec_json};
 
 /// The JSON of `rpr jacobian`.
 pub fn jacobian_json(robot: &rpr_dh::Robot, q: &[f64]) -> Result<Value> {
-    let mut ws = rpr_kin::Workspace::new(robot);
+    let mut ws = rpr_kin::KinData::new(robot);
     let n = robot.dof();
     let j6 = rpr_kin::jacobian(robot, &mut ws, q).map_err(kin_err)?.clone();
     let j6_json = mat_json(6, n, |i, k| j6[(i, k)]);

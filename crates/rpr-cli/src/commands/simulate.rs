@@ -120,7 +120,7 @@ pub fn track(
         let s = e.eval(t0, None).map_err(traj_err)?;
         (s.q.clone(), s.qd.clone())
     };
-    let ws = RefCell::new(rpr_dyn::DynWorkspace::new(robot));
+    let ws = RefCell::new(rpr_dyn::DynData::new(robot));
     let acc = RefCell::new(vec![0.0; n]);
     let torque = |t: f64, q: &[f64], qd: &[f64], out: &mut [f64]| {
         let (mut ws, mut acc) = (ws.borrow_mut(), acc.borrow_mut());

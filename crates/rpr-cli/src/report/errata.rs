@@ -184,7 +184,7 @@ pub fn report_torque(p: &Params, t: f64) -> [f64; 3] {
 pub fn errata(robot: &rpr_dh::Robot, pick: Option<&MotionData>) -> Result<Vec<Erratum>> {
     let Some(p) = Params::of(robot) else { return Ok(Vec::new()) };
     let mut out = Vec::new();
-    let kin = rpr_kin::Workspace::new(robot);
+    let kin = rpr_kin::KinData::new(robot);
     // 1. The IK y-equation's sign.
     let target = rpr_kin::PlanarPose::new(1.5, 2.0, FRAC_PI_2);
     let sols = rpr_kin::ik_closed_form(robot, &kin, target).map_err(kin_err)?;

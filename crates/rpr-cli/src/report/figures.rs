@@ -366,7 +366,7 @@ pub fn animation_figure(file: &str, robot: &Robot, d: &MotionData) -> Result<Fig
 /// Fig. 4: the arm at both IK solutions of (1.5, 2.0, π/2), beside the report's Table 3.
 pub fn ik_figure(robot: &Robot, target: [f64; 3]) -> Result<Figure> {
     let mut p = xy_plot("Inverse kinematics of (1.5, 2.0, π/2): both branches");
-    let ws = rpr_kin::Workspace::new(robot);
+    let ws = rpr_kin::KinData::new(robot);
     let sols = rpr_kin::ik_closed_form(robot, &ws, rpr_kin::PlanarPose::new(target[0], target[1], target[2]))
         .map_err(crate::commands::ik::kin_err)?;
     let colors = ["#0072B2", "#009E73"];

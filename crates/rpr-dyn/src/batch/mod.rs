@@ -38,4 +38,4 @@ mod rnea;
 mod rnea_lanes;
 
 pub use closed_form::{PAR_CHUNK, RprBatch};
-pub use rnea::{BatchWorkspace, RNEA_PAR_CHUNK, rnea_batch, rnea_batch_loop, rnea_batch_par};
+pub use rnea::{BatchData, RNEA_PAR_CHUNK, rnea_batch, rnea_batch_loop, rnea_batch_par};

@@ -1,13 +1,13 @@
 //! The generic RNEA ([`crate::rnea`]) over many states, in the joint-major
 //! structure-of-arrays layout of [`crate::batch`]: lane-parallel (four states per SIMD
 //! instruction, `rnea_lanes.rs`), serial or split across cores, and the plain loop over
-//! [`crate::rnea`] with one reused workspace as the reference.
+//! [`crate::rnea`] with one reused `DynData` as the reference.
 
 use rayon::prelude::*;
 use rpr_dh::{Robot, check_len};
 
 use super::rnea_lanes::{LANES, LaneRnea};
-use crate::{DynError, DynWorkspace, rnea};
+use crate::{DynData, DynError, rnea};
 
 /// States per rayon task in [`rnea_batch_par`] (a multiple of the lane count, so the
 /// parallel run groups the states exactly as the serial one).
@@ -15,41 +15,37 @@ pub const RNEA_PAR_CHUNK: usize = 1024;
 const _: () = assert!(RNEA_PAR_CHUNK % LANES == 0);
 
 /// The buffers of [`rnea_batch`] and [`rnea_batch_loop`] for one robot: the lane-parallel
-/// RNEA's body constants and per-body lanes, a [`DynWorkspace`] and one gathered state.
+/// RNEA's body constants and per-body lanes, a [`DynData`] and one gathered state.
 /// Build it once per robot; reuse it for any number of batches.
 #[derive(Debug, Clone)]
-pub struct BatchWorkspace {
+pub struct BatchData {
     lanes: LaneRnea,
-    dynamics: DynWorkspace,
+    dynamics: DynData,
     q: Vec<f64>,
     qd: Vec<f64>,
     qdd: Vec<f64>,
 }
 
-impl BatchWorkspace {
+impl BatchData {
     /// Precomputes the body constants of `robot` and allocates the buffers.
-    pub fn new(robot: &Robot) -> BatchWorkspace {
+    pub fn new(robot: &Robot) -> BatchData {
         let n = robot.dof();
-        BatchWorkspace {
+        BatchData {
             lanes: LaneRnea::new(robot),
-            dynamics: DynWorkspace::new(robot),
+            dynamics: DynData::new(robot),
             q: vec![0.0; n],
             qd: vec![0.0; n],
             qdd: vec![0.0; n],
         }
     }
 
-    /// Number of joints of the robot the workspace was built for.
+    /// Number of joints of the robot this data was built for.
     pub fn dof(&self) -> usize {
         self.lanes.dof()
     }
 
     fn check(&self, robot: &Robot) -> Result<(), DynError> {
-        if robot.dof() == self.dof() {
-            Ok(())
-        } else {
-            Err(DynError::WorkspaceMismatch { workspace: self.dof(), robot: robot.dof() })
-        }
+        self.dynamics.check(robot)
     }
 }
 
@@ -71,14 +67,14 @@ fn check(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Resu
 /// Layout (joint-major structure of arrays, `n` states): `q[j * n + i]` is joint `j` of
 /// state `i`, and likewise `qd`, `qdd` and `tau`; every slice holds `robot.dof() * n`
 /// values, `n = tau.len() / dof`. A length that is not that is a [`DynError::Robot`]
-/// dimension error naming the slice; a workspace of another robot size is
-/// [`DynError::WorkspaceMismatch`]. The workspace must come from this robot (or an
+/// dimension error naming the slice; a `BatchData` of another robot size is
+/// [`DynError::DataMismatch`]. The `BatchData` must come from this robot (or an
 /// identical copy; gravity is read from `robot` on each call).
 ///
 /// ```
-/// use rpr_dyn::batch::{BatchWorkspace, rnea_batch};
+/// use rpr_dyn::batch::{BatchData, rnea_batch};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = BatchWorkspace::new(&robot);
+/// let mut ws = BatchData::new(&robot);
 /// // Two states: (theta1, d2, theta3) = (0, 1, 0) and (0.5, 2, -0.5), at rest.
 /// let q = [0.0, 0.5, 1.0, 2.0, 0.0, -0.5];
 /// let mut tau = [0.0; 6];
@@ -88,7 +84,7 @@ fn check(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Resu
 /// ```
 pub fn rnea_batch(
     robot: &Robot,
-    ws: &mut BatchWorkspace,
+    ws: &mut BatchData,
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
@@ -137,10 +133,10 @@ pub fn rnea_batch_par(
 }
 
 /// The reference path of [`rnea_batch`]: [`crate::rnea`] on each state in turn, with the
-/// workspace's [`DynWorkspace`] reused (same layout and errors). Allocates nothing.
+/// batch data's [`DynData`] reused (same layout and errors). Allocates nothing.
 pub fn rnea_batch_loop(
     robot: &Robot,
-    ws: &mut BatchWorkspace,
+    ws: &mut BatchData,
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],

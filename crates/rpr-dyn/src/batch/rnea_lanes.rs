@@ -9,7 +9,7 @@
 //! vectorisable [`rpr_dh::trig::sin_cos`]) or `R = Rc`, `p = pc + Rc e_z q` (prismatic); the outward
 //! pass for `w`, `wd`, `a` and the body's net force and moment; the inward pass for the
 //! joint forces. The body constants are computed here from the robot as in
-//! [`crate::DynWorkspace::new`], so the two implementations share no code.
+//! [`crate::DynData::new`], so the two implementations share no code.
 
 use std::array::from_fn;
 

@@ -32,8 +32,8 @@
 use rpr_dh::{JointKind, Robot};
 
 use crate::base::SplitMix;
-use crate::regressor::{RegressorOptions, RegressorWorkspace, regressor};
-use crate::{DynError, DynWorkspace, rnea};
+use crate::regressor::{RegressorData, RegressorOptions, regressor};
+use crate::{DynData, DynError, rnea};
 
 /// A finite Fourier series per joint (see the [module docs](self)).
 #[derive(Debug, Clone, PartialEq)]
@@ -163,8 +163,8 @@ struct Evaluator<'a> {
     opts: ExciteOptions,
     columns: &'a [usize],
     bounds: Vec<[f64; 4]>,
-    rws: RegressorWorkspace,
-    dws: DynWorkspace,
+    rws: RegressorData,
+    dws: DynData,
     y: Vec<f64>,
     stacked: faer::Mat<f64>,
     count: usize,
@@ -329,8 +329,8 @@ pub fn design(robot: &Robot, columns: &[usize], opts: &ExciteOptions) -> Result<
         opts: *opts,
         columns,
         bounds: bounds(robot),
-        rws: RegressorWorkspace::new(robot),
-        dws: DynWorkspace::new(robot),
+        rws: RegressorData::new(robot),
+        dws: DynData::new(robot),
         y: vec![0.0; n * p],
         stacked: faer::Mat::zeros(opts.grid * n, columns.len()),
         count: 0,

@@ -54,7 +54,7 @@ use rpr_dh::Robot;
 
 use crate::DynError;
 use crate::base::BaseParameters;
-use crate::regressor::{RegressorOptions, RegressorWorkspace, regressor};
+use crate::regressor::{RegressorData, RegressorOptions, regressor};
 
 /// Identification in progress: the base-parameter map of a robot and the streaming least
 /// squares of its base regressor.
@@ -63,7 +63,7 @@ pub struct Identifier {
     robot: Robot,
     opts: RegressorOptions,
     base: BaseParameters,
-    ws: RegressorWorkspace,
+    ws: RegressorData,
     y: Vec<f64>,
     yb: Vec<f64>,
     ls: Option<LeastSquares>,
@@ -90,7 +90,7 @@ impl Identifier {
         Ok(Identifier {
             robot: robot.clone(),
             opts,
-            ws: RegressorWorkspace::new(robot),
+            ws: RegressorData::new(robot),
             y: vec![0.0; n * opts.columns(n)],
             yb: vec![0.0; n * b],
             ls: Some(LeastSquares::new(n, b)),

@@ -6,9 +6,9 @@ use std::fmt;
 
 use rpr_dh::Robot;
 
+use crate::data::KinData;
 use crate::error::KinError;
 use crate::planar::PlanarModel;
-use crate::workspace::Workspace;
 
 pub mod numeric;
 pub mod rpr;
@@ -84,7 +84,7 @@ pub struct IkResult {
 }
 
 /// Inverse kinematics through one entry point: the closed form when the target is planar
-/// and the robot is a recognised RPR arm ([`Workspace::rpr_arm`]), the numeric solver
+/// and the robot is a recognised RPR arm ([`KinData::rpr_arm`]), the numeric solver
 /// otherwise (`options` apply to it only). The result says which was used.
 ///
 /// Errors: those of the solver used; for the numeric solver, [`KinError::NotConverged`]
@@ -92,9 +92,9 @@ pub struct IkResult {
 ///
 /// ```
 /// use std::f64::consts::FRAC_PI_2;
-/// use rpr_kin::{IkMethod, IkTarget, NumericIkOptions, PlanarPose, Workspace, solve_ik};
+/// use rpr_kin::{IkMethod, IkTarget, NumericIkOptions, PlanarPose, KinData, solve_ik};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = Workspace::new(&robot);
+/// let mut ws = KinData::new(&robot);
 /// let target = IkTarget::Planar(PlanarPose::new(1.5, 2.0, FRAC_PI_2));
 /// let r = solve_ik(&robot, &mut ws, &target, &NumericIkOptions::default()).unwrap();
 /// assert_eq!(r.method, IkMethod::ClosedForm);
@@ -103,7 +103,7 @@ pub struct IkResult {
 /// ```
 pub fn solve_ik(
     robot: &Robot,
-    ws: &mut Workspace,
+    ws: &mut KinData,
     target: &IkTarget,
     options: &NumericIkOptions,
 ) -> Result<IkResult, KinError> {

@@ -23,7 +23,7 @@
 //! 2 pi) are collected, up to `max_solutions`. Revolute angles are reported wrapped to
 //! (−pi, pi] when that keeps them within their limits.
 //!
-//! The inner loop works in the [`Workspace`] and fixed 6x6 storage; a call allocates only
+//! The inner loop works in the [`KinData`] and fixed 6x6 storage; a call allocates only
 //! its result and two scratch vectors.
 
 use std::f64::consts::{PI, TAU};
@@ -31,10 +31,10 @@ use std::f64::consts::{PI, TAU};
 use nalgebra::{Matrix6, Vector3, Vector6};
 use rpr_dh::{JointKind, Robot};
 
+use crate::data::KinData;
 use crate::error::{KinError, check_vec};
 use crate::jacobian::{fill_jacobian, fill_planar_jacobian};
 use crate::pose::{PlanarPose, Pose, wrap_angle};
-use crate::workspace::Workspace;
 
 /// What the tool should reach.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -183,7 +183,7 @@ fn sample_range(robot: &Robot, i: usize) -> (f64, f64) {
 
 /// Residual into `e` (rows as the target), its norm returned. FK (and for planar targets the
 /// planar model) evaluated in `ws`.
-fn residual(ws: &mut Workspace, target: &IkTarget, q: &[f64], e: &mut Vector6<f64>) -> Result<f64, KinError> {
+fn residual(ws: &mut KinData, target: &IkTarget, q: &[f64], e: &mut Vector6<f64>) -> Result<f64, KinError> {
     e.fill(0.0);
     match target {
         IkTarget::Planar(t) => {
@@ -228,14 +228,14 @@ fn rotation_log(r: &nalgebra::Rotation3<f64>) -> Vector3<f64> {
 
 /// The task Jacobian's entry (row a, column k) after `fill_task_jacobian`.
 #[inline]
-fn jt(ws: &Workspace, target: &IkTarget, a: usize, k: usize) -> f64 {
+fn jt(ws: &KinData, target: &IkTarget, a: usize, k: usize) -> f64 {
     match target {
         IkTarget::Planar(_) => ws.jp[(a, k)],
         IkTarget::Position(_) | IkTarget::Pose(_) => ws.j6[(a, k)],
     }
 }
 
-fn fill_task_jacobian(ws: &mut Workspace, target: &IkTarget, q: &[f64]) -> Result<(), KinError> {
+fn fill_task_jacobian(ws: &mut KinData, target: &IkTarget, q: &[f64]) -> Result<(), KinError> {
     match target {
         IkTarget::Planar(_) => fill_planar_jacobian(ws, q).map(|_| ()),
         _ => {
@@ -272,7 +272,7 @@ fn tidy(robot: &Robot, q: &mut [f64]) {
 /// One Levenberg–Marquardt run from `q` (in place).
 fn run_from(
     robot: &Robot,
-    ws: &mut Workspace,
+    ws: &mut KinData,
     target: &IkTarget,
     q: &mut [f64],
     trial: &mut [f64],
@@ -353,9 +353,9 @@ fn same_solution(robot: &Robot, a: &[f64], b: &[f64], tol: f64) -> bool {
 ///
 /// ```
 /// use nalgebra::Vector3;
-/// use rpr_kin::{IkTarget, NumericIkOptions, Workspace, ik_numeric, tool_pose_alloc};
+/// use rpr_kin::{IkTarget, NumericIkOptions, KinData, ik_numeric, tool_pose_alloc};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let mut ws = Workspace::new(&robot);
+/// let mut ws = KinData::new(&robot);
 /// let goal = Vector3::new(1.2, 2.4, 0.0);
 /// let report = ik_numeric(&robot, &mut ws, &IkTarget::Position(goal), &NumericIkOptions::default()).unwrap();
 /// assert!(!report.solutions.is_empty());
@@ -365,7 +365,7 @@ fn same_solution(robot: &Robot, a: &[f64], b: &[f64], tol: f64) -> bool {
 /// ```
 pub fn ik_numeric(
     robot: &Robot,
-    ws: &mut Workspace,
+    ws: &mut KinData,
     target: &IkTarget,
     opts: &NumericIkOptions,
 ) -> Result<NumericIkReport, KinError> {

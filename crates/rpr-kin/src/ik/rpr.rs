@@ -45,10 +45,10 @@ use std::str::FromStr;
 
 use rpr_dh::{JointKind, Limits, Robot};
 
+use crate::data::KinData;
 use crate::error::KinError;
 use crate::planar::PlanarModel;
 use crate::pose::{PlanarPose, wrap_angle};
-use crate::workspace::Workspace;
 use rpr_dh::trig;
 
 /// The two branches of the RPR inverse: the larger and the smaller root for the prismatic
@@ -135,7 +135,7 @@ impl RprArm {
     }
 
     /// [`RprArm::recognise`] given the robot's planar model (or why it has none), so that a
-    /// workspace builds that model once.
+    /// `KinData` builds that model once.
     pub(crate) fn recognise_with(
         robot: &Robot,
         planar: &Result<PlanarModel, KinError>,
@@ -300,23 +300,19 @@ fn fit_angle(a: f64, lim: &Limits) -> f64 {
 }
 
 /// Closed-form inverse kinematics of an RPR arm (both branches, `[d2+, d2-]`), using the
-/// structure recognised when the workspace was built. Allocates nothing.
+/// structure recognised when the `KinData` was built. Allocates nothing.
 ///
 /// Errors: [`KinError::NotRpr`] (saying why the structure is not RPR), and those of
 /// [`RprArm::solve`].
 ///
 /// ```
-/// use rpr_kin::{PlanarPose, Workspace, ik_closed_form};
+/// use rpr_kin::{PlanarPose, KinData, ik_closed_form};
 /// let robot = rpr_dh::Robot::report_arm();
-/// let ws = Workspace::new(&robot);
+/// let ws = KinData::new(&robot);
 /// let sols = ik_closed_form(&robot, &ws, PlanarPose::new(1.6, -2.0, 0.0)).unwrap();
 /// assert!((sols[0].q[1] - 2.0).abs() < 1e-12 && sols[0].q[0].abs() < 1e-12);
 /// ```
-pub fn ik_closed_form(
-    robot: &Robot,
-    ws: &Workspace,
-    target: PlanarPose,
-) -> Result<[RprSolution; 2], KinError> {
+pub fn ik_closed_form(robot: &Robot, ws: &KinData, target: PlanarPose) -> Result<[RprSolution; 2], KinError> {
     ws.check(robot);
     match &ws.rpr {
         Ok(arm) => arm.solve(target),

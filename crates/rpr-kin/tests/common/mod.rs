@@ -14,7 +14,7 @@ fn quarter() -> impl Strategy<Value = f64> {
 }
 
 /// Random planar robots (1..=4 joints, both conventions, mixed kinds): DH rows with twists
-/// that are multiples of pi/2, kept when `Workspace::new` finds them planar.
+/// that are multiples of pi/2, kept when `KinData::new` finds them planar.
 pub fn planar_robots() -> impl Strategy<Value = Robot> {
     let joint = (
         prop_oneof![3 => Just(JointKind::Revolute), 1 => Just(JointKind::Prismatic)],
@@ -43,7 +43,7 @@ pub fn planar_robots() -> impl Strategy<Value = Robot> {
             let r =
                 Robot::new("planar", conv, Vector3::new(0.0, -9.81, 0.0), joints, DhRow::new(ta, tb, tc, td))
                     .ok()?;
-            rpr_kin::Workspace::new(&r).is_planar().then_some(r)
+            rpr_kin::KinData::new(&r).is_planar().then_some(r)
         })
 }
 

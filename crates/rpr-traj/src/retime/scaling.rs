@@ -13,7 +13,7 @@
 //! fastest feasible scaling, found exactly from the samples (no bisection).
 
 use rpr_dh::Robot;
-use rpr_dyn::DynWorkspace;
+use rpr_dyn::DynData;
 
 use super::RetimeError;
 use crate::joint_space::{Sampler, Trajectory};
@@ -36,7 +36,7 @@ pub struct UniformScaling {
 /// Sampling errors; gravity alone exceeding an effort limit at some sample
 /// ([`RetimeError::Infeasible`], with s = the sample's time share of the motion).
 pub fn uniform_time_scaling(robot: &Robot, traj: &Trajectory) -> Result<UniformScaling, RetimeError> {
-    let mut ws = DynWorkspace::new(robot);
+    let mut ws = DynData::new(robot);
     let (mut w_hi, mut w_lo) = (f64::INFINITY, 0.0_f64);
     let mut limited_by = None;
     let mut failure: Option<RetimeError> = None;

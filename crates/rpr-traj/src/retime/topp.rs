@@ -3,7 +3,7 @@
 //! [module docs](super) for the equations.
 
 use rpr_dh::Robot;
-use rpr_dyn::DynWorkspace;
+use rpr_dyn::DynData;
 
 use super::lp::{Row, w_range, z_range};
 use super::path::{GeometricPath, PathEvaluator};
@@ -124,7 +124,7 @@ fn build_grid(robot: &Robot, path: &GeometricPath, options: &RetimeOptions) -> R
         pieces: Vec::with_capacity(pieces.len()),
     };
     let mut eval = PathEvaluator::new(robot, path)?;
-    let mut ws = DynWorkspace::new(robot);
+    let mut ws = DynData::new(robot);
     let zeros = vec![0.0; n];
     let mut c = vec![0.0; n];
     for (&(s0, s1), &count) in pieces.iter().zip(&counts) {
@@ -547,7 +547,7 @@ impl Retimed {
             retimed: self,
             robot,
             path: PathEvaluator::new(robot, &self.path)?,
-            ws: DynWorkspace::new(robot),
+            ws: DynData::new(robot),
             sample: RetimedSample {
                 t: 0.0,
                 s: 0.0,
@@ -571,7 +571,7 @@ pub struct RetimedEvaluator<'a> {
     retimed: &'a Retimed,
     robot: &'a Robot,
     path: PathEvaluator<'a>,
-    ws: DynWorkspace,
+    ws: DynData,
     sample: RetimedSample,
 }
 

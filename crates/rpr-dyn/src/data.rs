@@ -1,4 +1,4 @@
-//! The caller-owned workspace: per-body constants precomputed once, and every buffer the
+//! The caller-owned dynamics data (Pinocchio's `Data`): per-body constants precomputed once, and every buffer the
 //! algorithms write into, so that repeated calls allocate nothing.
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
@@ -292,7 +292,7 @@ impl Node {
 }
 
 /// Reusable buffers and precomputed constants for the dynamics of one robot (Pinocchio's
-/// `Data`): build it once with [`DynWorkspace::new`], then call [`crate::rnea`],
+/// `Data`): build it once with [`DynData::new`], then call [`crate::rnea`],
 /// [`crate::crba`], [`crate::coriolis_matrix`], [`crate::gravity`],
 /// [`crate::forward_dynamics`], ... as often as needed: they allocate nothing.
 ///
@@ -303,14 +303,14 @@ impl Node {
 /// constant angles, so the hot loops are 3-vector algebra only (a rotation by it costs 12
 /// flops), with one `sin_cos` per revolute joint.
 ///
-/// A workspace belongs to the robot it was built from (or to an identical copy, such as
+/// A `DynData` belongs to the robot it was built from (or to an identical copy, such as
 /// one from [`Robot::with_gravity`]: gravity is always read from the robot passed to each
 /// call). Using it with a robot of another size is an error
-/// ([`DynError::WorkspaceMismatch`]); with a different robot of the same size it computes
+/// ([`DynError::DataMismatch`]); with a different robot of the same size it computes
 /// the dynamics of the robot it was built from (DH rows and inertia are read once, at
-/// construction), under the other robot's gravity, so don't.
+/// construction), under the other robot's gravity, so don't: debug builds assert it.
 #[derive(Debug, Clone)]
-pub struct DynWorkspace {
+pub struct DynData {
     pub(crate) bodies: Vec<Body>,
     pub(crate) nodes: Vec<Node>,
     pub(crate) tau: Vec<f64>,
@@ -320,11 +320,14 @@ pub struct DynWorkspace {
     pub(crate) coriolis: DMatrix<f64>,
     /// Per-body world-frame spatial quantities for the Coriolis matrix.
     pub(crate) spatial: Vec<crate::coriolis::WorldBody>,
+    /// The model it was built from, for the debug-build check that each call's robot is it.
+    #[cfg(debug_assertions)]
+    model: (Vec<rpr_dh::Placement>, Vec<rpr_dh::Link>),
 }
 
-impl DynWorkspace {
+impl DynData {
     /// Precomputes the per-body constants of `robot` and allocates every buffer.
-    pub fn new(robot: &Robot) -> DynWorkspace {
+    pub fn new(robot: &Robot) -> DynData {
         let n = robot.dof();
         let chain = robot.motion_chain();
         let mut bodies = Vec::with_capacity(n);
@@ -364,7 +367,7 @@ impl DynWorkspace {
                 io: (io + io.transpose()) * 0.5,
             });
         }
-        DynWorkspace {
+        DynData {
             bodies,
             nodes: vec![Node::ZERO; n],
             tau: vec![0.0; n],
@@ -373,10 +376,12 @@ impl DynWorkspace {
             chol: DMatrix::zeros(n, n),
             coriolis: DMatrix::zeros(n, n),
             spatial: vec![crate::coriolis::WorldBody::ZERO; n],
+            #[cfg(debug_assertions)]
+            model: (robot.placements().to_vec(), robot.joints().iter().map(|j| j.link).collect()),
         }
     }
 
-    /// Number of joints of the robot the workspace was built for.
+    /// Number of joints of the robot this data was built for.
     pub fn dof(&self) -> usize {
         self.bodies.len()
     }
@@ -401,12 +406,20 @@ impl DynWorkspace {
         &self.qdd
     }
 
+    /// A robot of another size is an error; in debug builds, a robot of the same size with
+    /// other placements or links (gravity may differ) is a logic error and panics.
     pub(crate) fn check(&self, robot: &Robot) -> Result<(), DynError> {
-        if robot.dof() == self.bodies.len() {
-            Ok(())
-        } else {
-            Err(DynError::WorkspaceMismatch { workspace: self.bodies.len(), robot: robot.dof() })
+        if robot.dof() != self.bodies.len() {
+            return Err(DynError::DataMismatch { built_for: self.bodies.len(), robot: robot.dof() });
         }
+        #[cfg(debug_assertions)]
+        debug_assert!(
+            robot.placements() == self.model.0.as_slice()
+                && robot.joints().iter().map(|j| &j.link).eq(self.model.1.iter()),
+            "rpr-dyn: a DynData was used with a robot ({:?}) other than the one it was built from",
+            robot.name()
+        );
+        Ok(())
     }
 }
 
@@ -482,7 +495,7 @@ pub(crate) use by_dof;
 /// Fills `s`, `c`, `p` of every node for joint vector `q` (lengths already checked):
 /// one [`rpr_dh::trig::sin_cos`] per revolute joint.
 #[inline(always)]
-pub(crate) fn place(ws: &mut DynWorkspace, q: &[f64]) {
+pub(crate) fn place(ws: &mut DynData, q: &[f64]) {
     place_in(&ws.bodies, &mut ws.nodes, q);
 }
 
@@ -505,7 +518,7 @@ pub(crate) fn place_in(bodies: &[Body], nodes: &mut [Node], q: &[f64]) {
 
 /// Fills the world poses `rw`, `pw` (call [`place`] first).
 #[inline]
-pub(crate) fn place_world(ws: &mut DynWorkspace) {
+pub(crate) fn place_world(ws: &mut DynData) {
     let mut rw = Matrix3::identity();
     let mut pw = Vector3::zeros();
     for (node, b) in ws.nodes.iter_mut().zip(&ws.bodies) {

@@ -1,4 +1,4 @@
-//! The caller-owned workspace of the kinematics algorithms.
+//! The caller-owned kinematics data (Pinocchio's `Data`).
 
 use nalgebra::{Matrix3xX, Matrix6xX, Vector3};
 use rpr_dh::Robot;
@@ -11,18 +11,18 @@ use crate::pose::Pose;
 /// Preallocated buffers and per-robot constants for forward kinematics, Jacobians, Jdot and
 /// the closed-form inverse kinematics (as Pinocchio's `Data` for its `Model`).
 ///
-/// Build it once with [`Workspace::new`] from the robot it serves and reuse it: after that
+/// Build it once with [`KinData::new`] from the robot it serves and reuse it: after that
 /// the hot paths ([`forward_kinematics`](crate::forward_kinematics),
 /// [`jacobian`](crate::jacobian), [`jacobian_dot`](crate::jacobian_dot),
 /// [`planar_pose`](crate::planar_pose), [`planar_jacobian`](crate::planar_jacobian),
 /// [`planar_jacobian_dot`](crate::planar_jacobian_dot),
 /// [`ik_closed_form`](crate::ik_closed_form)) allocate nothing.
 ///
-/// A workspace belongs to the robot it was made from. Passing another robot is a logic
+/// A `KinData` belongs to the robot it was made from. Passing another robot is a logic
 /// error: a different number of joints is reported as [`KinError::Dimension`](crate::KinError),
-/// and debug builds assert that the robot's DH placements are those the workspace was built from.
+/// and debug builds assert that the robot's DH placements are those it was built from.
 #[derive(Debug, Clone)]
-pub struct Workspace {
+pub struct KinData {
     pub(crate) dof: usize,
     pub(crate) name: String,
     /// The motion chain's rows in hot-path form.
@@ -53,10 +53,10 @@ fn fk_plain(rows: &Compiled, q: &[f64], frames: &mut [crate::Pose], axes: Option
     fk_core::<true>(rows, q, frames, axes);
 }
 
-impl Workspace {
+impl KinData {
     /// Allocates every buffer for `robot` and precomputes its constant factors, its planar
     /// model (when [`Robot::is_planar`]) and its closed-form IK structure (when it is an RPR arm).
-    pub fn new(robot: &Robot) -> Workspace {
+    pub fn new(robot: &Robot) -> KinData {
         let n = robot.dof();
         let rows = compile(robot);
         let planar = PlanarModel::new(robot);
@@ -68,7 +68,7 @@ impl Workspace {
             crate::KinError::NotPlanar { reason, .. } => reason,
             other => other.to_string(),
         });
-        Workspace {
+        KinData {
             dof: n,
             name: robot.name().to_string(),
             rows,
@@ -89,7 +89,7 @@ impl Workspace {
         }
     }
 
-    /// The number of joints of the robot this workspace serves.
+    /// The number of joints of the robot this data serves.
     pub fn dof(&self) -> usize {
         self.dof
     }
@@ -132,7 +132,7 @@ impl Workspace {
         #[cfg(debug_assertions)]
         debug_assert!(
             robot.placements() == self.placements.as_slice(),
-            "rpr-kin: a Workspace built for robot {:?} was used with robot {:?}",
+            "rpr-kin: a KinData built for robot {:?} was used with robot {:?}",
             self.name,
             robot.name()
         );
