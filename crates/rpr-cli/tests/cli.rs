@@ -295,7 +295,28 @@ fn report_writes_every_figure_and_a_consistent_page() {
     for anim in ["anim-fk-sweep.svg", "anim-ik-circle.svg", "anim-pick-place.svg"] {
         assert!(files.iter().any(|f| f == anim), "missing {anim}");
     }
-    // Every SVG parses as XML and holds its data series.
+    assert_svgs_parse_with_their_data(&out_dir, &files);
+    // Torque figures draw the effort limits.
+    let t1 = files.iter().find(|f| f.starts_with("fig24-")).unwrap();
+    let text = std::fs::read_to_string(out_dir.join(t1)).unwrap();
+    assert!(text.contains(r#"class="limit" data-value="150""#), "{t1}");
+    let html = std::fs::read_to_string(out_dir.join("index.html")).unwrap();
+    assert_page_links_exist(&out_dir, &html);
+    assert_page_order(&html);
+    // The summary has the key numbers and the report's errors.
+    let md = std::fs::read_to_string(out_dir.join("summary.md")).unwrap();
+    for needle in
+        ["1.8159855", "-0.4665036", "11.499579", "16.403652", "Where the ME-452 report errs", "M23", "G2"]
+    {
+        assert!(md.contains(needle), "summary.md lacks {needle}");
+    }
+    assert_retimed_figures(&out_dir, &html, &md);
+    assert_rerun_keeps_foreign_files(&out_dir);
+}
+
+/// Every SVG of the report directory parses as XML, has a title and holds its data series
+/// (each with as many points as it says); the animations animate.
+fn assert_svgs_parse_with_their_data(out_dir: &Path, files: &[String]) {
     for f in files.iter().filter(|f| f.ends_with(".svg")) {
         let text = std::fs::read_to_string(out_dir.join(f)).unwrap();
         let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{f}: {e}"));
@@ -312,12 +333,10 @@ fn report_writes_every_figure_and_a_consistent_page() {
             assert!(doc.descendants().any(|n| n.has_tag_name("animate")), "{f} is not animated");
         }
     }
-    // Torque figures draw the effort limits.
-    let t1 = files.iter().find(|f| f.starts_with("fig24-")).unwrap();
-    let text = std::fs::read_to_string(out_dir.join(t1)).unwrap();
-    assert!(text.contains(r#"class="limit" data-value="150""#), "{t1}");
-    // The page references only files that exist.
-    let html = std::fs::read_to_string(out_dir.join("index.html")).unwrap();
+}
+
+/// index.html references only files that exist in `out_dir`, and at least the 29 figures.
+fn assert_page_links_exist(out_dir: &Path, html: &str) {
     let doc = roxmltree::Document::parse(html.trim_start_matches("<!DOCTYPE html>\n")).unwrap();
     let mut refs = 0;
     for n in doc.descendants() {
@@ -329,16 +348,11 @@ fn report_writes_every_figure_and_a_consistent_page() {
         }
     }
     assert!(refs >= 29, "{refs}");
-    assert_page_order(&html);
-    // The summary has the key numbers and the report's errors.
-    let md = std::fs::read_to_string(out_dir.join("summary.md")).unwrap();
-    for needle in
-        ["1.8159855", "-0.4665036", "11.499579", "16.403652", "Where the ME-452 report errs", "M23", "G2"]
-    {
-        assert!(md.contains(needle), "summary.md lacks {needle}");
-    }
-    // The time-optimal pick-and-place (TOPP-RA): phase plane and retimed torques, linked from
-    // the page, and its duration against the report's 2 s on both pages.
+}
+
+/// The time-optimal pick-and-place (TOPP-RA): phase plane and retimed torques, linked from
+/// the page, and its duration against the report's 2 s on both pages.
+fn assert_retimed_figures(out_dir: &Path, html: &str, md: &str) {
     let retimed = [
         "fig29-phase-plane.svg",
         "fig30-phase-plane-full.svg",
@@ -372,7 +386,10 @@ fn report_writes_every_figure_and_a_consistent_page() {
     let t: f64 = line.split("takes ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
     assert!(t > 0.0 && t < 2.0, "{line}");
     assert!(html.contains("against the report&apos;s 2 s"), "index.html lacks the optimal duration");
-    // A re-run replaces rpr's files and leaves others alone; a stale rpr file is removed.
+}
+
+/// A re-run replaces rpr's files and leaves others alone; a stale rpr file is removed.
+fn assert_rerun_keeps_foreign_files(out_dir: &Path) {
     std::fs::write(out_dir.join("fig99-old.svg"), "<svg/>").unwrap();
     let manifest = out_dir.join(".rpr-manifest");
     let mut m = std::fs::read_to_string(&manifest).unwrap();

@@ -47,19 +47,11 @@ fn identify(dir: &Path, robot: Option<&str>, data: &str, extra: &[&str]) -> Valu
 }
 
 /// Box-Muller normal deviates from a SplitMix64 stream (fixed seed: the same noise every run).
-struct Normal(u64);
+struct Normal(rpr_dh::rng::SplitMix64);
 
 impl Normal {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
     fn sample(&mut self) -> f64 {
-        let (a, b) = (self.unit().max(1e-300), self.unit());
+        let (a, b) = (self.0.unit().max(1e-300), self.0.unit());
         (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
     }
 }
@@ -76,7 +68,7 @@ fn add_noise(data: &Path, out: &Path, seed: u64) {
         .iter()
         .map(|&k| (rows.iter().map(|r| r[k] * r[k]).sum::<f64>() / rows.len() as f64).sqrt())
         .collect();
-    let mut g = Normal(seed);
+    let mut g = Normal(rpr_dh::rng::SplitMix64::new(seed));
     let mut s = format!("{}\n", header.join(","));
     for r in &rows {
         let mut r = r.clone();

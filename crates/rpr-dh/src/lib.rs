@@ -40,7 +40,8 @@
 //! [`interop`] the URDF/MJCF export and URDF import (the default feature `interop`; without it
 //! the crate has no XML dependency); [`toml_reader`] the one spanned-TOML
 //! reader of robot and scenario files; [`input`] the size-capped file reader every
-//! input file goes through. Behind features, for the other crates'
+//! input file goes through; [`rng`] the seeded SplitMix64 generator of the random restarts
+//! (and of the tests that draw the same stream). Behind features, for the other crates'
 //! tests: `proptest` (`strategy`, random valid robots), `alloc-count` (`alloc_count`,
 //! a per-thread counting global allocator) and `test-rng` (`test_rng`, the deterministic
 //! generator of uniform numbers of the tests, benches and examples).
@@ -56,6 +57,7 @@ pub mod input;
 #[cfg(feature = "interop")]
 pub mod interop;
 mod io;
+pub mod rng;
 mod robot;
 #[cfg(feature = "proptest")]
 pub mod strategy;

@@ -96,108 +96,139 @@ pub struct Scan {
 ///
 /// (Examples: the unit test `scan_examples`.)
 pub fn scan(text: &str, key: &str, entry_limit: usize, item_limit: usize) -> Scan {
-    let b = text.as_bytes();
-    let n = b.len();
-    let mut out = Scan { entries: 0, entry_beyond: None, item_beyond: None };
-    let mut items = 0usize;
-    let mut item = |at: usize, out: &mut Scan| {
-        items += 1;
-        if items == item_limit.saturating_add(1) {
-            out.item_beyond = Some(at);
-        }
-        out.item_beyond.is_some()
+    let mut s = Scanner {
+        text,
+        b: text.as_bytes(),
+        key,
+        entry_limit,
+        item_limit,
+        items: 0,
+        out: Scan { entries: 0, entry_beyond: None, item_beyond: None },
+        depth: 0,
+        inline_key: false,
+        in_table: false,
+        line_start: true,
     };
-    let entry = |at: usize, out: &mut Scan| {
-        out.entries += 1;
-        if out.entries == entry_limit.saturating_add(1) {
-            out.entry_beyond = Some(at);
-        }
-    };
-    // Bracket depth inside a value (arrays and inline tables), and whether the value being
-    // read is the root-level `key = [...]`.
-    let mut depth = 0usize;
-    let mut inline_key = false;
-    // Whether a table header has been seen (after one, `key = ...` is not at the root).
-    let mut in_table = false;
-    // At the start of a line, before anything but whitespace.
-    let mut line_start = true;
     let mut i = 0;
-    while i < n {
-        let c = b[i];
+    while i < s.b.len() {
+        match s.step(i) {
+            Some(next) => i = next,
+            None => break,
+        }
+    }
+    s.out
+}
+
+/// The state of [`scan`]: its counts so far and where the lexer stands.
+struct Scanner<'t> {
+    text: &'t str,
+    b: &'t [u8],
+    key: &'t str,
+    entry_limit: usize,
+    item_limit: usize,
+    items: usize,
+    out: Scan,
+    /// Bracket depth inside a value (arrays and inline tables).
+    depth: usize,
+    /// Whether the value being read is the root-level `key = [...]`.
+    inline_key: bool,
+    /// Whether a table header has been seen (after one, `key = ...` is not at the root).
+    in_table: bool,
+    /// At the start of a line, before anything but whitespace.
+    line_start: bool,
+}
+
+impl Scanner<'_> {
+    /// Counts an item at `at`; true once the count is past the cap.
+    fn item(&mut self, at: usize) -> bool {
+        self.items += 1;
+        if self.items == self.item_limit.saturating_add(1) {
+            self.out.item_beyond = Some(at);
+        }
+        self.out.item_beyond.is_some()
+    }
+
+    /// Counts an entry of the array of tables at `at`.
+    fn entry(&mut self, at: usize) {
+        self.out.entries += 1;
+        if self.out.entries == self.entry_limit.saturating_add(1) {
+            self.out.entry_beyond = Some(at);
+        }
+    }
+
+    /// Reads from byte `i`: the index to go on from, or `None` when the item cap stops the scan.
+    fn step(&mut self, i: usize) -> Option<usize> {
+        let (b, c) = (self.b, self.b[i]);
         match c {
             b'\n' => {
-                line_start = true;
-                i += 1;
-                continue;
+                self.line_start = true;
+                return Some(i + 1);
             }
-            b' ' | b'\t' | b'\r' => {
-                i += 1;
-                continue;
-            }
-            b'#' => {
-                i = skip_line(b, i);
-                continue;
-            }
-            b'"' | b'\'' => {
-                let end = skip_string(b, i);
-                if line_start && depth == 0 && !in_table {
-                    // A quoted key at the start of a root-level key/value line.
-                    inline_key = is_key(&text[i..end], key) && next_is_eq(b, end);
-                }
-                line_start = false;
-                i = end;
-                continue;
-            }
-            b'[' if line_start && depth == 0 => {
-                // A table header: [name] or [[name]].
-                if item(i, &mut out) {
-                    break;
-                }
-                let double = b.get(i + 1) == Some(&b'[');
-                let start = i + if double { 2 } else { 1 };
-                let end = header_end(b, start);
-                if double && one_segment_is(&text[start..end], key) {
-                    entry(i, &mut out);
-                }
-                in_table = true;
-                inline_key = false;
-                line_start = false;
-                // Only a comment may follow a header on its line.
-                i = skip_line(b, end);
-                continue;
-            }
+            b' ' | b'\t' | b'\r' => return Some(i + 1),
+            b'#' => return Some(skip_line(b, i)),
+            b'"' | b'\'' => return Some(self.quoted(i)),
+            b'[' if self.line_start && self.depth == 0 => return self.header(i),
             // Counted once, in the guard; past the cap the scan stops.
-            b'=' | b',' if item(i, &mut out) => break,
+            b'=' | b',' if self.item(i) => return None,
             b'=' | b',' => {}
             b'[' | b'{' => {
-                if c == b'{' && inline_key && depth == 1 {
-                    entry(i, &mut out);
+                if c == b'{' && self.inline_key && self.depth == 1 {
+                    self.entry(i);
                 }
-                depth += 1;
+                self.depth += 1;
             }
             b']' | b'}' => {
-                depth = depth.saturating_sub(1);
-                if depth == 0 {
-                    inline_key = false;
+                self.depth = self.depth.saturating_sub(1);
+                if self.depth == 0 {
+                    self.inline_key = false;
                 }
             }
-            _ if line_start && depth == 0 && !in_table => {
-                // A bare key at the start of a root-level line.
-                let end = b[i..]
-                    .iter()
-                    .position(|&x| !(x.is_ascii_alphanumeric() || x == b'_' || x == b'-'))
-                    .map_or(n, |p| i + p);
-                inline_key = end > i && &text[i..end] == key && next_is_eq(b, end);
-                line_start = false;
-                i = end.max(i + 1);
-                continue;
-            }
+            _ if self.line_start && self.depth == 0 && !self.in_table => return Some(self.bare_key(i)),
             _ => {}
         }
-        line_start = false;
-        i += 1;
+        self.line_start = false;
+        Some(i + 1)
     }
-    out
+
+    /// A string at `i` (a quoted key at the start of a root-level key/value line, or a
+    /// value): the index after it.
+    fn quoted(&mut self, i: usize) -> usize {
+        let end = skip_string(self.b, i);
+        if self.line_start && self.depth == 0 && !self.in_table {
+            self.inline_key = is_key(&self.text[i..end], self.key) && next_is_eq(self.b, end);
+        }
+        self.line_start = false;
+        end
+    }
+
+    /// A table header at `i`, `[name]` or `[[name]]`: the index of its line's end (only a
+    /// comment may follow a header), or `None` past the item cap.
+    fn header(&mut self, i: usize) -> Option<usize> {
+        if self.item(i) {
+            return None;
+        }
+        let double = self.b.get(i + 1) == Some(&b'[');
+        let start = i + if double { 2 } else { 1 };
+        let end = header_end(self.b, start);
+        if double && one_segment_is(&self.text[start..end], self.key) {
+            self.entry(i);
+        }
+        self.in_table = true;
+        self.inline_key = false;
+        self.line_start = false;
+        Some(skip_line(self.b, end))
+    }
+
+    /// A bare key at the start of a root-level line at `i`: the index after it.
+    fn bare_key(&mut self, i: usize) -> usize {
+        let end = self.b[i..]
+            .iter()
+            .position(|&x| !(x.is_ascii_alphanumeric() || x == b'_' || x == b'-'))
+            .map_or(self.b.len(), |p| i + p);
+        self.inline_key = end > i && &self.text[i..end] == self.key && next_is_eq(self.b, end);
+        self.line_start = false;
+        end.max(i + 1)
+    }
 }
 
 /// The message for a text with more than [`MAX_TOML_ITEMS`] items (the readers report it

@@ -82,7 +82,7 @@ impl BaseParameters {
                 rule: "the stacked regressor needs at least as many rows (states · n) as parameters",
             });
         }
-        let mut rng = SplitMix(seed);
+        let mut rng = rpr_dh::rng::SplitMix64::new(seed);
         let mut ws = RegressorData::new(robot);
         let mut w = Mat::<f64>::zeros(states * n, p);
         let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -320,18 +320,4 @@ fn significant(x: f64, digits: i32) -> f64 {
     let e = x.log10().floor() as i32;
     let scale = 10f64.powi(digits - 1 - e);
     (x * scale).round() / scale
-}
-
-/// SplitMix64 in [0, 1): a small deterministic generator for the random states (and the
-/// random restarts of [`crate::identify::excite`]).
-pub(crate) struct SplitMix(pub(crate) u64);
-
-impl SplitMix {
-    pub(crate) fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
 }

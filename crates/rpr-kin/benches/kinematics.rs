@@ -5,29 +5,16 @@
 use std::f64::consts::PI;
 use std::hint::black_box;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use rpr_dh::Robot;
 use rpr_kin::*;
 
 const N: usize = 1024;
 
-/// A small deterministic generator (SplitMix64) so every run times the same states.
-struct Rng(u64);
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-}
-
+/// The states, drawn from a fixed seed so every run times the same ones.
 fn states() -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
-    let mut rng = Rng(452);
+    let mut rng = rpr_dh::rng::SplitMix64::new(452);
     let q = (0..N).map(|_| [rng.range(-PI, PI), rng.range(0.5, 5.5), rng.range(-PI, PI)]).collect();
     let qd = (0..N).map(|_| [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)]).collect();
     (q, qd)
@@ -39,66 +26,86 @@ fn kinematics(c: &mut Criterion) {
     let (qs, qds) = states();
     let targets: Vec<PlanarPose> = qs.iter().map(|q| planar_pose(&robot, &ws, q).unwrap()).collect();
     let mut g = c.benchmark_group("kinematics");
-
+    // One index into the states, carried from bench to bench.
     let mut i = 0;
+    forward(&mut g, &robot, &mut ws, (&qs, &qds), &mut i);
+    inverse(&mut g, &robot, &mut ws, &targets, &mut i);
+    g.finish();
+    workspace(c, &robot);
+}
+
+type Group<'a> = BenchmarkGroup<'a, WallTime>;
+
+/// FK, the tool pose, the Jacobians and their rates, at state after state.
+fn forward(
+    g: &mut Group,
+    robot: &Robot,
+    ws: &mut KinData,
+    (qs, qds): (&[[f64; 3]], &[[f64; 3]]),
+    i: &mut usize,
+) {
     g.bench_function("fk", |b| {
         b.iter(|| {
-            i = (i + 1) & (N - 1);
-            black_box(forward_kinematics(&robot, &mut ws, black_box(&qs[i])).unwrap()[3].translation.x)
+            *i = (*i + 1) & (N - 1);
+            black_box(forward_kinematics(robot, ws, black_box(&qs[*i])).unwrap()[3].translation.x)
         })
     });
     g.bench_function("tool_pose", |b| {
         b.iter(|| {
-            i = (i + 1) & (N - 1);
-            black_box(tool_pose(&robot, &mut ws, black_box(&qs[i])).unwrap().translation.x)
+            *i = (*i + 1) & (N - 1);
+            black_box(tool_pose(robot, ws, black_box(&qs[*i])).unwrap().translation.x)
         })
     });
     g.bench_function("planar_pose", |b| {
         b.iter(|| {
-            i = (i + 1) & (N - 1);
-            black_box(planar_pose(&robot, &ws, black_box(&qs[i])).unwrap())
+            *i = (*i + 1) & (N - 1);
+            black_box(planar_pose(robot, ws, black_box(&qs[*i])).unwrap())
         })
     });
     g.bench_function("jacobian", |b| {
         b.iter(|| {
-            i = (i + 1) & (N - 1);
-            black_box(jacobian(&robot, &mut ws, black_box(&qs[i])).unwrap()[(0, 0)])
+            *i = (*i + 1) & (N - 1);
+            black_box(jacobian(robot, ws, black_box(&qs[*i])).unwrap()[(0, 0)])
         })
     });
     g.bench_function("planar_jacobian", |b| {
         b.iter(|| {
-            i = (i + 1) & (N - 1);
-            black_box(planar_jacobian(&robot, &mut ws, black_box(&qs[i])).unwrap()[(0, 0)])
+            *i = (*i + 1) & (N - 1);
+            black_box(planar_jacobian(robot, ws, black_box(&qs[*i])).unwrap()[(0, 0)])
         })
     });
     g.bench_function("jacobian_dot", |b| {
         b.iter(|| {
-            i = (i + 1) & (N - 1);
-            black_box(jacobian_dot(&robot, &mut ws, black_box(&qs[i]), black_box(&qds[i])).unwrap()[(0, 0)])
+            *i = (*i + 1) & (N - 1);
+            black_box(jacobian_dot(robot, ws, black_box(&qs[*i]), black_box(&qds[*i])).unwrap()[(0, 0)])
         })
     });
     g.bench_function("planar_jacobian_dot", |b| {
         b.iter(|| {
-            i = (i + 1) & (N - 1);
+            *i = (*i + 1) & (N - 1);
             black_box(
-                planar_jacobian_dot(&robot, &mut ws, black_box(&qs[i]), black_box(&qds[i])).unwrap()[(0, 0)],
+                planar_jacobian_dot(robot, ws, black_box(&qs[*i]), black_box(&qds[*i])).unwrap()[(0, 0)],
             )
         })
     });
+}
+
+/// Closed-form IK (one call, and eight independent calls) and numeric IK of reachable poses.
+fn inverse(g: &mut Group, robot: &Robot, ws: &mut KinData, targets: &[PlanarPose], i: &mut usize) {
     g.bench_function("ik_closed_form", |b| {
         b.iter(|| {
-            i = (i + 1) & (N - 1);
-            black_box(ik_closed_form(&robot, &ws, black_box(targets[i])).unwrap())
+            *i = (*i + 1) & (N - 1);
+            black_box(ik_closed_form(robot, ws, black_box(targets[*i])).unwrap())
         })
     });
     // Eight independent solves per iteration: the throughput when calls can overlap (one
     // call alone is bound by its dependency chain sin_cos -> sqrt -> atan2).
     g.bench_function("ik_closed_form_batch8", |b| {
         b.iter(|| {
-            i = (i + 8) & (N - 8);
+            *i = (*i + 8) & (N - 8);
             let mut acc = 0.0;
-            for t in &targets[i..i + 8] {
-                acc += ik_closed_form(&robot, &ws, black_box(*t)).unwrap()[0].q[0];
+            for t in &targets[*i..*i + 8] {
+                acc += ik_closed_form(robot, ws, black_box(*t)).unwrap()[0].q[0];
             }
             black_box(acc)
         })
@@ -106,18 +113,21 @@ fn kinematics(c: &mut Criterion) {
     let opts = NumericIkOptions { attempts: 1, max_solutions: 1, ..Default::default() };
     g.bench_function("ik_numeric", |b| {
         b.iter(|| {
-            i = (i + 1) & (N - 1);
-            let r = ik_numeric(&robot, &mut ws, &IkTarget::Planar(black_box(targets[i])), &opts).unwrap();
+            *i = (*i + 1) & (N - 1);
+            let r = ik_numeric(robot, ws, &IkTarget::Planar(black_box(targets[*i])), &opts).unwrap();
             black_box(r.best.residual)
         })
     });
-    g.finish();
+}
 
+/// The reachable-set analysis: the default, as `rpr workspace` computes it (serial and
+/// parallel), and the general sweep.
+fn workspace(c: &mut Criterion, robot: &Robot) {
     let mut g = c.benchmark_group("workspace");
     g.sample_size(10);
     g.bench_function("reachable_default", |b| {
         b.iter(|| {
-            black_box(workspace_analysis(&robot, &[], &WorkspaceOptions::default()).unwrap().reachable.area)
+            black_box(workspace_analysis(robot, &[], &WorkspaceOptions::default()).unwrap().reachable.area)
         })
     });
     // As `rpr workspace` computes it (eight tool angles k pi/4, resolution 256), serially and
@@ -129,7 +139,7 @@ fn kinematics(c: &mut Criterion) {
     for (name, parallel) in [("reachable_serial", false), ("reachable_parallel", true)] {
         let opts = WorkspaceOptions { parallel, ..WorkspaceOptions::default() };
         g.bench_function(name, |b| {
-            b.iter(|| black_box(workspace_analysis(&robot, black_box(&phis), &opts).unwrap().reachable.area))
+            b.iter(|| black_box(workspace_analysis(robot, black_box(&phis), &opts).unwrap().reachable.area))
         });
     }
     for (name, parallel) in [("full_sweep_serial", false), ("full_sweep_parallel", true)] {
@@ -140,7 +150,7 @@ fn kinematics(c: &mut Criterion) {
             ..WorkspaceOptions::default()
         };
         g.bench_function(name, |b| {
-            b.iter(|| black_box(workspace_analysis(&robot, &[], &opts).unwrap().reachable.area))
+            b.iter(|| black_box(workspace_analysis(robot, &[], &opts).unwrap().reachable.area))
         });
     }
     g.finish();

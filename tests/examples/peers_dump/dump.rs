@@ -61,7 +61,7 @@ pub fn robots(random: usize) -> Vec<(String, Robot)> {
 /// the first joint, fixed joints with massive links between moving ones, inertial frames
 /// turned, a tool with mass. Only the first joint is kept reachable by a DH row.
 fn general_urdf(rng: &mut Rng, n: usize, tag: usize) -> String {
-    let mut u = |lo: f64, hi: f64| rng.uniform(lo, hi);
+    let mut u = |lo: f64, hi: f64| rng.range(lo, hi);
     let mut s = format!("<robot name=\"general {tag}\">\n  <link name=\"base\"/>\n");
     let mut parent = "base".to_string();
     let inertial = |u: &mut dyn FnMut(f64, f64) -> f64| {
@@ -131,10 +131,10 @@ fn states(robot: &Robot, n: usize, rng: &mut Rng, with_links: bool) -> Result<Ve
         let q: Vec<f64> = robot
             .joints()
             .iter()
-            .map(|j| rng.uniform(j.limits.lower.max(-3.0), j.limits.upper.min(3.0)))
+            .map(|j| rng.range(j.limits.lower.max(-3.0), j.limits.upper.min(3.0)))
             .collect();
-        let qd: Vec<f64> = (0..dof).map(|_| rng.uniform(-2.0, 2.0)).collect();
-        let qdd: Vec<f64> = (0..dof).map(|_| rng.uniform(-2.0, 2.0)).collect();
+        let qd: Vec<f64> = (0..dof).map(|_| rng.range(-2.0, 2.0)).collect();
+        let qdd: Vec<f64> = (0..dof).map(|_| rng.range(-2.0, 2.0)).collect();
         let frames: Vec<nalgebra::Isometry3<f64>> = rpr_kin::forward_kinematics_alloc(robot, &q)
             .map_err(|e| e.to_string())?
             .iter()
@@ -178,7 +178,7 @@ pub fn dump(dir: &Path, opts: DumpOptions) -> Result<Vec<String>, String> {
         })
         .collect();
     for k in 0..(opts.random / 2).max(1) {
-        let n = 1 + (rng.next() * 6.0) as usize;
+        let n = 1 + (rng.unit() * 6.0) as usize;
         let urdf = general_urdf(&mut rng, n, k);
         let robot = rpr_dh::from_urdf_str(&urdf, &format!("imported_{k}.urdf")).map_err(|e| e.to_string())?;
         all.push((format!("imported_{k}"), robot, urdf, false));

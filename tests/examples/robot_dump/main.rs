@@ -39,11 +39,11 @@ fn dump(robot: &Robot, states: usize, seed: u64) -> Result<Value, String> {
             .iter()
             .map(|j| {
                 let (lo, hi) = (j.limits.lower.max(-3.0), j.limits.upper.min(3.0));
-                if lo <= hi { rng.uniform(lo, hi) } else { rng.uniform(j.limits.lower, j.limits.upper) }
+                if lo <= hi { rng.range(lo, hi) } else { rng.range(j.limits.lower, j.limits.upper) }
             })
             .collect();
-        let qd: Vec<f64> = (0..n).map(|_| rng.uniform(-2.0, 2.0)).collect();
-        let qdd: Vec<f64> = (0..n).map(|_| rng.uniform(-2.0, 2.0)).collect();
+        let qd: Vec<f64> = (0..n).map(|_| rng.range(-2.0, 2.0)).collect();
+        let qdd: Vec<f64> = (0..n).map(|_| rng.range(-2.0, 2.0)).collect();
         let tool = rpr_kin::tool_pose(robot, &mut kin, &q).map_err(|e| e.to_string())?.to_homogeneous();
         let jac = rpr_kin::jacobian(robot, &mut kin, &q).map_err(|e| e.to_string())?;
         let j = rows(|r, c| jac[(r, c)], 6, n);

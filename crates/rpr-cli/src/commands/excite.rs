@@ -111,7 +111,33 @@ fn toml_string(s: &str) -> String {
 /// Runs `rpr excite`.
 pub fn run(ctx: &mut Ctx<'_>, a: &ExciteArgs) -> Result<()> {
     let robot = &ctx.robot;
-    let n = robot.dof();
+    let (base, opts, samples) = options(robot, a)?;
+    let d = design(robot, base.independent(), &opts)
+        .map_err(|e| CliError::BadArgument(format!("rpr excite: {e}")))?;
+    let robot_file = match (&ctx.robot_file, ctx.robot_given) {
+        (Some(p), true) => Some(std::fs::canonicalize(p).unwrap_or_else(|_| p.clone()).display().to_string()),
+        _ => None,
+    };
+    let text = scenario(&d, robot_file.as_deref(), robot, a.dt, a.seed);
+    let body = match ctx.format {
+        Format::Table => text,
+        Format::Json => json_body(&d, a.seed, text)?,
+        Format::Csv => csv_body(robot, &d, a, samples as usize)?,
+    };
+    match &a.out {
+        Some(p) => crate::atomic::write_atomic(p, body.as_bytes())?,
+        None => {
+            ctx.out.write_all(body.as_bytes()).map_err(CliError::output)?;
+            ctx.out.flush().map_err(CliError::output)?;
+        }
+    }
+    let s = summary(robot, &d, a, base.count());
+    ctx.err.write_all(s.as_bytes()).map_err(CliError::output)
+}
+
+/// Checks the arguments (exit 2 with the flag and its rule) and builds the design options:
+/// the base parameters of the regressor's terms, the options, and the number of CSV samples.
+fn options(robot: &rpr_dh::Robot, a: &ExciteArgs) -> Result<(BaseParameters, ExciteOptions, f64)> {
     if !(a.duration.is_finite() && a.duration > 0.0) {
         return Err(CliError::BadArgument(format!(
             "--duration {}: the period must be a positive number of seconds",
@@ -133,7 +159,7 @@ pub fn run(ctx: &mut Ctx<'_>, a: &ExciteArgs) -> Result<()> {
     }
     let terms = if a.friction { RegressorOptions::FRICTION } else { RegressorOptions::RIGID };
     let base = BaseParameters::of(robot, terms).map_err(dyn_err)?;
-    let min_grid = (base.count() / n + 1).max(4 * a.harmonics);
+    let min_grid = (base.count() / robot.dof() + 1).max(4 * a.harmonics);
     if a.grid < min_grid || a.grid > 100_000 {
         return Err(CliError::BadArgument(format!(
             "--grid {}: must be at least {min_grid} (4 per harmonic, and more rows than the {} base parameters) and at most 100000",
@@ -158,73 +184,66 @@ pub fn run(ctx: &mut Ctx<'_>, a: &ExciteArgs) -> Result<()> {
         seed: a.seed,
         terms,
     };
-    let d = design(robot, base.independent(), &opts)
-        .map_err(|e| CliError::BadArgument(format!("rpr excite: {e}")))?;
-    let robot_file = match (&ctx.robot_file, ctx.robot_given) {
-        (Some(p), true) => Some(std::fs::canonicalize(p).unwrap_or_else(|_| p.clone()).display().to_string()),
-        _ => None,
-    };
-    let text = scenario(&d, robot_file.as_deref(), robot, a.dt, a.seed);
+    Ok((base, opts, samples))
+}
+
+/// `--format json`: the coefficients, condition numbers, peaks and the scenario `text`.
+fn json_body(d: &Design, seed: u64, text: String) -> Result<String> {
     let f = &d.fourier;
-    let body = match ctx.format {
-        Format::Table => text,
-        Format::Json => {
-            let v = json!({
-                "period": f.period,
-                "harmonics": f.harmonics,
-                "seed": a.seed,
-                "condition": d.condition,
-                "initial_condition": d.initial_condition,
-                "evaluations": d.evaluations,
-                "q0": vec_json(&f.q0),
-                "a": (0..n).map(|j| vec_json(&f.a[j * f.harmonics..(j + 1) * f.harmonics])).collect::<Vec<_>>(),
-                "b": (0..n).map(|j| vec_json(&f.b[j * f.harmonics..(j + 1) * f.harmonics])).collect::<Vec<_>>(),
-                "peaks": d.peaks.iter().map(|p| json!({"q": p[0], "qd": p[1], "tau": p[2]})).collect::<Vec<_>>(),
-                "scenario": text,
-            });
-            gate(&v, "rpr excite")?;
-            format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default())
-        }
-        Format::Csv => {
-            let mut head = vec!["t".to_string()];
-            for p in ["q", "qd", "qdd", "tau"] {
-                head.extend((1..=n).map(|i| format!("{p}{i}")));
-            }
-            let mut s = format!("{}\n", head.join(","));
-            let mut ws = rpr_dyn::DynData::new(robot);
-            let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-            let count = samples as usize;
-            let mut row = Vec::with_capacity(head.len());
-            for i in 0..count {
-                let t = (i as f64 * a.dt).min(a.duration);
-                f.eval(t, &mut q, &mut qd, &mut qdd);
-                let tau = rpr_dyn::rnea(robot, &mut ws, &q, &qd, &qdd).map_err(dyn_err)?;
-                row.clear();
-                row.push(t);
-                row.extend(&q);
-                row.extend(&qd);
-                row.extend(&qdd);
-                row.extend(tau.iter());
-                gate_row("rpr excite", &head, &row)?;
-                super::traj::push_row(&mut s, Format::Csv, i == 0, row.iter().copied());
-            }
-            s
-        }
-    };
-    match &a.out {
-        Some(p) => crate::atomic::write_atomic(p, body.as_bytes())?,
-        None => {
-            ctx.out.write_all(body.as_bytes()).map_err(CliError::output)?;
-            ctx.out.flush().map_err(CliError::output)?;
-        }
+    let k = f.harmonics;
+    let v = json!({
+        "period": f.period,
+        "harmonics": k,
+        "seed": seed,
+        "condition": d.condition,
+        "initial_condition": d.initial_condition,
+        "evaluations": d.evaluations,
+        "q0": vec_json(&f.q0),
+        "a": (0..f.dof()).map(|j| vec_json(&f.a[j * k..(j + 1) * k])).collect::<Vec<_>>(),
+        "b": (0..f.dof()).map(|j| vec_json(&f.b[j * k..(j + 1) * k])).collect::<Vec<_>>(),
+        "peaks": d.peaks.iter().map(|p| json!({"q": p[0], "qd": p[1], "tau": p[2]})).collect::<Vec<_>>(),
+        "scenario": text,
+    });
+    gate(&v, "rpr excite")?;
+    Ok(format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default()))
+}
+
+/// `--format csv`: `count` exact samples of the series every `--dt` s with the RNEA torques.
+fn csv_body(robot: &rpr_dh::Robot, d: &Design, a: &ExciteArgs, count: usize) -> Result<String> {
+    let (f, n) = (&d.fourier, robot.dof());
+    let mut head = vec!["t".to_string()];
+    for p in ["q", "qd", "qdd", "tau"] {
+        head.extend((1..=n).map(|i| format!("{p}{i}")));
     }
+    let mut s = format!("{}\n", head.join(","));
+    let mut ws = rpr_dyn::DynData::new(robot);
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut row = Vec::with_capacity(head.len());
+    for i in 0..count {
+        let t = (i as f64 * a.dt).min(a.duration);
+        f.eval(t, &mut q, &mut qd, &mut qdd);
+        let tau = rpr_dyn::rnea(robot, &mut ws, &q, &qd, &qdd).map_err(dyn_err)?;
+        row.clear();
+        row.push(t);
+        row.extend(&q);
+        row.extend(&qd);
+        row.extend(&qdd);
+        row.extend(tau.iter());
+        gate_row("rpr excite", &head, &row)?;
+        super::traj::push_row(&mut s, Format::Csv, i == 0, row.iter().copied());
+    }
+    Ok(s)
+}
+
+/// The stderr summary: the condition number, and per joint the peaks against the limits.
+fn summary(robot: &rpr_dh::Robot, d: &Design, a: &ExciteArgs, base_count: usize) -> String {
     let mut s = format!(
         "rpr excite: {} joints, T = {} s, K = {}: condition number {:.4e} of the {} base parameters' regressor (best random start {:.4e}; {} evaluations)\n",
-        n,
+        robot.dof(),
         num_text(a.duration),
         a.harmonics,
         d.condition,
-        base.count(),
+        base_count,
         d.initial_condition,
         d.evaluations
     );
@@ -240,7 +259,7 @@ pub fn run(ctx: &mut Ctx<'_>, a: &ExciteArgs) -> Result<()> {
             "  joint {} ({}): q within {} ± {} {qu} (limits [{}, {}]); peak |qd| {} {vu} (limit {}); peak |tau| {} {tu} (limit {})",
             j + 1,
             cut(&joint.name),
-            num_text(f.q0[j]),
+            num_text(d.fourier.q0[j]),
             num_text(d.peaks[j][0]),
             num_text(l.lower),
             num_text(l.upper),
@@ -250,5 +269,5 @@ pub fn run(ctx: &mut Ctx<'_>, a: &ExciteArgs) -> Result<()> {
             num_text(l.effort)
         );
     }
-    ctx.err.write_all(s.as_bytes()).map_err(CliError::output)
+    s
 }

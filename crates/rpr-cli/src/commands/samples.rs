@@ -114,12 +114,22 @@ impl SampleReader {
             buf: Vec::with_capacity(4096),
             slots: Vec::new(),
         };
+        let header = r.header_line(n)?;
+        let names = r.column_names(&header, n)?;
+        r.columns = r.find_columns(&names, n, need_rates)?;
+        r.slots = slots(&r.columns, names.len());
+        r.names = names;
+        Ok(r)
+    }
+
+    /// The first line that is not blank, without a byte-order mark.
+    fn header_line(&mut self, n: usize) -> Result<String> {
         let header = loop {
-            match r.next_line()? {
+            match self.next_line()? {
                 None => {
                     return Err(CliError::BadArgument(format!(
                         "{}: the file is empty; expected a header line naming the columns {}",
-                        r.file,
+                        self.file,
                         expected(n)
                     )));
                 }
@@ -127,7 +137,11 @@ impl SampleReader {
                 Some(l) => break l,
             }
         };
-        let header = header.strip_prefix('\u{feff}').unwrap_or(&header).to_string();
+        Ok(header.strip_prefix('\u{feff}').unwrap_or(&header).to_string())
+    }
+
+    /// The header's column names, trimmed; a quoted or repeated name is an error.
+    fn column_names(&self, header: &str, n: usize) -> Result<Vec<String>> {
         let mut names = Vec::new();
         let mut col = 1;
         for raw in header.split(',') {
@@ -135,8 +149,8 @@ impl SampleReader {
             if name.starts_with('"') {
                 return Err(CliError::BadArgument(format!(
                     "{}:{}:{col}: column name {} is quoted; rpr reads plain CSV headers such as {}",
-                    r.file,
-                    r.line,
+                    self.file,
+                    self.line,
                     quote(name),
                     expected(n)
                 )));
@@ -146,8 +160,8 @@ impl SampleReader {
             {
                 return Err(CliError::BadArgument(format!(
                     "{}:{}:{col}: column {} appears twice (also column {}); each column name must be unique",
-                    r.file,
-                    r.line,
+                    self.file,
+                    self.line,
                     quote(name),
                     k + 1
                 )));
@@ -155,6 +169,12 @@ impl SampleReader {
             names.push(name.to_string());
             col += raw.chars().count() + 1;
         }
+        Ok(names)
+    }
+
+    /// Where the quantities are among `names`; a missing `q` or `tau` column (or `qd`,
+    /// `qdd` with `need_rates`) is an error that lists them all.
+    fn find_columns(&self, names: &[String], n: usize, need_rates: bool) -> Result<Columns> {
         let find = |p: &str| -> Vec<Option<usize>> {
             (1..=n).map(|i| names.iter().position(|x| *x == format!("{p}{i}"))).collect()
         };
@@ -178,39 +198,21 @@ impl SampleReader {
             };
             return Err(CliError::BadArgument(format!(
                 "{}:{}: the header lacks the column{} {} for the {n}-joint robot; it must name {}{hint} (found: {})",
-                r.file,
-                r.line,
+                self.file,
+                self.line,
                 if missing.len() == 1 { "" } else { "s" },
                 cut(&missing.join(", ")),
                 expected(n),
                 cut(&names.join(","))
             )));
         }
-        r.columns = Columns {
+        Ok(Columns {
             t: names.iter().position(|x| x == "t"),
             q: all(find("q")).unwrap_or_default(),
             qd: if need_rates { all(find("qd")) } else { None },
             qdd: if need_rates { all(find("qdd")) } else { None },
             tau: all(find("tau")).unwrap_or_default(),
-        };
-        let mut slots = vec![None; names.len()];
-        let c = &r.columns;
-        if let Some(k) = c.t {
-            slots[k] = Some((Slot::T, 0));
-        }
-        for (what, cols) in [
-            (Slot::Q, Some(&c.q)),
-            (Slot::Qd, c.qd.as_ref()),
-            (Slot::Qdd, c.qdd.as_ref()),
-            (Slot::Tau, Some(&c.tau)),
-        ] {
-            for (i, &k) in cols.into_iter().flatten().enumerate() {
-                slots[k] = Some((what, i));
-            }
-        }
-        r.slots = slots;
-        r.names = names;
-        Ok(r)
+        })
     }
 
     /// The file as named in errors.
@@ -317,6 +319,25 @@ impl SampleReader {
         }
         Ok(true)
     }
+}
+
+/// Per header column (of `count`): which quantity and joint it holds, if read.
+fn slots(c: &Columns, count: usize) -> Vec<Option<(Slot, usize)>> {
+    let mut slots = vec![None; count];
+    if let Some(k) = c.t {
+        slots[k] = Some((Slot::T, 0));
+    }
+    for (what, cols) in [
+        (Slot::Q, Some(&c.q)),
+        (Slot::Qd, c.qd.as_ref()),
+        (Slot::Qdd, c.qdd.as_ref()),
+        (Slot::Tau, Some(&c.tau)),
+    ] {
+        for (i, &k) in cols.into_iter().flatten().enumerate() {
+            slots[k] = Some((what, i));
+        }
+    }
+    slots
 }
 
 /// The columns a robot's data need, for messages: `q1..q3, qd1..qd3, qdd1..qdd3, tau1..tau3`.

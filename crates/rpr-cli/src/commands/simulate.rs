@@ -75,6 +75,44 @@ pub fn track(
     kd: f64,
     step: f64,
 ) -> Result<Tracking> {
+    check_gains(controller, kp, kd, step)?;
+    let (t0, t1) = (traj.motion.start(), traj.motion.end());
+    check_steps(t1 - t0, step, traj.max_samples)?;
+    let eval = RefCell::new(rpr_traj::JointEvaluator::new(robot, traj).map_err(traj_err)?);
+    let failure: RefCell<Option<CliError>> = RefCell::new(None);
+    let (q0, qd0) = {
+        let mut e = eval.borrow_mut();
+        let s = e.eval(t0, None).map_err(traj_err)?;
+        (s.q.clone(), s.qd.clone())
+    };
+    let ws = RefCell::new(rpr_dyn::DynData::new(robot));
+    let law = Law { robot, eval: &eval, ws: &ws, failure: &failure, controller, kp, kd, span: (t0, t1) };
+    let torque = law.torque();
+    let record_every = ((traj.dt / step).round() as usize).max(1);
+    let options = rpr_dyn::SimOptions { t_end: t1 - t0, limits: rpr_dyn::LimitPolicy::Stop, record_every };
+    let sim = rpr_dyn::simulate(robot, &q0, &qd0, &torque, &rpr_dyn::Integrator::Rk4 { dt: step }, &options);
+    if let Some(e) = failure.borrow_mut().take() {
+        return Err(e);
+    }
+    let sim = sim.map_err(|e| CliError::Library(format!("the simulation failed: {e}")))?;
+    let (tau, qdd) = law.applied(&torque, &sim.samples)?;
+    drop(torque);
+    let errors = tracking_errors(eval.into_inner(), &sim.samples, robot.dof(), (t0, t1))?;
+    Ok(Tracking {
+        samples: sim.samples,
+        tau,
+        qdd,
+        q_ref: errors.q_ref,
+        max_error: errors.max,
+        rms_error: errors.rms,
+        final_error: errors.last,
+        steps: sim.steps,
+    })
+}
+
+/// Refuses (exit 2) negative or non-finite gains, a step that is not positive, and
+/// computed-torque gains too stiff for RK4 at that step.
+fn check_gains(controller: Controller, kp: f64, kd: f64, step: f64) -> Result<()> {
     for (name, v) in [("--kp", kp), ("--kd", kd)] {
         if !v.is_finite() || v < 0.0 {
             return Err(CliError::BadArgument(format!(
@@ -110,94 +148,119 @@ pub fn track(
             )));
         }
     }
-    let n = robot.dof();
-    let (t0, t1) = (traj.motion.start(), traj.motion.end());
-    check_steps(t1 - t0, step, traj.max_samples)?;
-    let eval = RefCell::new(rpr_traj::JointEvaluator::new(robot, traj).map_err(traj_err)?);
-    let failure: RefCell<Option<CliError>> = RefCell::new(None);
-    let (q0, qd0) = {
-        let mut e = eval.borrow_mut();
-        let s = e.eval(t0, None).map_err(traj_err)?;
-        (s.q.clone(), s.qd.clone())
-    };
-    let ws = RefCell::new(rpr_dyn::DynData::new(robot));
-    let acc = RefCell::new(vec![0.0; n]);
-    let torque = |t: f64, q: &[f64], qd: &[f64], out: &mut [f64]| {
-        let (mut ws, mut acc) = (ws.borrow_mut(), acc.borrow_mut());
-        let tr = (t0 + t).clamp(t0, t1);
-        let mut e = eval.borrow_mut();
-        let s = match e.eval(tr, None) {
-            Ok(s) => s,
-            Err(err) => {
-                failure.borrow_mut().get_or_insert(traj_err(err));
-                out.iter_mut().for_each(|x| *x = f64::NAN);
-                return;
-            }
-        };
-        match controller {
-            Controller::Ff => out.copy_from_slice(&s.tau),
-            Controller::Ct => {
-                for i in 0..n {
-                    acc[i] = s.qdd[i] + kd * (s.qd[i] - qd[i]) + kp * (s.q[i] - q[i]);
+    Ok(())
+}
+
+/// The control law of a run: the reference, the scratch of its RNEA calls, and the first
+/// failure of either (the integrator's torque callback cannot return an error, so it
+/// writes NaN and keeps the error here).
+struct Law<'a, 'r> {
+    robot: &'a rpr_dh::Robot,
+    eval: &'a RefCell<rpr_traj::JointEvaluator<'r>>,
+    ws: &'a RefCell<rpr_dyn::DynData>,
+    failure: &'a RefCell<Option<CliError>>,
+    controller: Controller,
+    kp: f64,
+    kd: f64,
+    /// The motion's time span; simulation time 0 is its start.
+    span: (f64, f64),
+}
+
+impl Law<'_, '_> {
+    /// The torque callback `(t, q, qd, out)`: the reference torque (feed-forward) or the
+    /// computed torque `RNEA(q, qd, qdd_ref + kd (qd_ref − qd) + kp (q_ref − q))`.
+    fn torque(&self) -> impl Fn(f64, &[f64], &[f64], &mut [f64]) + '_ {
+        let n = self.robot.dof();
+        let acc = RefCell::new(vec![0.0; n]);
+        let (t0, t1) = self.span;
+        move |t: f64, q: &[f64], qd: &[f64], out: &mut [f64]| {
+            let (mut ws, mut acc) = (self.ws.borrow_mut(), acc.borrow_mut());
+            let tr = (t0 + t).clamp(t0, t1);
+            let mut e = self.eval.borrow_mut();
+            let s = match e.eval(tr, None) {
+                Ok(s) => s,
+                Err(err) => {
+                    self.failure.borrow_mut().get_or_insert(traj_err(err));
+                    out.iter_mut().for_each(|x| *x = f64::NAN);
+                    return;
                 }
-                match rpr_dyn::rnea(robot, &mut ws, q, qd, &acc[..]) {
-                    Ok(tau) => out.copy_from_slice(tau),
-                    Err(err) => {
-                        failure.borrow_mut().get_or_insert(dyn_err(err));
-                        out.iter_mut().for_each(|x| *x = f64::NAN);
+            };
+            match self.controller {
+                Controller::Ff => out.copy_from_slice(&s.tau),
+                Controller::Ct => {
+                    for i in 0..n {
+                        acc[i] = s.qdd[i] + self.kd * (s.qd[i] - qd[i]) + self.kp * (s.q[i] - q[i]);
+                    }
+                    match rpr_dyn::rnea(self.robot, &mut ws, q, qd, &acc[..]) {
+                        Ok(tau) => out.copy_from_slice(tau),
+                        Err(err) => {
+                            self.failure.borrow_mut().get_or_insert(dyn_err(err));
+                            out.iter_mut().for_each(|x| *x = f64::NAN);
+                        }
                     }
                 }
             }
         }
-    };
-    let record_every = ((traj.dt / step).round() as usize).max(1);
-    let options = rpr_dyn::SimOptions { t_end: t1 - t0, limits: rpr_dyn::LimitPolicy::Stop, record_every };
-    let sim = rpr_dyn::simulate(robot, &q0, &qd0, &torque, &rpr_dyn::Integrator::Rk4 { dt: step }, &options);
-    if let Some(e) = failure.borrow_mut().take() {
-        return Err(e);
     }
-    let sim = sim.map_err(|e| CliError::Library(format!("the simulation failed: {e}")))?;
-    // The applied torque and the resulting acceleration at each recorded state.
-    let (mut taus, mut qdds) = (Vec::with_capacity(sim.samples.len()), Vec::with_capacity(sim.samples.len()));
-    for s in &sim.samples {
-        let mut tau = vec![0.0; n];
-        torque(s.t, &s.q, &s.qd, &mut tau);
-        if let Some(e) = failure.borrow_mut().take() {
-            return Err(e);
+
+    /// The applied torque and the resulting acceleration (forward dynamics) at each
+    /// recorded state.
+    #[allow(clippy::type_complexity)]
+    fn applied(
+        &self,
+        torque: &impl Fn(f64, &[f64], &[f64], &mut [f64]),
+        samples: &[rpr_dyn::SimSample],
+    ) -> Result<(Vec<Vec<f64>>, Vec<Vec<f64>>)> {
+        let n = self.robot.dof();
+        let (mut taus, mut qdds) = (Vec::with_capacity(samples.len()), Vec::with_capacity(samples.len()));
+        for s in samples {
+            let mut tau = vec![0.0; n];
+            torque(s.t, &s.q, &s.qd, &mut tau);
+            if let Some(e) = self.failure.borrow_mut().take() {
+                return Err(e);
+            }
+            let qdd = rpr_dyn::forward_dynamics(self.robot, &mut self.ws.borrow_mut(), &s.q, &s.qd, &tau)
+                .map_err(dyn_err)?
+                .to_vec();
+            taus.push(tau);
+            qdds.push(qdd);
         }
-        let qdd = rpr_dyn::forward_dynamics(robot, &mut ws.borrow_mut(), &s.q, &s.qd, &tau)
-            .map_err(dyn_err)?
-            .to_vec();
-        taus.push(tau);
-        qdds.push(qdd);
+        Ok((taus, qdds))
     }
-    let mut ev = eval.into_inner();
+}
+
+/// The tracking error `e = q_ref − q` of a run, per joint.
+struct TrackingErrors {
+    q_ref: Vec<Vec<f64>>,
+    max: Vec<f64>,
+    rms: Vec<f64>,
+    last: Vec<f64>,
+}
+
+/// The reference at each recorded state (simulation time 0 is `span.0`) and the max, RMS
+/// and final tracking error of each of the `n` joints against it.
+fn tracking_errors(
+    mut ev: rpr_traj::JointEvaluator<'_>,
+    samples: &[rpr_dyn::SimSample],
+    n: usize,
+    (t0, t1): (f64, f64),
+) -> Result<TrackingErrors> {
     ev.reset();
-    let mut q_ref = Vec::with_capacity(sim.samples.len());
-    let (mut max_error, mut sq) = (vec![0.0f64; n], vec![0.0f64; n]);
-    let mut final_error = vec![0.0; n];
-    for s in &sim.samples {
+    let mut q_ref = Vec::with_capacity(samples.len());
+    let (mut max, mut sq, mut last) = (vec![0.0f64; n], vec![0.0f64; n], vec![0.0; n]);
+    for s in samples {
         let r = ev.eval((t0 + s.t).clamp(t0, t1), None).map_err(traj_err)?;
         for i in 0..n {
             let e = r.q[i] - s.q[i];
-            max_error[i] = max_error[i].max(e.abs());
+            max[i] = max[i].max(e.abs());
             sq[i] += e * e;
-            final_error[i] = e;
+            last[i] = e;
         }
         q_ref.push(r.q.clone());
     }
-    let m = sim.samples.len().max(1) as f64;
-    let rms_error = sq.iter().map(|s| (s / m).sqrt()).collect();
-    Ok(Tracking {
-        samples: sim.samples,
-        tau: taus,
-        qdd: qdds,
-        q_ref,
-        max_error,
-        rms_error,
-        final_error,
-        steps: sim.steps,
-    })
+    let m = samples.len().max(1) as f64;
+    let rms = sq.iter().map(|s| (s / m).sqrt()).collect();
+    Ok(TrackingErrors { q_ref, max, rms, last })
 }
 
 /// Runs `rpr simulate`.

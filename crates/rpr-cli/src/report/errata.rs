@@ -111,6 +111,10 @@ pub fn report_velocity(p: &Params, q: &[f64], qd: &[f64]) -> [f64; 3] {
     [v1, v2_, v3]
 }
 
+/// The joint values of the report's Table 3, its IK answer for the pose (1.5, 2.0, π/2)
+/// (they reach (1.7975, 1.4776) instead: erratum 3).
+pub const TABLE3: [f64; 3] = [1.5017, 1.7464, 0.0691];
+
 /// The report's printed joint-1 IK (the half-angle formula with its discriminant
 /// d2^2 - l1^2 - x'^2), for a pose: returns (d2, theta1, discriminant).
 pub fn report_ik(p: &Params, x: f64, y: f64, phi: f64) -> (f64, f64, f64) {
@@ -183,71 +187,106 @@ pub fn report_torque(p: &Params, t: f64) -> [f64; 3] {
 /// pick-and-place motion `pick` (for the state of errors 4–13).
 pub fn errata(robot: &rpr_dh::Robot, pick: Option<&MotionData>) -> Result<Vec<Erratum>> {
     let Some(p) = Params::of(robot) else { return Ok(Vec::new()) };
-    let mut out = Vec::new();
     let kin = rpr_kin::KinData::new(robot);
-    // 1. The IK y-equation's sign.
+    let (sign, q) = ik_sign_erratum(robot, &kin, &p)?;
+    let mut out = vec![sign, discriminant_erratum(robot, &kin, &p)?, table3_erratum(robot, &q)?];
+    out.extend(dynamics_errata(robot, &p, pick, &q)?);
+    if let Some(d) = pick
+        && !d.is_empty()
+    {
+        out.extend(method_errata(d));
+    }
+    Ok(out)
+}
+
+/// Erratum 1, the sign in the IK's y equation, at the true solution of the pose
+/// (1.5, 2.0, π/2); that solution is returned too (errata 3 and 4–12 use it).
+fn ik_sign_erratum(robot: &rpr_dh::Robot, kin: &rpr_kin::KinData, p: &Params) -> Result<(Erratum, [f64; 3])> {
     let target = rpr_kin::PlanarPose::new(1.5, 2.0, FRAC_PI_2);
-    let sols = rpr_kin::ik_closed_form(robot, &kin, target).map_err(kin_err)?;
+    let sols = rpr_kin::ik_closed_form(robot, kin, target).map_err(kin_err)?;
     let q = sols[0].q;
     let y_report = p.l3 * (q[0] + q[2]).sin() + p.l1 * q[0].sin() + q[1] * q[0].cos();
-    out.push(Erratum {
+    let e = Erratum {
         number: "1".into(),
         what: "IK: the y equation is written with +d₂ cos θ₁; forward kinematics has −d₂ cos θ₁".into(),
         state: format!("q = {} (the true d₂+ solution of (1.5, 2.0, π/2))", v3(&q)),
         report: format!("y = {} m", f(y_report)),
         truth: "y = 2.000000 m".into(),
         difference: format!("{} m", f((y_report - 2.0).abs())),
-    });
-    // 2. The half-angle discriminant.
-    let (d2, t1, disc) = report_ik(&p, 1.5, 1.0, FRAC_PI_2);
+    };
+    Ok((e, q))
+}
+
+/// Erratum 2, the half-angle discriminant, at the reachable pose (1.5, 1.0, π/2).
+fn discriminant_erratum(robot: &rpr_dh::Robot, kin: &rpr_kin::KinData, p: &Params) -> Result<Erratum> {
+    let (d2, t1, disc) = report_ik(p, 1.5, 1.0, FRAC_PI_2);
     let xi = 1.5 - p.l3 * FRAC_PI_2.cos();
     let good = d2 * d2 + p.l1 * p.l1 - xi * xi;
-    let true_sol = rpr_kin::ik_closed_form(robot, &kin, rpr_kin::PlanarPose::new(1.5, 1.0, FRAC_PI_2))
+    let true_sol = rpr_kin::ik_closed_form(robot, kin, rpr_kin::PlanarPose::new(1.5, 1.0, FRAC_PI_2))
         .map_err(kin_err)?[0];
-    out.push(Erratum {
+    Ok(Erratum {
         number: "2".into(),
         what: "IK: the half-angle discriminant is d₂² − l₁² − x′²; it must be d₂² + l₁² − x′² (= y′²)".into(),
         state: "pose (1.5, 1.0, π/2), reachable".into(),
         report: format!("discriminant {} m², θ₁ = {}", f(disc), f(t1)),
         truth: format!("discriminant {} m², θ₁ = {} rad", f(good), f(true_sol.q[0])),
         difference: "the printed formula returns NaN for a reachable pose".into(),
-    });
-    // 3. Table 3.
-    let table3 = [1.5017, 1.7464, 0.0691];
-    let reached = rpr_kin::tool_pose_alloc(robot, &table3).map_err(crate::commands::ik::kin_err)?;
+    })
+}
+
+/// Erratum 3: Table 3's joint values against the target (1.5, 2.0), which `q` reaches.
+fn table3_erratum(robot: &rpr_dh::Robot, q: &[f64; 3]) -> Result<Erratum> {
+    let table3 = TABLE3;
+    let reached = rpr_kin::tool_pose_alloc(robot, &table3).map_err(kin_err)?;
     let (rx, ry) = (reached.translation.vector.x, reached.translation.vector.y);
-    out.push(Erratum {
+    Ok(Erratum {
         number: "3".into(),
         what: "IK result: Table 3's joint values do not reach the target (1.5, 2.0)".into(),
         state: format!("q = {} (Table 3)", v3(&table3)),
         report: format!("reaches ({}, {}) m", f(rx), f(ry)),
-        truth: format!("target (1.5, 2.0) m, reached by q = {}", v3(&q)),
+        truth: format!("target (1.5, 2.0) m, reached by q = {}", v3(q)),
         difference: format!(
             "{} m in x, {} m in y ({} m apart)",
             f((rx - 1.5).abs()),
             f((ry - 2.0).abs()),
             f(((rx - 1.5).powi(2) + (ry - 2.0).powi(2)).sqrt())
         ),
-    });
-    // 4-12 at the pick-and-place state at t = 0.5 s (moving, so V is not zero).
-    let (qs, qds, ts) = match pick {
+    })
+}
+
+/// The state of errata 4–12: the pick-and-place motion at t = 0.5 s (moving, so V is not
+/// zero), or `fallback` with q̇ = (0.1, 0.2, 0.3) without a motion; with its description.
+fn dynamics_state(pick: Option<&MotionData>, fallback: &[f64; 3]) -> (Vec<f64>, Vec<f64>, String) {
+    match pick {
         Some(d) if !d.is_empty() => {
             let i = d.index_at(0.5);
-            (d.q[i].clone(), d.qd[i].clone(), d.t[i])
+            let state =
+                format!("pick-and-place at t = {} s: q = {}, q̇ = {}", d.t[i], v3(&d.q[i]), v3(&d.qd[i]));
+            (d.q[i].clone(), d.qd[i].clone(), state)
         }
-        _ => (q.to_vec(), vec![0.1, 0.2, 0.3], f64::NAN),
-    };
-    let state = if ts.is_nan() {
-        format!("q = {}, q̇ = {}", v3(&qs), v3(&qds))
-    } else {
-        format!("pick-and-place at t = {ts} s: q = {}, q̇ = {}", v3(&qs), v3(&qds))
-    };
+        _ => {
+            let (q, qd) = (fallback.to_vec(), vec![0.1, 0.2, 0.3]);
+            let state = format!("q = {}, q̇ = {}", v3(&q), v3(&qd));
+            (q, qd, state)
+        }
+    }
+}
+
+/// Errata 4–12: the printed M, G and V against CRBA and RNEA at the state of
+/// [`dynamics_state`].
+fn dynamics_errata(
+    robot: &rpr_dh::Robot,
+    p: &Params,
+    pick: Option<&MotionData>,
+    fallback: &[f64; 3],
+) -> Result<Vec<Erratum>> {
+    let (qs, qds, state) = dynamics_state(pick, fallback);
     let m_true = rpr_dyn::crba_alloc(robot, &qs).map_err(dyn_err)?;
     let g_true = rpr_dyn::gravity_alloc(robot, &qs).map_err(dyn_err)?;
     let v_true = rpr_dyn::velocity_terms_alloc(robot, &qs, &qds).map_err(dyn_err)?;
-    let m_rep = report_mass_matrix(&p, &qs);
-    let g_rep = report_gravity(&p, &qs);
-    let v_rep = report_velocity(&p, &qs, &qds);
+    let m_rep = report_mass_matrix(p, &qs);
+    let g_rep = report_gravity(p, &qs);
+    let v_rep = report_velocity(p, &qs, &qds);
     let (s1, c1, c3) = (qs[0].sin(), qs[0].cos(), qs[2].cos());
     let entry = |number: &str, what: &str, rep: f64, tru: f64, unit: &str| Erratum {
         number: number.into(),
@@ -259,53 +298,55 @@ pub fn errata(robot: &rpr_dh::Robot, pick: Option<&MotionData>) -> Result<Vec<Er
     };
     let spurious = 4.0 * p.m[1] * p.l1 * s1 * c1 * qs[1];
     let missing = p.m[2] * p.l1 * p.l3 * c3;
-    out.push(Erratum {
-        number: "4".into(),
-        what: "M11 contains +4 m2 l1 s1 c1 d2: a base joint about a fixed axis cannot make M depend on θ₁"
-            .into(),
-        state: state.clone(),
-        report: format!("term = {} kg m²", f(spurious)),
-        truth: "0 (M does not depend on θ₁)".into(),
-        difference: format!("{} kg m²", f(spurious.abs())),
-    });
-    out.push(Erratum {
-        number: "5".into(),
-        what: "M11 lacks + m3 l1 l3 c3".into(),
-        state: state.clone(),
-        report: "term missing (0)".into(),
-        truth: format!("term = {} kg m²", f(missing)),
-        difference: format!("{} kg m²", f(missing.abs())),
-    });
-    out.push(entry(
-        "4-5",
-        "M11 as printed against the true M11 (both errors together)",
-        m_rep[0][0],
-        m_true[(0, 0)],
-        "kg m²",
-    ));
-    out.push(entry(
-        "6",
-        "M12 is printed as −m2 l1 cos 2θ₁ − m3 l1 (depends on θ₁, lacks −m3 l3 c3 / 2)",
-        m_rep[0][1],
-        m_true[(0, 1)],
-        "kg m",
-    ));
-    out.push(entry(
-        "7",
-        &format!("M13 lacks + m3 l1 l3 c3 / 2 (= {} kg m² here)", f(p.m[2] * p.l1 * p.l3 * c3 / 2.0)),
-        m_rep[0][2],
-        m_true[(0, 2)],
-        "kg m²",
-    ));
-    out.push(entry("8", "M23 is given as 0; it is −m3 l3 c3 / 2", m_rep[1][2], m_true[(1, 2)], "kg m"));
-    out.push(entry(
-        "9",
-        "G2 is (m2 − m3) g c1 (identically zero for equal masses); it is −(m2 + m3) g c1",
-        g_rep[1],
-        g_true[1],
-        "N",
-    ));
-    let _ = g_rep;
+    let mut out = vec![
+        Erratum {
+            number: "4".into(),
+            what:
+                "M11 contains +4 m2 l1 s1 c1 d2: a base joint about a fixed axis cannot make M depend on θ₁"
+                    .into(),
+            state: state.clone(),
+            report: format!("term = {} kg m²", f(spurious)),
+            truth: "0 (M does not depend on θ₁)".into(),
+            difference: format!("{} kg m²", f(spurious.abs())),
+        },
+        Erratum {
+            number: "5".into(),
+            what: "M11 lacks + m3 l1 l3 c3".into(),
+            state: state.clone(),
+            report: "term missing (0)".into(),
+            truth: format!("term = {} kg m²", f(missing)),
+            difference: format!("{} kg m²", f(missing.abs())),
+        },
+        entry(
+            "4-5",
+            "M11 as printed against the true M11 (both errors together)",
+            m_rep[0][0],
+            m_true[(0, 0)],
+            "kg m²",
+        ),
+        entry(
+            "6",
+            "M12 is printed as −m2 l1 cos 2θ₁ − m3 l1 (depends on θ₁, lacks −m3 l3 c3 / 2)",
+            m_rep[0][1],
+            m_true[(0, 1)],
+            "kg m",
+        ),
+        entry(
+            "7",
+            &format!("M13 lacks + m3 l1 l3 c3 / 2 (= {} kg m² here)", f(p.m[2] * p.l1 * p.l3 * c3 / 2.0)),
+            m_rep[0][2],
+            m_true[(0, 2)],
+            "kg m²",
+        ),
+        entry("8", "M23 is given as 0; it is −m3 l3 c3 / 2", m_rep[1][2], m_true[(1, 2)], "kg m"),
+        entry(
+            "9",
+            "G2 is (m2 − m3) g c1 (identically zero for equal masses); it is −(m2 + m3) g c1",
+            g_rep[1],
+            g_true[1],
+            "N",
+        ),
+    ];
     for (k, unit) in [(0, "N m"), (1, "N"), (2, "N m")] {
         out.push(entry(
             &format!("{}", 10 + k),
@@ -318,55 +359,44 @@ pub fn errata(robot: &rpr_dh::Robot, pick: Option<&MotionData>) -> Result<Vec<Er
             unit,
         ));
     }
-    // 13. The method: fitted polynomials instead of qd = J^-1 xdot, qdd = J^-1 (xddot - Jdot qd).
-    if let Some(d) = pick
-        && !d.is_empty()
-    {
-        let i = d.index_at(0.5);
-        let t = d.t[i];
-        let (fqd, fqdd) = report_fitted_rates(t);
-        let fq = report_fitted_positions(t);
-        let names = ["θ₁", "d₂", "θ₃"];
-        let units = [("rad", "rad/s", "rad/s²"), ("m", "m/s", "m/s²"), ("rad", "rad/s", "rad/s²")];
-        for j in 0..3 {
-            out.push(Erratum {
+    Ok(out)
+}
+
+/// Erratum 13, the method: fitted polynomials instead of q̇ = J⁻¹ẋ, q̈ = J⁻¹(ẍ − J̇q̇), one
+/// entry per joint at the pick-and-place state at t = 0.5 s (`d` not empty).
+fn method_errata(d: &MotionData) -> Vec<Erratum> {
+    let i = d.index_at(0.5);
+    let t = d.t[i];
+    let (fqd, fqdd) = report_fitted_rates(t);
+    let fq = report_fitted_positions(t);
+    let names = ["θ₁", "d₂", "θ₃"];
+    let units = [("rad", "rad/s", "rad/s²"), ("m", "m/s", "m/s²"), ("rad", "rad/s", "rad/s²")];
+    (0..3)
+        .map(|j| {
+            let (uq, uqd, uqdd) = units[j];
+            Erratum {
                 number: "13".into(),
                 what: format!(
                     "Method: {} and its rates from cubic fits of sampled angles (of the report's own wrong IK), not from q̇\u{a0}=\u{a0}J⁻¹ẋ, q̈\u{a0}=\u{a0}J⁻¹(ẍ\u{a0}−\u{a0}J̇q̇)",
                     names[j]
                 ),
                 state: format!("pick-and-place at t = {t} s"),
-                report: format!(
-                    "q = {} {}, q̇ = {} {}, q̈ = {} {}",
-                    f(fq[j]),
-                    units[j].0,
-                    f(fqd[j]),
-                    units[j].1,
-                    f(fqdd[j]),
-                    units[j].2
-                ),
+                report: format!("q = {} {uq}, q̇ = {} {uqd}, q̈ = {} {uqdd}", f(fq[j]), f(fqd[j]), f(fqdd[j])),
                 truth: format!(
-                    "q = {} {}, q̇ = {} {}, q̈ = {} {}",
+                    "q = {} {uq}, q̇ = {} {uqd}, q̈ = {} {uqdd}",
                     f(d.q[i][j]),
-                    units[j].0,
                     f(d.qd[i][j]),
-                    units[j].1,
-                    f(d.qdd[i][j]),
-                    units[j].2
+                    f(d.qdd[i][j])
                 ),
                 difference: format!(
-                    "{} {}, {} {}, {} {}",
+                    "{} {uq}, {} {uqd}, {} {uqdd}",
                     f((fq[j] - d.q[i][j]).abs()),
-                    units[j].0,
                     f((fqd[j] - d.qd[i][j]).abs()),
-                    units[j].1,
-                    f((fqdd[j] - d.qdd[i][j]).abs()),
-                    units[j].2
+                    f((fqdd[j] - d.qdd[i][j]).abs())
                 ),
-            });
-        }
-    }
-    Ok(out)
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@ use rpr_dh::Robot;
 
 use super::data::{ANIMATION_FRAMES, MotionData, Quantity};
 use super::errata;
-use super::typeset::symbol;
+use super::typeset::{self, rate, symbol};
 use crate::error::Result;
 use crate::svg::arm::{self, ArmStyle};
 use crate::svg::plot::{Animation, LegendEntry, Plot, Series, Shape, Swatch};
@@ -43,32 +43,6 @@ const SNAP_COLORS: [&str; 6] = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E6
 
 fn joint_symbol(robot: &Robot, j: usize) -> String {
     robot.joint(j).name.clone()
-}
-
-/// A joint name as the report writes it: "theta1" → "θ₁", "d2" → "d₂"; `dots` dots
-/// over it for a rate (θ̇₁, θ̈₁). Other names are kept, with a dot suffix for rates.
-fn joint_math(robot: &Robot, j: usize, dots: usize) -> String {
-    let name = &robot.joint(j).name;
-    let split = name.find(|c: char| c.is_ascii_digit()).unwrap_or(name.len());
-    let (stem, digits) = name.split_at(split);
-    let letter = match stem {
-        "theta" => Some("\u{3b8}"),
-        "phi" => Some("\u{3c6}"),
-        "d" | "q" => Some(stem),
-        _ => None,
-    };
-    let dot = ["", "\u{307}", "\u{308}"][dots.min(2)];
-    match letter {
-        Some(l) if digits.chars().all(|c| c.is_ascii_digit()) => {
-            format!("{l}{dot}{}", arm::subscript(digits))
-        }
-        _ => format!("{name}{}", ["", " rate", " acceleration"][dots.min(2)]),
-    }
-}
-
-/// A unit as printed: "m/s^2" → "m/s²", "N m" → "N·m".
-fn pretty_unit(u: &str) -> String {
-    u.replace("^2", "\u{b2}").replace("N m", "N\u{b7}m")
 }
 
 fn unit(robot: &Robot, j: usize, flag: &str) -> &'static str {
@@ -185,149 +159,210 @@ fn sample_fn(t0: f64, t1: f64, n: usize, f: impl Fn(f64) -> f64) -> Vec<(f64, f6
 /// `numbered`: the report's file names and figure numbers (the default run); otherwise
 /// the files are named after the motion and the half-motion figures are left out.
 pub fn joint_figures(robot: &Robot, d: &MotionData, report_fits: bool, numbered: bool) -> Vec<Figure> {
-    let mut out = Vec::new();
-    let file = |num: u32, rest: String| {
-        if numbered { format!("fig{num:02}-{rest}.svg") } else { format!("{}-{rest}.svg", d.name) }
-    };
-    let number = |num: u32| numbered.then_some(num);
-    let (t0, t1) = d.span();
-    let mid =
-        d.breakpoints.iter().copied().find(|b| *b > t0 + 1e-9 && *b < t1 - 1e-9).unwrap_or(0.5 * (t0 + t1));
-    let inner: Vec<f64> =
-        d.breakpoints.iter().copied().filter(|b| *b > t0 + 1e-9 && *b < t1 - 1e-9).collect();
-    let n = d.dof().min(robot.dof());
-    let fits = report_fits && n == 3;
-    let nth = |j: usize| ["first", "second", "third"].get(j).copied().unwrap_or("a");
-    // Figs. 9-11: displacement of each joint over the whole motion.
-    for j in 0..n {
-        let sym = joint_symbol(robot, j);
-        out.push(time_figure(
-            &file(9 + j as u32, format!("{sym}-position")),
-            number(9 + j as u32),
-            &format!("Displacement of the {} joint ({})", nth(j), symbol(&sym)),
-            &format!("{} against time along the motion, from the exact inverse kinematics (on the branch the scenario names).", symbol(&sym)),
-            &format!("{} ({})", joint_math(robot, j, 0), unit(robot, j, "q")),
-            d.series(Quantity::Q, j, t0, t1),
-            fits.then(|| {
-                let mut v = sample_fn(t0, mid, 100, |t| errata::report_fitted_positions(t)[j]);
-                v.extend(sample_fn(mid, t1, 100, |t| errata::report_fitted_positions(t + 1e-12)[j]));
-                v
-            }),
-            &inner,
-        ));
+    let set = JointFigures::new(robot, d, report_fits, numbered);
+    let mut out = set.positions();
+    if numbered {
+        out.extend(set.halves());
     }
-    // Figs. 12-17: each half.
-    let halves: &[(usize, (f64, f64), u32)] =
-        if numbered { &[(0, (t0, mid), 12), (1, (mid, t1), 15)] } else { &[] };
-    for &(half, (a, b), base) in halves {
-        for j in 0..n {
-            let sym = joint_symbol(robot, j);
-            let which = if half == 0 { "first" } else { "second" };
+    out.extend(set.rates());
+    out.extend(set.torques());
+    out
+}
+
+/// What the joint figures of one motion share: the robot and motion, the file naming, the
+/// time span with its mid via point and the via points inside it, and whether the report's
+/// fits are drawn.
+struct JointFigures<'a> {
+    robot: &'a Robot,
+    d: &'a MotionData,
+    numbered: bool,
+    t0: f64,
+    t1: f64,
+    /// The first via point inside the span (the midpoint when there is none).
+    mid: f64,
+    /// The via points inside the span.
+    inner: Vec<f64>,
+    /// Joints drawn.
+    n: usize,
+    /// The report's fits drawn (asked for, and a three-joint motion).
+    fits: bool,
+}
+
+impl<'a> JointFigures<'a> {
+    fn new(robot: &'a Robot, d: &'a MotionData, report_fits: bool, numbered: bool) -> JointFigures<'a> {
+        let (t0, t1) = d.span();
+        let inner: Vec<f64> =
+            d.breakpoints.iter().copied().filter(|b| *b > t0 + 1e-9 && *b < t1 - 1e-9).collect();
+        let mid = inner.first().copied().unwrap_or(0.5 * (t0 + t1));
+        let n = d.dof().min(robot.dof());
+        JointFigures { robot, d, numbered, t0, t1, mid, inner, n, fits: report_fits && n == 3 }
+    }
+
+    /// The file name of figure `num`: the report's (`fig09-rest.svg`) or the motion's.
+    fn file(&self, num: u32, rest: String) -> String {
+        if self.numbered { format!("fig{num:02}-{rest}.svg") } else { format!("{}-{rest}.svg", self.d.name) }
+    }
+
+    fn number(&self, num: u32) -> Option<u32> {
+        self.numbered.then_some(num)
+    }
+
+    fn unit(&self, j: usize, flag: &str) -> &'static str {
+        unit(self.robot, j, flag)
+    }
+
+    /// A report curve over the whole span, sampled on each side of the mid via point (the
+    /// second half just past it, where the report switches to its second polynomial).
+    fn fitted(&self, f: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
+        let mut v = sample_fn(self.t0, self.mid, 100, &f);
+        v.extend(sample_fn(self.mid, self.t1, 100, |t| f(t + 1e-12)));
+        v
+    }
+
+    /// Figs. 9–11: the displacement of each joint over the whole motion.
+    fn positions(&self) -> Vec<Figure> {
+        let nth = |j: usize| ["first", "second", "third"].get(j).copied().unwrap_or("a");
+        (0..self.n)
+            .map(|j| {
+                let sym = joint_symbol(self.robot, j);
+                time_figure(
+                    &self.file(9 + j as u32, format!("{sym}-position")),
+                    self.number(9 + j as u32),
+                    &format!("Displacement of the {} joint ({})", nth(j), symbol(&sym)),
+                    &format!("{} against time along the motion, from the exact inverse kinematics (on the branch the scenario names).", symbol(&sym)),
+                    &format!("{} ({})", symbol(&sym), self.unit(j, "q")),
+                    self.d.series(Quantity::Q, j, self.t0, self.t1),
+                    self.fits.then(|| self.fitted(|t| errata::report_fitted_positions(t)[j])),
+                    &self.inner,
+                )
+            })
+            .collect()
+    }
+
+    /// Figs. 12–17: the displacement of each joint over each half of the motion (the
+    /// report's numbering only).
+    fn halves(&self) -> Vec<Figure> {
+        let mut out = Vec::new();
+        for (half, (a, b), base) in [(0, (self.t0, self.mid), 12u32), (1, (self.mid, self.t1), 15)] {
+            for j in 0..self.n {
+                let sym = joint_symbol(self.robot, j);
+                let which = if half == 0 { "first" } else { "second" };
+                let fit = |t: f64| if half == 0 { t.min(1.0) } else { t.max(1.0 + 1e-12) };
+                out.push(time_figure(
+                    &format!("fig{:02}-{}-{which}-half.svg", base + j as u32, sym),
+                    Some(base + j as u32),
+                    &format!("Joint {} {which} half displacement ({})", j + 1, symbol(&sym)),
+                    &format!("{} from t = {a} s to t = {b} s; dashed: the report's cubic fit (eqs. 38–43), which fits its own wrong inverse kinematics.", symbol(&sym)),
+                    &format!("{} ({})", symbol(&sym), self.unit(j, "q")),
+                    self.d.series(Quantity::Q, j, a, b),
+                    self.fits.then(|| sample_fn(a, b, 100, |t| errata::report_fitted_positions(fit(t))[j])),
+                    &[],
+                ));
+            }
+        }
+        out
+    }
+
+    /// Figs. 18–23, in the report's order: (18 acc 1, 19 vel 1), (20 acc 2, 21 vel 2),
+    /// (22 vel 3, 23 acc 3).
+    fn rates(&self) -> Vec<Figure> {
+        let order: [(u32, usize, bool); 6] =
+            [(18, 0, true), (19, 0, false), (20, 1, true), (21, 1, false), (22, 2, false), (23, 2, true)];
+        let mut out = Vec::new();
+        for (num, j, acc) in order {
+            if j >= self.n {
+                continue;
+            }
+            let sym = joint_symbol(self.robot, j);
+            let (col, flag, word) =
+                if acc { (Quantity::Qdd, "qdd", "Acceleration") } else { (Quantity::Qd, "qd", "Velocity") };
+            let law = if acc {
+                "q̈\u{a0}=\u{a0}J⁻¹(ẍ\u{a0}−\u{a0}J̇q̇)"
+            } else {
+                "q̇\u{a0}=\u{a0}J⁻¹ẋ"
+            };
             out.push(time_figure(
-                &format!("fig{:02}-{}-{which}-half.svg", base + j as u32, sym),
-                Some(base + j as u32),
-                &format!("Joint {} {which} half displacement ({})", j + 1, symbol(&sym)),
-                &format!("{} from t = {a} s to t = {b} s; dashed: the report's cubic fit (eqs. 38–43), which fits its own wrong inverse kinematics.", symbol(&sym)),
-                &format!("{} ({})", joint_math(robot, j, 0), unit(robot, j, "q")),
-                d.series(Quantity::Q, j, a, b),
-                fits.then(|| sample_fn(a, b, 100, |t| errata::report_fitted_positions(if half == 0 { t.min(1.0) } else { t.max(1.0 + 1e-12) })[j])),
-                &[],
+                &self.file(num, format!("{sym}-{}", if acc { "acceleration" } else { "velocity" })),
+                self.number(num),
+                &format!("{word} of joint {} ({}) against time", j + 1, symbol(&sym)),
+                &format!(
+                    "Exact {} from {law} (rpr-kin's Jacobian J and its rate J̇){}",
+                    word.to_lowercase(),
+                    if self.fits { "; dashed: the report's differentiated polynomial fit." } else { "." }
+                ),
+                &format!("{} ({})", rate(&sym, if acc { 2 } else { 1 }), typeset::unit(self.unit(j, flag))),
+                self.d.series(col, j, self.t0, self.t1),
+                self.fits.then(|| {
+                    self.fitted(|t| {
+                        let (v, a) = errata::report_fitted_rates(t);
+                        if acc { a[j] } else { v[j] }
+                    })
+                }),
+                &self.inner,
             ));
         }
+        out
     }
-    // Figs. 18-23, in the report's order: (18 acc 1, 19 vel 1), (20 acc 2, 21 vel 2), (22 vel 3, 23 acc 3).
-    let order: [(u32, usize, bool); 6] =
-        [(18, 0, true), (19, 0, false), (20, 1, true), (21, 1, false), (22, 2, false), (23, 2, true)];
-    for (num, j, acc) in order {
-        if j >= n {
-            continue;
-        }
-        let sym = joint_symbol(robot, j);
-        let (col, flag, word) =
-            if acc { (Quantity::Qdd, "qdd", "Acceleration") } else { (Quantity::Qd, "qd", "Velocity") };
-        out.push(time_figure(
-            &file(num, format!("{sym}-{}", if acc { "acceleration" } else { "velocity" })),
-            number(num),
-            &format!("{word} of joint {} ({}) against time", j + 1, symbol(&sym)),
-            &format!(
-                "Exact {} from {} (rpr-kin's Jacobian J and its rate J̇){}",
-                word.to_lowercase(),
-                if acc {
-                    "q̈\u{a0}=\u{a0}J⁻¹(ẍ\u{a0}−\u{a0}J̇q̇)"
-                } else {
-                    "q̇\u{a0}=\u{a0}J⁻¹ẋ"
-                },
-                if fits { "; dashed: the report's differentiated polynomial fit." } else { "." }
-            ),
-            &format!(
-                "{} ({})",
-                joint_math(robot, j, if acc { 2 } else { 1 }),
-                pretty_unit(unit(robot, j, flag))
-            ),
-            d.series(col, j, t0, t1),
-            fits.then(|| {
-                let pick = |t: f64| {
-                    let (v, a) = errata::report_fitted_rates(t);
-                    if acc { a[j] } else { v[j] }
-                };
-                let mut v = sample_fn(t0, mid, 100, pick);
-                v.extend(sample_fn(mid, t1, 100, |t| pick(t + 1e-12)));
-                v
-            }),
-            &inner,
-        ));
+
+    /// Figs. 24–26: the torque (force) of each joint with its effort limits and peak, and
+    /// the report's printed model dashed beside it.
+    fn torques(&self) -> Vec<Figure> {
+        (0..self.n).map(|j| self.torque(j)).collect()
     }
-    // Figs. 24-26: torques with the effort limits.
-    for j in 0..n {
+
+    fn torque(&self, j: usize) -> Figure {
+        let (robot, d) = (self.robot, self.d);
         let sym = joint_symbol(robot, j);
-        let u = unit(robot, j, "tau");
+        let u = self.unit(j, "tau");
+        let pu = typeset::unit(u);
         let effort = robot.joint(j).limits.effort;
         let peak = d.peak(Quantity::Tau, j);
         let mut p = Plot::new(
             format!("{} at joint {} ({})", if u == "N" { "Force" } else { "Torque" }, j + 1, symbol(&sym)),
             "t (s)",
-            format!("\u{3c4}{} ({})", arm::subscript(&(j + 1).to_string()), pretty_unit(u)),
+            format!("\u{3c4}{} ({pu})", arm::subscript(&(j + 1).to_string())),
         )
         .series(
-            Series::new("\u{3c4} (RNEA, exact q\u{307} and q\u{308})", d.series(Quantity::Tau, j, t0, t1))
-                .color("#0072B2"),
+            Series::new(
+                "\u{3c4} (RNEA, exact q\u{307} and q\u{308})",
+                d.series(Quantity::Tau, j, self.t0, self.t1),
+            )
+            .color("#0072B2"),
         );
-        let drawn_fit = fits && errata::Params::of(robot).is_some();
-        if let Some(params) = errata::Params::of(robot).filter(|_| fits) {
-            let mut v = sample_fn(t0, mid, 100, |t| errata::report_torque(&params, t)[j]);
-            v.extend(sample_fn(mid, t1, 100, |t| errata::report_torque(&params, t + 1e-12)[j]));
+        let params = errata::Params::of(robot).filter(|_| self.fits);
+        if let Some(params) = &params {
+            let v = self.fitted(|t| errata::report_torque(params, t)[j]);
             p = p.series(Series::new("ME-452 report (its M, V, G and fits)", v).color("#D55E00").dashed());
         }
         if effort.is_finite() {
-            p = p.hline(effort, format!("effort limit +{effort} {}", pretty_unit(u)), "#C00000").hline(
+            p = p.hline(effort, format!("effort limit +{effort} {pu}"), "#C00000").hline(
                 -effort,
-                format!("effort limit \u{2212}{effort} {}", pretty_unit(u)),
+                format!("effort limit \u{2212}{effort} {pu}"),
                 "#C00000",
             );
         }
         p.shapes.push(Shape::Dot { at: (peak.t, peak.value), r: 4.0, color: "#333".into() });
         p.shapes.push(label(
             (peak.t, peak.value),
-            format!("peak {:.3} {} at t = {:.2} s", peak.value, pretty_unit(u), peak.t),
+            format!("peak {:.3} {pu} at t = {:.2} s", peak.value, peak.t),
             "#333",
         ));
-        for &b in &inner {
+        for &b in &self.inner {
             p.vlines.push((b, "via point".into()));
         }
-        out.push(Figure::new(
-            &file(24 + j as u32, format!("{sym}-torque")),
-            number(24 + j as u32),
+        Figure::new(
+            &self.file(24 + j as u32, format!("{sym}-torque")),
+            self.number(24 + j as u32),
             &p,
             format!(
                 "{} effort along the motion; peak |τ| {:.4} {u} at t = {} s against the limit {effort} {u}.{}",
                 symbol(&sym),
                 peak.value.abs(),
                 peak.t,
-                if drawn_fit { " Dashed: what the ME-452 report's printed model gives." } else { "" }
+                if params.is_some() { " Dashed: what the ME-452 report's printed model gives." } else { "" }
             ),
-        ));
+        )
     }
-    out
 }
 
 /// An animated SVG of the arm along a motion (SMIL; plays in any browser, no script): up
@@ -379,7 +414,7 @@ pub fn ik_figure(robot: &Robot, target: [f64; 3]) -> Result<Figure> {
                 let l = &robot.joint(j).limits;
                 s.q[j] < l.lower || s.q[j] > l.upper
             })
-            .map(|j| joint_math(robot, j, 0))
+            .map(|j| symbol(&robot.joint(j).name))
             .collect();
         let name = s.branch.name().replace("d2", "d\u{2082}").replace('-', "\u{2212}");
         let note = if outside.is_empty() {
@@ -397,7 +432,7 @@ pub fn ik_figure(robot: &Robot, target: [f64; 3]) -> Result<Figure> {
         });
     }
     if errata::Params::of(robot).is_some() && robot.dof() == 3 {
-        let table3 = [1.5017, 1.7464, 0.0691];
+        let table3 = errata::TABLE3;
         add_arm(
             &mut p,
             robot,

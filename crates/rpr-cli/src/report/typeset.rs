@@ -32,10 +32,8 @@ const GREEK: [(&str, char); 24] = [
     ("omega", 'ω'),
 ];
 
-/// Digits as subscripts: "12" → "₁₂" (other characters unchanged).
-pub fn subscript(digits: &str) -> String {
-    digits.chars().map(|c| c.to_digit(10).and_then(|d| char::from_u32(0x2080 + d)).unwrap_or(c)).collect()
-}
+// Digits as subscripts: one definition, shared with the arm drawings' labels.
+use crate::svg::arm::subscript;
 
 /// A joint or quantity name as a symbol: a Greek letter name or one Latin letter, then
 /// digits (an optional `_` between), becomes the letter with a subscript; any other name is

@@ -107,69 +107,13 @@ impl Canvas {
             Shape::Path { points, color, width, opacity, dashed } => {
                 let pts: Vec<(f64, f64)> =
                     points.iter().filter(|p| p.0.is_finite() && p.1.is_finite()).map(|&p| map(p)).collect();
-                let mut extra = format!(r#" stroke-opacity="{}""#, px(*opacity));
-                if *dashed {
-                    extra.push_str(r#" stroke-dasharray="6 4""#);
-                }
-                self.stroke(&pts, color, *width, "link", &extra);
+                self.path(&pts, color, *width, *opacity, *dashed)
             }
-            Shape::Joint { at, prismatic, r, opacity } => {
-                let (x, y) = map(*at);
-                let op = format!(
-                    r#"class="joint" fill-opacity="{0}" stroke-opacity="{0}" stroke-width="2""#,
-                    px(*opacity)
-                );
-                self.marker(Rect::around((x, y), *r + 1.0));
-                if *prismatic {
-                    self.svg.rect((x - r, y - r, 2.0 * r, 2.0 * r), "white", "#222", &op);
-                } else {
-                    self.svg.circle((x, y), *r, "white", "#222", &op);
-                }
-            }
+            Shape::Joint { at, prismatic, r, opacity } => self.joint(map(*at), *prismatic, *r, *opacity),
             Shape::Com { at, label } => self.com(map(*at), label),
-            Shape::Arrow { from, dir, len, color, label } => {
-                let o = map(*from);
-                let n = dir.0.hypot(dir.1);
-                if n < 0.3 {
-                    return;
-                }
-                let e = (o.0 + dir.0 * len, o.1 - dir.1 * len);
-                let u = unit(o, e);
-                self.svg.line(o, e, color, 1.6, r#"class="axis""#);
-                self.placer.add_segment(o, e, 1.6);
-                self.head(e, u, color);
-                let mut p = Pending::new(e, label, 11.0, color, "axis-label");
-                p.prefer = vec![u, (u.0 - u.1, u.1 + u.0), (u.0 + u.1, u.1 - u.0)];
-                self.pending.push(p);
-            }
+            Shape::Arrow { from, dir, len, color, label } => self.arrow(map(*from), *dir, *len, color, label),
             Shape::OutOfPlane { at, toward, color, label } => {
-                let (x, y) = map(*at);
-                let r = 5.0;
-                let sym = if *toward {
-                    format!(r#"<circle cx="{}" cy="{}" r="1.6" fill="{color}"/>"#, px(x), px(y))
-                } else {
-                    let d = r * 0.62;
-                    format!(
-                        r#"<path d="M{},{} L{},{} M{},{} L{},{}" stroke="{color}" stroke-width="1.3"/>"#,
-                        px(x - d),
-                        px(y - d),
-                        px(x + d),
-                        px(y + d),
-                        px(x - d),
-                        px(y + d),
-                        px(x + d),
-                        px(y - d)
-                    )
-                };
-                self.svg.raw(&format!(
-                    r#"<g class="out-of-plane" data-toward="{toward}"><circle cx="{}" cy="{}" r="{r}" fill="white" stroke="{color}" stroke-width="1.3"/>{sym}</g>"#,
-                    px(x),
-                    px(y)
-                ));
-                self.marker(Rect::around((x, y), r + 1.0));
-                let mut p = Pending::new((x, y), label, 11.0, color, "axis-label");
-                p.prefer = vec![(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0)];
-                self.pending.push(p);
+                self.out_of_plane(map(*at), *toward, color, label)
             }
             Shape::Arc { center, r, from, to, color, label } => {
                 self.arc(map(*center), *r, *from, *to, color, label)
@@ -178,41 +122,122 @@ impl Canvas {
                 self.dimension(map(*from), map(*to), *offset, color, label)
             }
             Shape::Area { loops, fill, opacity } => {
-                let mut d = String::new();
-                for l in loops.iter().filter(|l| l.len() > 2) {
-                    for (k, &p) in l.iter().enumerate() {
-                        let (x, y) = map(p);
-                        d.push_str(&format!("{}{},{} ", if k == 0 { "M" } else { "L" }, px(x), px(y)));
-                    }
-                    d.push_str("Z ");
-                }
-                self.svg.raw(&format!(
-                    r#"<path class="area" d="{}" fill="{fill}" fill-opacity="{}" fill-rule="evenodd" stroke="none"/>"#,
-                    d.trim(),
-                    px(*opacity)
-                ));
+                let loops: Vec<Vec<(f64, f64)>> = loops
+                    .iter()
+                    .filter(|l| l.len() > 2)
+                    .map(|l| l.iter().map(|&p| map(p)).collect())
+                    .collect();
+                self.area(&loops, fill, *opacity)
             }
             Shape::Dot { at, r, color } => {
                 let c = map(*at);
                 self.svg.circle(c, *r, "white", color, r#"class="dot" stroke-width="2""#);
                 self.marker(Rect::around(c, r + 1.0));
             }
-            Shape::Label { at, text, color } => {
-                let at = map(*at);
-                let mut p = Pending::new(at, text, 12.0, color, "note");
-                p.prefer = if at.0 > split_x {
-                    vec![(-1.0, -0.5), (-1.0, 0.5), (-1.0, 0.0)]
-                } else {
-                    vec![(1.0, -0.5), (1.0, 0.5), (1.0, 0.0)]
-                };
-                self.pending.push(p);
-            }
+            Shape::Label { at, text, color } => self.note(map(*at), text, color, split_x),
             Shape::Tag { at, text, color, prefer } => {
                 let mut p = Pending::new(map(*at), text, 11.0, color, "frame-label");
                 p.prefer = vec![*prefer];
                 self.pending.push(p);
             }
         }
+    }
+
+    /// A link: a polyline (px) with its opacity, dashed or not.
+    fn path(&mut self, pts: &[(f64, f64)], color: &str, width: f64, opacity: f64, dashed: bool) {
+        let mut extra = format!(r#" stroke-opacity="{}""#, px(opacity));
+        if dashed {
+            extra.push_str(r#" stroke-dasharray="6 4""#);
+        }
+        self.stroke(pts, color, width, "link", &extra);
+    }
+
+    /// A joint at `(x, y)` px: a square (prismatic) or a circle (revolute) of radius `r`.
+    fn joint(&mut self, (x, y): (f64, f64), prismatic: bool, r: f64, opacity: f64) {
+        let op =
+            format!(r#"class="joint" fill-opacity="{0}" stroke-opacity="{0}" stroke-width="2""#, px(opacity));
+        self.marker(Rect::around((x, y), r + 1.0));
+        if prismatic {
+            self.svg.rect((x - r, y - r, 2.0 * r, 2.0 * r), "white", "#222", &op);
+        } else {
+            self.svg.circle((x, y), r, "white", "#222", &op);
+        }
+    }
+
+    /// A frame axis from `o` px along the data direction `dir` (y up), `len` px long per
+    /// unit, with its head and label; an axis seen nearly end on (|dir| < 0.3) is left out.
+    fn arrow(&mut self, o: (f64, f64), dir: (f64, f64), len: f64, color: &str, label: &str) {
+        let n = dir.0.hypot(dir.1);
+        if n < 0.3 {
+            return;
+        }
+        let e = (o.0 + dir.0 * len, o.1 - dir.1 * len);
+        let u = unit(o, e);
+        self.svg.line(o, e, color, 1.6, r#"class="axis""#);
+        self.placer.add_segment(o, e, 1.6);
+        self.head(e, u, color);
+        let mut p = Pending::new(e, label, 11.0, color, "axis-label");
+        p.prefer = vec![u, (u.0 - u.1, u.1 + u.0), (u.0 + u.1, u.1 - u.0)];
+        self.pending.push(p);
+    }
+
+    /// An axis normal to the drawing at `(x, y)` px: a dot in a circle (toward the viewer)
+    /// or a cross in a circle (away), with its label.
+    fn out_of_plane(&mut self, (x, y): (f64, f64), toward: bool, color: &str, label: &str) {
+        let r = 5.0;
+        let sym = if toward {
+            format!(r#"<circle cx="{}" cy="{}" r="1.6" fill="{color}"/>"#, px(x), px(y))
+        } else {
+            let d = r * 0.62;
+            format!(
+                r#"<path d="M{},{} L{},{} M{},{} L{},{}" stroke="{color}" stroke-width="1.3"/>"#,
+                px(x - d),
+                px(y - d),
+                px(x + d),
+                px(y + d),
+                px(x - d),
+                px(y + d),
+                px(x + d),
+                px(y - d)
+            )
+        };
+        self.svg.raw(&format!(
+            r#"<g class="out-of-plane" data-toward="{toward}"><circle cx="{}" cy="{}" r="{r}" fill="white" stroke="{color}" stroke-width="1.3"/>{sym}</g>"#,
+            px(x),
+            px(y)
+        ));
+        self.marker(Rect::around((x, y), r + 1.0));
+        let mut p = Pending::new((x, y), label, 11.0, color, "axis-label");
+        p.prefer = vec![(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0)];
+        self.pending.push(p);
+    }
+
+    /// A filled area of closed loops (px, each of three points or more), even-odd filled.
+    fn area(&mut self, loops: &[Vec<(f64, f64)>], fill: &str, opacity: f64) {
+        let mut d = String::new();
+        for l in loops {
+            for (k, &(x, y)) in l.iter().enumerate() {
+                d.push_str(&format!("{}{},{} ", if k == 0 { "M" } else { "L" }, px(x), px(y)));
+            }
+            d.push_str("Z ");
+        }
+        self.svg.raw(&format!(
+            r#"<path class="area" d="{}" fill="{fill}" fill-opacity="{}" fill-rule="evenodd" stroke="none"/>"#,
+            d.trim(),
+            px(opacity)
+        ));
+    }
+
+    /// A note at `at` px, placed toward the middle of the plot (left of points right of
+    /// `split_x`, right of the others).
+    fn note(&mut self, at: (f64, f64), text: &str, color: &str, split_x: f64) {
+        let mut p = Pending::new(at, text, 12.0, color, "note");
+        p.prefer = if at.0 > split_x {
+            vec![(-1.0, -0.5), (-1.0, 0.5), (-1.0, 0.0)]
+        } else {
+            vec![(1.0, -0.5), (1.0, 0.5), (1.0, 0.0)]
+        };
+        self.pending.push(p);
     }
 
     fn com(&mut self, (x, y): (f64, f64), label: &str) {

@@ -31,15 +31,8 @@ pub struct States {
 
 impl States {
     pub fn new(robot: &Robot, seed: u64) -> States {
-        let mut s = seed;
-        // SplitMix64, in [0, 1).
-        let mut unit = move || {
-            s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = s;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = rpr_dh::rng::SplitMix64::new(seed);
+        let mut unit = move || rng.unit();
         let dof = robot.dof();
         let (mut q, mut qd, mut qdd) = (Vec::new(), Vec::new(), Vec::new());
         for _ in 0..STATES {

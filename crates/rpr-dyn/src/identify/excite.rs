@@ -25,15 +25,15 @@
 //!   middle half of the range), each followed by a coordinate search: every coefficient
 //!   in turn is moved by ±step, a move is kept when it lowers the condition number, the
 //!   step halves after a sweep without improvement. A fixed seed makes it deterministic
-//!   (a SplitMix64 stream, no global state).
+//!   ([`rpr_dh::rng::SplitMix64`], no global state).
 //! - At the end the chosen series is checked on a grid ten times finer; should a peak
 //!   between grid points break a limit, it shrinks until it does not.
 
 use rpr_dh::{JointKind, Robot};
 
-use crate::base::SplitMix;
 use crate::regressor::{RegressorData, RegressorOptions, regressor};
 use crate::{DynData, DynError, rnea};
+use rpr_dh::rng::SplitMix64;
 
 /// A finite Fourier series per joint (see the [module docs](self)).
 #[derive(Debug, Clone, PartialEq)]
@@ -150,11 +150,6 @@ fn bounds(robot: &Robot) -> Vec<[f64; 4]> {
             [lo + m, hi - m, v * (1.0 - MARGIN), j.limits.effort * (1.0 - MARGIN)]
         })
         .collect()
-}
-
-/// Uniform in [lo, hi] from the crate's SplitMix64 stream.
-fn uniform(rng: &mut SplitMix, lo: f64, hi: f64) -> f64 {
-    lo + (hi - lo) * rng.unit()
 }
 
 /// Evaluates candidates: scaling into the limits and the condition number.
@@ -307,22 +302,7 @@ impl Evaluator<'_> {
 /// regressor's columns `columns` (see the [module docs](self)).
 pub fn design(robot: &Robot, columns: &[usize], opts: &ExciteOptions) -> Result<Design, DynError> {
     let n = robot.dof();
-    let k = opts.harmonics;
-    let checks: [(&'static str, f64, bool); 4] = [
-        ("period", opts.period, opts.period.is_finite() && opts.period > 0.0),
-        ("harmonics", k as f64, (1..=50).contains(&k)),
-        ("grid", opts.grid as f64, opts.grid * n > columns.len() && opts.grid >= 4 * k),
-        ("restarts", opts.restarts as f64, opts.restarts >= 1),
-    ];
-    for (name, value, ok) in checks {
-        if !ok {
-            return Err(DynError::InvalidOption {
-                name,
-                value,
-                rule: "period > 0 s, 1..=50 harmonics, at least 4 grid times per harmonic and more grid rows than base parameters, at least one restart",
-            });
-        }
-    }
+    check_options(n, columns, opts)?;
     let p = opts.terms.columns(n);
     let mut ev = Evaluator {
         robot,
@@ -335,54 +315,14 @@ pub fn design(robot: &Robot, columns: &[usize], opts: &ExciteOptions) -> Result<
         stacked: faer::Mat::zeros(opts.grid * n, columns.len()),
         count: 0,
     };
-    let mut rng = SplitMix(opts.seed ^ 0x5DEE_CE66_D1CE_5EED);
-    let per = 2 * k + 1;
+    let mut rng = SplitMix64::new(opts.seed ^ 0x5DEE_CE66_D1CE_5EED);
     let mut best: Option<(f64, Vec<f64>, Fourier)> = None;
     let mut initial = f64::INFINITY;
     for _ in 0..opts.restarts {
-        let mut x = vec![0.0; n * per];
-        for j in 0..n {
-            let [lo, hi, _, _] = ev.bounds[j];
-            let mid = 0.5 * (lo + hi);
-            x[j * per] = uniform(&mut rng, mid - 0.25 * (hi - lo), mid + 0.25 * (hi - lo));
-            for c in 1..per {
-                x[j * per + c] = uniform(&mut rng, -1.0, 1.0);
-            }
-        }
-        let (mut fx, mut fser) = ev.cost(&x)?;
+        let mut x = ev.random_start(&mut rng);
+        let (fx, fser) = ev.cost(&x)?;
         initial = initial.min(fx);
-        let mut step = 0.5;
-        let budget = ev.count + opts.evaluations;
-        'search: while step > 1e-3 {
-            let mut improved = false;
-            for i in 0..x.len() {
-                // Offsets move in units of the joint's range, coefficients in their own.
-                let unit = if i % per == 0 {
-                    let [lo, hi, _, _] = ev.bounds[i / per];
-                    0.25 * (hi - lo)
-                } else {
-                    1.0
-                };
-                for dir in [1.0, -1.0] {
-                    if ev.count >= budget {
-                        break 'search;
-                    }
-                    let old = x[i];
-                    x[i] = old + dir * step * unit;
-                    let (fy, ser) = ev.cost(&x)?;
-                    if fy < fx {
-                        fx = fy;
-                        fser = ser;
-                        improved = true;
-                        break;
-                    }
-                    x[i] = old;
-                }
-            }
-            if !improved {
-                step *= 0.5;
-            }
-        }
+        let (fx, fser) = ev.search(&mut x, fx, fser)?;
         if let Some(f) = fser {
             if best.as_ref().is_none_or(|b| fx < b.0) {
                 best = Some((fx, x, f));
@@ -404,17 +344,109 @@ pub fn design(robot: &Robot, columns: &[usize], opts: &ExciteOptions) -> Result<
         rule: "the chosen excitation breaks an effort limit between grid points",
     })?;
     let condition = ev.condition(&f)?;
-    let kin = ev.kinematic_peaks(&f, fine);
-    let mut peaks: Vec<[f64; 3]> = kin.iter().map(|k| [k[0], k[1], 0.0]).collect();
-    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    for s in 0..fine {
-        f.eval(f.period * s as f64 / fine as f64, &mut q, &mut qd, &mut qdd);
-        let tau = rnea(robot, &mut ev.dws, &q, &qd, &qdd)?;
-        for j in 0..n {
-            peaks[j][2] = peaks[j][2].max(tau[j].abs());
+    let peaks = ev.peaks(&f, fine)?;
+    Ok(Design { fourier: f, condition, initial_condition: initial, evaluations: ev.count, peaks })
+}
+
+/// Refuses options [`design`] cannot work with, naming the first one that breaks its rule.
+fn check_options(n: usize, columns: &[usize], opts: &ExciteOptions) -> Result<(), DynError> {
+    let k = opts.harmonics;
+    let checks: [(&'static str, f64, bool); 4] = [
+        ("period", opts.period, opts.period.is_finite() && opts.period > 0.0),
+        ("harmonics", k as f64, (1..=50).contains(&k)),
+        ("grid", opts.grid as f64, opts.grid * n > columns.len() && opts.grid >= 4 * k),
+        ("restarts", opts.restarts as f64, opts.restarts >= 1),
+    ];
+    for (name, value, ok) in checks {
+        if !ok {
+            return Err(DynError::InvalidOption {
+                name,
+                value,
+                rule: "period > 0 s, 1..=50 harmonics, at least 4 grid times per harmonic and more grid rows than base parameters, at least one restart",
+            });
         }
     }
-    Ok(Design { fourier: f, condition, initial_condition: initial, evaluations: ev.count, peaks })
+    Ok(())
+}
+
+impl Evaluator<'_> {
+    /// A random start: per joint `q0` uniform in the middle half of its range, then the
+    /// coefficients uniform in [−1, 1].
+    fn random_start(&self, rng: &mut SplitMix64) -> Vec<f64> {
+        let (n, per) = (self.robot.dof(), 2 * self.opts.harmonics + 1);
+        let mut x = vec![0.0; n * per];
+        for j in 0..n {
+            let [lo, hi, _, _] = self.bounds[j];
+            let mid = 0.5 * (lo + hi);
+            x[j * per] = rng.range(mid - 0.25 * (hi - lo), mid + 0.25 * (hi - lo));
+            for c in 1..per {
+                x[j * per + c] = rng.range(-1.0, 1.0);
+            }
+        }
+        x
+    }
+
+    /// The coordinate search from `x` (cost `fx`, series `fser`) within the evaluation
+    /// budget: each coordinate in turn moves by ±step, a move that lowers the cost is kept,
+    /// the step halves after a sweep without one. `x` is left at the best point; its cost
+    /// and series are returned.
+    fn search(
+        &mut self,
+        x: &mut [f64],
+        mut fx: f64,
+        mut fser: Option<Fourier>,
+    ) -> Result<(f64, Option<Fourier>), DynError> {
+        let per = 2 * self.opts.harmonics + 1;
+        let mut step = 0.5;
+        let budget = self.count + self.opts.evaluations;
+        'search: while step > 1e-3 {
+            let mut improved = false;
+            for i in 0..x.len() {
+                // Offsets move in units of the joint's range, coefficients in their own.
+                let unit = if i % per == 0 {
+                    let [lo, hi, _, _] = self.bounds[i / per];
+                    0.25 * (hi - lo)
+                } else {
+                    1.0
+                };
+                for dir in [1.0, -1.0] {
+                    if self.count >= budget {
+                        break 'search;
+                    }
+                    let old = x[i];
+                    x[i] = old + dir * step * unit;
+                    let (fy, ser) = self.cost(x)?;
+                    if fy < fx {
+                        fx = fy;
+                        fser = ser;
+                        improved = true;
+                        break;
+                    }
+                    x[i] = old;
+                }
+            }
+            if !improved {
+                step *= 0.5;
+            }
+        }
+        Ok((fx, fser))
+    }
+
+    /// Per joint the peaks |q − q0|, |qd| and |tau| (RNEA) of `f` on a grid of `fine` times.
+    fn peaks(&mut self, f: &Fourier, fine: usize) -> Result<Vec<[f64; 3]>, DynError> {
+        let n = self.robot.dof();
+        let kin = self.kinematic_peaks(f, fine);
+        let mut peaks: Vec<[f64; 3]> = kin.iter().map(|k| [k[0], k[1], 0.0]).collect();
+        let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        for s in 0..fine {
+            f.eval(f.period * s as f64 / fine as f64, &mut q, &mut qd, &mut qdd);
+            let tau = rnea(self.robot, &mut self.dws, &q, &qd, &qdd)?;
+            for j in 0..n {
+                peaks[j][2] = peaks[j][2].max(tau[j].abs());
+            }
+        }
+        Ok(peaks)
+    }
 }
 
 #[cfg(test)]

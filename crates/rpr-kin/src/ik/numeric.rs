@@ -18,7 +18,7 @@
 //!
 //! **Restarts**: start 0 is `initial` (or the middle of the limits box), later starts are
 //! drawn uniformly in the limits box (unbounded revolute joints in [−pi, pi], unbounded
-//! prismatic joints in [−2, 2] m) by SplitMix64 from `seed`, so a run is reproducible.
+//! prismatic joints in [−2, 2] m) by [`rpr_dh::rng::SplitMix64`] from `seed`, so a run is reproducible.
 //! Converged results that differ from every earlier one (revolute joints compared modulo
 //! 2 pi) are collected, up to `max_solutions`. Revolute angles are reported wrapped to
 //! (−pi, pi] when that keeps them within their limits.
@@ -153,20 +153,6 @@ pub struct NumericIkReport {
     pub attempts: usize,
     /// Accepted steps over all starts.
     pub total_iterations: usize,
-}
-
-/// SplitMix64: a tiny, good 64-bit generator (Steele, Lea & Flood 2014).
-#[derive(Debug, Clone)]
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
 }
 
 /// The sampling box of joint i.
@@ -376,7 +362,7 @@ pub fn ik_numeric(
     if let IkTarget::Planar(_) = target {
         ws.planar_model()?;
     }
-    let mut rng = SplitMix(opts.seed);
+    let mut rng = rpr_dh::rng::SplitMix64::new(opts.seed);
     let mut q = vec![0.0; n];
     let mut trial = vec![0.0; n];
     let mut solutions: Vec<NumericSolution> = Vec::new();

@@ -1,12 +1,20 @@
 //! Regression tests for the report's dynamics errors (PHYSICS.md, "Where the report errs",
 //! items 4–12): each evaluates the expression the report prints (its section 4.1) and shows
-//! that it differs from the true value, computed by the generic CRBA / RNEA, at a stated
-//! state of the report's arm.
+//! that it differs from the true value, computed by rpr-dyn's generic CRBA / RNEA, at a
+//! stated state of the report's arm.
+//!
+//! The printed expressions are the report module's ([`rpr_cli::report::errata`]), the one
+//! place they are written down: these tests pin the same functions the report's errata
+//! table and its dashed "ME-452 report" curves evaluate. (They live in rpr-cli for that
+//! reason; rpr-dyn has no copy of the report's wrong formulas.)
 
 use nalgebra::{Matrix3, Vector3};
+use rpr_cli::report::errata::{Params, report_gravity, report_mass_matrix, report_velocity};
 use rpr_dh::Robot;
 use rpr_dyn::*;
 
+// The report arm's parameters (configs/rpr.toml), as the assertions below state them;
+// `the_report_arm_has_the_stated_parameters` checks them against the robot.
 const L1: f64 = 0.8;
 const L3: f64 = 0.8;
 const M1: f64 = 1.0;
@@ -14,44 +22,30 @@ const M2: f64 = 1.0;
 const M3: f64 = 1.0;
 const G: f64 = 9.81;
 
+fn params() -> Params {
+    Params::of(&Robot::report_arm()).expect("the report arm is an RPR arm")
+}
+
 /// The report's printed M(q).
 fn report_m(q: &Vector3<f64>) -> Matrix3<f64> {
-    let ((s1, c1), d2, (s3, _c3)) = (q.x.sin_cos(), q.y, q.z.sin_cos());
-    let m11 = M1 * L1 * L1 / 3.0
-        + M2 * L1 * L1
-        + M2 * d2 * d2
-        + 4.0 * M2 * L1 * s1 * c1 * d2
-        + M3 * L1 * L1
-        + M3 * d2 * d2
-        + L3 * L3 / 3.0 * M3
-        - M3 * L3 * s3 * d2;
-    let m12 = M2 * L1 * s1 * s1 - M2 * L1 * c1 * c1 - M3 * L1;
-    let m13 = L3 * L3 / 3.0 * M3 - 0.5 * M3 * L3 * s3 * d2;
-    let m22 = M2 + M3;
-    let m23 = 0.0;
-    let m33 = L3 * L3 / 3.0 * M3;
-    Matrix3::new(m11, m12, m13, m12, m22, m23, m13, m23, m33)
+    let m = report_mass_matrix(&params(), q.as_slice());
+    Matrix3::from_fn(|i, j| m[i][j])
 }
 
 /// The report's printed V(q, qd).
 fn report_v(q: &Vector3<f64>, qd: &Vector3<f64>) -> Vector3<f64> {
-    let ((s1, c1), d2, (s3, c3)) = (q.x.sin_cos(), q.y, q.z.sin_cos());
-    let (w1, v2, w3) = (qd.x, qd.y, qd.z);
-    let v1 = 2.0 * M2 * w1 * v2 + 4.0 * M2 * L1 * s1 * c1 * v2 * w1 + 4.0 * M2 * L1 * c1 * c1 * d2 * w1 * w1
-        - 4.0 * M2 * L1 * s1 * s1 * d2 * w1 * w1
-        + 4.0 * M2 * L1 * s1 * c1 * v2 * w1
-        + 2.0 * M3 * d2 * v2 * w1
-        - M3 * L3 * c3 * d2 * w1 * w3
-        - M3 * L3 * s3 * v2 * (w1 + 0.5 * w3)
-        - 0.5 * M3 * L3 * c3 * d2 * w3 * w3;
-    let vv2 = 4.0 * M2 * L1 * s1 * c1 * w1 * w1;
-    let v3 = -0.5 * M3 * L3 * c3 * d2 * w1 * w3 - 0.5 * M3 * L3 * s3 * v2 * w1;
-    Vector3::new(v1, vv2, v3)
+    Vector3::from(report_velocity(&params(), q.as_slice(), qd.as_slice()))
 }
 
 /// The report's printed G2.
 fn report_g2(q: &Vector3<f64>) -> f64 {
-    M2 * G * q.x.cos() - M3 * G * q.x.cos()
+    report_gravity(&params(), q.as_slice())[1]
+}
+
+#[test]
+fn the_report_arm_has_the_stated_parameters() {
+    let p = params();
+    assert_eq!((p.l1, p.l3, p.m, p.g), (L1, L3, [M1, M2, M3], G));
 }
 
 fn true_m(q: &Vector3<f64>) -> Matrix3<f64> {
