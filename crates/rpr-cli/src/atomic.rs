@@ -42,13 +42,6 @@ pub const TMP_MARK: &str = ".rpr-tmp-";
 /// This process's prefix of temporary names: `.rpr-tmp-XXXXXXXX-`, with 8 lowercase hex
 /// digits chosen at random once per process. A temporary name is the prefix and a decimal
 /// counter, e.g. `.rpr-tmp-3fa2c901-0`: at most 38 bytes whatever the target's name.
-///
-/// ```
-/// let p = rpr_cli::atomic::tmp_prefix();
-/// assert!(p.starts_with(".rpr-tmp-") && p.ends_with('-') && p.len() == 18);
-/// assert!(rpr_cli::atomic::is_tmp_name(&format!("{p}12"), p));
-/// assert!(!rpr_cli::atomic::is_tmp_name("notes.rpr-tmp-x", p));
-/// ```
 pub fn tmp_prefix() -> &'static str {
     static PREFIX: OnceLock<String> = OnceLock::new();
     PREFIX.get_or_init(|| {
@@ -80,16 +73,6 @@ pub fn is_tmp_prefix(prefix: &str) -> bool {
 }
 
 /// Writes `bytes` to `path` (see [`write_atomic_with`]).
-///
-/// ```
-/// let dir = std::env::temp_dir().join(format!("rpr-atomic-doc-{}", std::process::id()));
-/// std::fs::create_dir_all(&dir).unwrap();
-/// let p = dir.join("a.txt");
-/// rpr_cli::atomic::write_atomic(&p, b"one").unwrap();
-/// rpr_cli::atomic::write_atomic(&p, b"two").unwrap();
-/// assert_eq!(std::fs::read_to_string(&p).unwrap(), "two");
-/// std::fs::remove_dir_all(&dir).unwrap();
-/// ```
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     write_atomic_with(path, |w| w.write_all(bytes))
 }
@@ -104,21 +87,6 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 /// effort). If `produce` or any step fails, the temporary file is removed and the target
 /// keeps its previous content (or stays absent). A device, FIFO or socket is written
 /// through instead (see the [module documentation](self)).
-///
-/// ```
-/// use std::io::Write;
-/// let dir = std::env::temp_dir().join(format!("rpr-atomic-with-doc-{}", std::process::id()));
-/// std::fs::create_dir_all(&dir).unwrap();
-/// let p = dir.join("a.csv");
-/// rpr_cli::atomic::write_atomic(&p, b"t,q1\n0,1\n").unwrap();
-/// let failed = rpr_cli::atomic::write_atomic_with(&p, |w| {
-///     w.write_all(b"t,q1\n0,")?;
-///     Err(std::io::Error::other("the producer stopped midway"))
-/// });
-/// assert!(failed.is_err());
-/// assert_eq!(std::fs::read_to_string(&p).unwrap(), "t,q1\n0,1\n");
-/// std::fs::remove_dir_all(&dir).unwrap();
-/// ```
 pub fn write_atomic_with<F>(path: &Path, produce: F) -> Result<()>
 where
     F: FnOnce(&mut dyn Write) -> std::io::Result<()>,
@@ -153,15 +121,6 @@ where
 /// that does not exist: a dangling link) is reached. More than [`MAX_LINKS`] links (a loop)
 /// is an error. Links in the directories on the way need no resolving: a rename in the
 /// directory reached through them is a rename in the real one.
-///
-/// ```
-/// # #[cfg(unix)] {
-/// let dir = tempfile::tempdir().unwrap();
-/// std::os::unix::fs::symlink("real.urdf", dir.path().join("a")).unwrap();
-/// std::os::unix::fs::symlink("a", dir.path().join("b")).unwrap();
-/// assert_eq!(rpr_cli::atomic::resolve_links(&dir.path().join("b")).unwrap(), dir.path().join("real.urdf"));
-/// # }
-/// ```
 pub fn resolve_links(path: &Path) -> std::io::Result<PathBuf> {
     let mut p = path.to_path_buf();
     for _ in 0..=MAX_LINKS {
@@ -443,6 +402,58 @@ mod tests {
             let m = std::fs::metadata(&p).unwrap();
             assert_eq!(m.permissions().mode() & 0o7777, mode, "{mode:o}");
             assert_eq!(std::fs::read(&p).unwrap(), b"new");
+        }
+    }
+}
+
+/// The examples that were doctests of items private to the crate.
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn tmp_prefix() {
+        let p = crate::atomic::tmp_prefix();
+        assert!(p.starts_with(".rpr-tmp-") && p.ends_with('-') && p.len() == 18);
+        assert!(crate::atomic::is_tmp_name(&format!("{p}12"), p));
+        assert!(!crate::atomic::is_tmp_name("notes.rpr-tmp-x", p));
+    }
+
+    #[test]
+    fn write_atomic() {
+        let dir = std::env::temp_dir().join(format!("rpr-atomic-doc-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("a.txt");
+        crate::atomic::write_atomic(&p, b"one").unwrap();
+        crate::atomic::write_atomic(&p, b"two").unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "two");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn write_atomic_with() {
+        let dir = std::env::temp_dir().join(format!("rpr-atomic-with-doc-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("a.csv");
+        crate::atomic::write_atomic(&p, b"t,q1\n0,1\n").unwrap();
+        let failed = crate::atomic::write_atomic_with(&p, |w| {
+            w.write_all(b"t,q1\n0,")?;
+            Err(std::io::Error::other("the producer stopped midway"))
+        });
+        assert!(failed.is_err());
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "t,q1\n0,1\n");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn resolve_links() {
+        #[cfg(unix)]
+        {
+            let dir = tempfile::tempdir().unwrap();
+            std::os::unix::fs::symlink("real.urdf", dir.path().join("a")).unwrap();
+            std::os::unix::fs::symlink("a", dir.path().join("b")).unwrap();
+            assert_eq!(
+                crate::atomic::resolve_links(&dir.path().join("b")).unwrap(),
+                dir.path().join("real.urdf")
+            );
         }
     }
 }

@@ -4,8 +4,8 @@
 //! (forward and inverse kinematics, Jacobians, workspace), `rpr-dyn` (inverse
 //! and forward dynamics, simulation) and `rpr-traj` (trajectories and scenario
 //! files). This library holds everything the binary needs besides those:
-//! the command grammar ([`cli`]), the vector parser ([`vector`]), output as
-//! table/JSON/CSV ([`output`]), atomic file writing ([`atomic`]), an SVG
+//! the command grammar (`cli`), the vector parser ([`vector`]), output as
+//! table/JSON/CSV ([`output`]), atomic file writing (`atomic`), an SVG
 //! plotting module ([`svg`]) and the case-study report ([`report`]).
 //!
 //! Exit codes: 0 on success, 2 on bad input (unreadable or invalid file,
@@ -24,8 +24,8 @@
 //! ```
 #![deny(missing_docs)]
 
-pub mod atomic;
-pub mod cli;
+pub(crate) mod atomic;
+pub(crate) mod cli;
 pub mod commands;
 pub mod error;
 pub mod output;
@@ -41,7 +41,7 @@ use clap::Parser;
 pub use error::{CliError, Result};
 
 /// What every command gets: the robot, the output format and the output streams.
-pub struct Ctx<'a> {
+pub(crate) struct Ctx<'a> {
     /// The robot (`--robot FILE` or the built-in report arm).
     pub robot: rpr_dh::Robot,
     /// True when `--robot` was given (scenario files then do not pick their own robot).

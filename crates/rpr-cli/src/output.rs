@@ -1,7 +1,7 @@
 //! Output for people (`--format table`) and programs (`--format json|csv`).
 //!
 //! Every command builds one [`serde_json::Value`] with the documented keys;
-//! [`emit`] prints it in the chosen format. JSON numbers are full-precision
+//! `emit` prints it in the chosen format. JSON numbers are full-precision
 //! doubles (shortest representation that reads back to the same `f64`);
 //! matrices are arrays of rows. CSV is `key,value` with one row per scalar,
 //! keys such as `T[0][3]` or `solutions[1].q[2]`. Tables round to 6
@@ -31,7 +31,7 @@ const NOT_FINITE: &str = "\u{0}rpr: not a finite number";
 
 /// A JSON number from an `f64`. NaN and infinities (which JSON lacks) become a placeholder
 /// that [`gate`] refuses: they are never printed.
-pub fn num(x: f64) -> Value {
+pub(crate) fn num(x: f64) -> Value {
     serde_json::Number::from_f64(x).map(Value::Number).unwrap_or_else(|| Value::String(NOT_FINITE.into()))
 }
 
@@ -40,16 +40,7 @@ pub fn num(x: f64) -> Value {
 /// Such numbers come only from inputs too large for f64 (`--qd 1e200`), so the error is
 /// bad input (exit 2). `null`s, which mean "absent" (the Jacobian of a non-planar arm),
 /// pass.
-///
-/// ```
-/// use rpr_cli::output::{gate, num};
-/// let v = serde_json::json!({ "tau": [num(1.0), num(f64::NAN)], "J": null });
-/// let e = gate(&v, "rpr dynamics").unwrap_err();
-/// assert!(e.to_string().contains("rpr dynamics: tau[1]"), "{e}");
-/// assert_eq!(e.exit_code(), 2);
-/// assert!(gate(&serde_json::json!({ "J": null, "x": num(2.0) }), "rpr fk").is_ok());
-/// ```
-pub fn gate(v: &Value, command: &str) -> Result<()> {
+pub(crate) fn gate(v: &Value, command: &str) -> Result<()> {
     fn find(v: &Value, path: String) -> Option<String> {
         match v {
             Value::String(s) if s == NOT_FINITE => Some(path),
@@ -99,12 +90,12 @@ pub fn vec_json(v: &[f64]) -> Value {
 }
 
 /// A JSON matrix (array of rows) from a row-major closure.
-pub fn mat_json(rows: usize, cols: usize, at: impl Fn(usize, usize) -> f64) -> Value {
+pub(crate) fn mat_json(rows: usize, cols: usize, at: impl Fn(usize, usize) -> f64) -> Value {
     Value::Array((0..rows).map(|i| Value::Array((0..cols).map(|j| num(at(i, j))).collect())).collect())
 }
 
 /// A 4x4 homogeneous transform as a JSON matrix.
-pub fn iso_json(t: &nalgebra::Isometry3<f64>) -> Value {
+pub(crate) fn iso_json(t: &nalgebra::Isometry3<f64>) -> Value {
     let m = t.to_homogeneous();
     mat_json(4, 4, |i, j| m[(i, j)])
 }
@@ -114,7 +105,7 @@ pub fn iso_json(t: &nalgebra::Isometry3<f64>) -> Value {
 ///
 /// Every value passes [`gate`] first: nothing non-finite is printed, and `command` (`"rpr
 /// fk"`) names the command in the error.
-pub fn emit(
+pub(crate) fn emit(
     value: &Value,
     command: &str,
     format: Format,
@@ -128,14 +119,7 @@ pub fn emit(
 }
 
 /// [`emit`] into a string.
-///
-/// ```
-/// use rpr_cli::output::{render, Format};
-/// let v = serde_json::json!({ "q": [0.0, 2.0, 0.0], "det": -2.0 });
-/// assert_eq!(render(&v, Format::Csv, &[]), "key,value\nq[0],0.0\nq[1],2.0\nq[2],0.0\ndet,-2.0\n");
-/// assert!(render(&v, Format::Json, &[]).contains("\"det\": -2.0"));
-/// ```
-pub fn render(value: &Value, format: Format, units: &[(&str, &str)]) -> String {
+pub(crate) fn render(value: &Value, format: Format, units: &[(&str, &str)]) -> String {
     match format {
         Format::Json => {
             let mut s = serde_json::to_string_pretty(value).unwrap_or_else(|_| "null".into());
@@ -188,12 +172,12 @@ fn flatten(v: &Value, key: String, out: &mut String) {
 }
 
 /// Quotes a CSV field when it holds a comma, quote or newline.
-pub fn csv_field(s: &str) -> String {
+pub(crate) fn csv_field(s: &str) -> String {
     if s.contains([',', '"', '\n']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_string() }
 }
 
 /// A number for people: 6 decimals, trailing zeros trimmed, `-0` shown as `0`.
-pub fn fmt_num(x: f64) -> String {
+pub(crate) fn fmt_num(x: f64) -> String {
     if !x.is_finite() {
         return format!("{x}");
     }
@@ -372,5 +356,27 @@ mod tests {
         assert_eq!(fmt_num(4e-16), "0");
         assert_eq!(fmt_num(-0.0), "0");
         assert_eq!(fmt_num(2.0), "2");
+    }
+}
+
+/// The examples that were doctests of items private to the crate.
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn gate() {
+        use crate::output::{gate, num};
+        let v = serde_json::json!({ "tau": [num(1.0), num(f64::NAN)], "J": null });
+        let e = gate(&v, "rpr dynamics").unwrap_err();
+        assert!(e.to_string().contains("rpr dynamics: tau[1]"), "{e}");
+        assert_eq!(e.exit_code(), 2);
+        assert!(gate(&serde_json::json!({ "J": null, "x": num(2.0) }), "rpr fk").is_ok());
+    }
+
+    #[test]
+    fn render() {
+        use crate::output::{Format, render};
+        let v = serde_json::json!({ "q": [0.0, 2.0, 0.0], "det": -2.0 });
+        assert_eq!(render(&v, Format::Csv, &[]), "key,value\nq[0],0.0\nq[1],2.0\nq[2],0.0\ndet,-2.0\n");
+        assert!(render(&v, Format::Json, &[]).contains("\"det\": -2.0"));
     }
 }

@@ -27,7 +27,7 @@ pub fn dyn_err(e: rpr_dyn::DynError) -> CliError {
 }
 
 /// The JSON of `rpr dynamics`: `tau`, `M`, `C`, `V`, `G`.
-pub fn dynamics_json(robot: &rpr_dh::Robot, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<Value> {
+pub(crate) fn dynamics_json(robot: &rpr_dh::Robot, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<Value> {
     let n = robot.dof();
     let mut ws = rpr_dyn::DynData::new(robot);
     let tau = rpr_dyn::rnea(robot, &mut ws, q, qd, qdd).map_err(dyn_err)?.to_vec();
@@ -46,7 +46,7 @@ pub fn dynamics_json(robot: &rpr_dh::Robot, q: &[f64], qd: &[f64], qdd: &[f64]) 
 }
 
 /// Runs `rpr dynamics`.
-pub fn run_inverse(ctx: &mut Ctx<'_>, a: &DynamicsArgs) -> Result<()> {
+pub(crate) fn run_inverse(ctx: &mut Ctx<'_>, a: &DynamicsArgs) -> Result<()> {
     let r = &ctx.robot;
     let q = super::joint_vector(r, "q", &a.q)?;
     let qd = super::joint_vector_or_zeros(r, "qd", a.qd.as_deref())?;
@@ -67,14 +67,14 @@ pub fn run_inverse(ctx: &mut Ctx<'_>, a: &DynamicsArgs) -> Result<()> {
 }
 
 /// The JSON of `rpr forward`: `qdd`.
-pub fn forward_json(robot: &rpr_dh::Robot, q: &[f64], qd: &[f64], tau: &[f64]) -> Result<Value> {
+pub(crate) fn forward_json(robot: &rpr_dh::Robot, q: &[f64], qd: &[f64], tau: &[f64]) -> Result<Value> {
     let mut ws = rpr_dyn::DynData::new(robot);
     let qdd = rpr_dyn::forward_dynamics(robot, &mut ws, q, qd, tau).map_err(dyn_err)?.to_vec();
     Ok(json!({ "q": vec_json(q), "qd": vec_json(qd), "tau": vec_json(tau), "qdd": vec_json(&qdd) }))
 }
 
 /// Runs `rpr forward`.
-pub fn run_forward(ctx: &mut Ctx<'_>, a: &ForwardArgs) -> Result<()> {
+pub(crate) fn run_forward(ctx: &mut Ctx<'_>, a: &ForwardArgs) -> Result<()> {
     let r = &ctx.robot;
     let q = super::joint_vector(r, "q", &a.q)?;
     let qd = super::joint_vector_or_zeros(r, "qd", a.qd.as_deref())?;

@@ -37,7 +37,7 @@ fn solution_json(q: &[f64], branch: &str, within_limits: bool, residual: f64) ->
 }
 
 /// The JSON of `rpr ik --pose x,y,phi` on a planar arm (closed form for RPR arms).
-pub fn planar_ik_json(robot: &rpr_dh::Robot, target: [f64; 3], all: bool) -> Result<(Value, bool)> {
+pub(crate) fn planar_ik_json(robot: &rpr_dh::Robot, target: [f64; 3], all: bool) -> Result<(Value, bool)> {
     let t = rpr_kin::IkTarget::Planar(rpr_kin::PlanarPose::new(target[0], target[1], target[2]));
     ik_json(robot, &t, vec_json(&target), all, None)
 }
@@ -105,7 +105,7 @@ pub fn outside_limits(robot: &rpr_dh::Robot, target: &Value, v: &Value) -> CliEr
 }
 
 /// Runs `rpr ik`.
-pub fn run(ctx: &mut Ctx<'_>, a: &IkArgs) -> Result<()> {
+pub(crate) fn run(ctx: &mut Ctx<'_>, a: &IkArgs) -> Result<()> {
     let robot = &ctx.robot;
     let planar = robot.is_planar();
     let seed = match &a.seed {

@@ -20,13 +20,6 @@ pub fn write_text(ctx: &mut Ctx<'_>, out: Option<&Path>, text: &str) -> Result<(
 }
 
 /// The exported document of `robot` in `format`.
-///
-/// ```
-/// use rpr_cli::{cli::ExportFormat, commands::interop::export_text};
-/// let urdf = export_text(&rpr_dh::Robot::report_arm(), ExportFormat::Urdf);
-/// assert!(urdf.contains("<robot"));
-/// assert!(export_text(&rpr_dh::Robot::report_arm(), ExportFormat::Mjcf).contains("<mujoco"));
-/// ```
 pub fn export_text(robot: &rpr_dh::Robot, format: ExportFormat) -> String {
     match format {
         ExportFormat::Urdf => rpr_dh::to_urdf(robot),
@@ -60,16 +53,6 @@ pub fn run_import(ctx: &mut Ctx<'_>, a: &ImportArgs) -> Result<()> {
 }
 
 /// One line on what an import took from the URDF.
-///
-/// ```
-/// let urdf = r#"<robot name="r"><link name="a"/><link name="b"/>
-///   <joint name="j" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint></robot>"#;
-/// let import = rpr_dh::import_urdf(urdf, "r.urdf", None).unwrap();
-/// assert_eq!(
-///     rpr_cli::commands::interop::import_summary(&import),
-///     "imported the chain from link \"a\" to link \"b\": 1 joint, as DH rows"
-/// );
-/// ```
 pub fn import_summary(import: &rpr_dh::UrdfImport) -> String {
     let n = import.robot.dof();
     let mut s = format!(
@@ -91,4 +74,27 @@ pub fn import_summary(import: &rpr_dh::UrdfImport) -> String {
         s += &format!("; dropped (fixed to the root, they never move): {}", list(&import.dropped));
     }
     s
+}
+
+/// The examples that were doctests of items private to the crate.
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn export_text() {
+        use crate::{cli::ExportFormat, commands::interop::export_text};
+        let urdf = export_text(&rpr_dh::Robot::report_arm(), ExportFormat::Urdf);
+        assert!(urdf.contains("<robot"));
+        assert!(export_text(&rpr_dh::Robot::report_arm(), ExportFormat::Mjcf).contains("<mujoco"));
+    }
+
+    #[test]
+    fn import_summary() {
+        let urdf = r#"<robot name="r"><link name="a"/><link name="b"/>
+          <joint name="j" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint></robot>"#;
+        let import = rpr_dh::import_urdf(urdf, "r.urdf", None).unwrap();
+        assert_eq!(
+            crate::commands::interop::import_summary(&import),
+            "imported the chain from link \"a\" to link \"b\": 1 joint, as DH rows"
+        );
+    }
 }

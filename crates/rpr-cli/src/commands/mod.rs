@@ -1,19 +1,19 @@
 //! One module per command; each builds a JSON value with the documented keys and
-//! hands it to [`crate::output::emit`].
+//! hands it to `crate::output::emit`.
 
-pub mod derive;
+pub(crate) mod derive;
 pub mod dynamics;
-pub mod excite;
-pub mod fk;
-pub mod identify;
+pub(crate) mod excite;
+pub(crate) mod fk;
+pub(crate) mod identify;
 pub mod ik;
-pub mod interop;
-pub mod jacobian;
+pub(crate) mod interop;
+pub(crate) mod jacobian;
 pub mod retime;
-pub mod samples;
-pub mod simulate;
+pub(crate) mod samples;
+pub(crate) mod simulate;
 pub mod traj;
-pub mod workspace;
+pub(crate) mod workspace;
 
 use crate::Ctx;
 use crate::cli::Command;
@@ -21,7 +21,7 @@ use crate::error::Result;
 use crate::vector::parse_vector;
 
 /// Runs one command.
-pub fn dispatch(ctx: &mut Ctx<'_>, command: Command) -> Result<()> {
+pub(crate) fn dispatch(ctx: &mut Ctx<'_>, command: Command) -> Result<()> {
     match command {
         Command::Fk(a) => fk::run(ctx, &a),
         Command::Ik(a) => ik::run(ctx, &a),
@@ -42,7 +42,7 @@ pub fn dispatch(ctx: &mut Ctx<'_>, command: Command) -> Result<()> {
 }
 
 /// Parses a joint-space vector flag: one value per joint of the robot.
-pub fn joint_vector(robot: &rpr_dh::Robot, flag: &str, text: &str) -> Result<Vec<f64>> {
+pub(crate) fn joint_vector(robot: &rpr_dh::Robot, flag: &str, text: &str) -> Result<Vec<f64>> {
     let n = robot.dof();
     let what = format!(
         "one per joint of the {n}-joint arm {}: {}",
@@ -58,7 +58,11 @@ pub fn joint_vector(robot: &rpr_dh::Robot, flag: &str, text: &str) -> Result<Vec
 }
 
 /// An optional joint-space vector flag (zeros when absent).
-pub fn joint_vector_or_zeros(robot: &rpr_dh::Robot, flag: &str, text: Option<&str>) -> Result<Vec<f64>> {
+pub(crate) fn joint_vector_or_zeros(
+    robot: &rpr_dh::Robot,
+    flag: &str,
+    text: Option<&str>,
+) -> Result<Vec<f64>> {
     match text {
         Some(t) => joint_vector(robot, flag, t),
         None => Ok(vec![0.0; robot.dof()]),
@@ -66,7 +70,7 @@ pub fn joint_vector_or_zeros(robot: &rpr_dh::Robot, flag: &str, text: Option<&st
 }
 
 /// The unit of a joint quantity named by its flag (`q`, `qd`, `qdd`, `tau`).
-pub fn unit_of(kind: rpr_dh::JointKind, flag: &str) -> &'static str {
+pub(crate) fn unit_of(kind: rpr_dh::JointKind, flag: &str) -> &'static str {
     let revolute = kind == rpr_dh::JointKind::Revolute;
     match (flag, revolute) {
         ("qd", true) => "rad/s",
@@ -81,6 +85,6 @@ pub fn unit_of(kind: rpr_dh::JointKind, flag: &str) -> &'static str {
 }
 
 /// The joint units of a robot for a quantity, e.g. "rad, m, rad".
-pub fn units_list(robot: &rpr_dh::Robot, flag: &str) -> String {
+pub(crate) fn units_list(robot: &rpr_dh::Robot, flag: &str) -> String {
     robot.joints().iter().map(|j| unit_of(j.kind, flag)).collect::<Vec<_>>().join(", ")
 }

@@ -24,7 +24,7 @@ use rpr_dh::text::{cut, quote};
 
 /// Maps a retiming error: an infeasible path, a zero velocity limit, a path nothing limits,
 /// bad options and unreachable paths are bad input (exit 2); a dynamics failure is not.
-pub fn retime_err(e: RetimeError) -> CliError {
+pub(crate) fn retime_err(e: RetimeError) -> CliError {
     match e {
         RetimeError::Traj(t) => traj_err(t),
         RetimeError::Dynamics { .. } => CliError::Library(e.to_string()),
@@ -64,7 +64,7 @@ pub fn check_stages(stages: usize, max_stages: usize) -> Result<()> {
 
 /// Refuses (exit 2) a motion of `duration` s that needs more than `max` samples at `dt`
 /// (`cap` names the limit in the message).
-pub fn check_samples(duration: f64, dt: f64, max: u64, cap: &str) -> Result<u64> {
+pub(crate) fn check_samples(duration: f64, dt: f64, max: u64, cap: &str) -> Result<u64> {
     let count = sample_count(duration, dt);
     if count > max {
         return Err(CliError::BadArgument(format!(
@@ -76,7 +76,7 @@ pub fn check_samples(duration: f64, dt: f64, max: u64, cap: &str) -> Result<u64>
 
 /// The number of samples [`for_each_sample`] gives for a motion of `duration` s at step
 /// `dt`: one at every `m dt < duration` and one at the end.
-pub fn sample_count(duration: f64, dt: f64) -> u64 {
+pub(crate) fn sample_count(duration: f64, dt: f64) -> u64 {
     let below = (duration / dt).ceil();
     if !below.is_finite() || below >= u64::MAX as f64 { u64::MAX } else { below.max(0.0) as u64 + 1 }
 }
@@ -114,7 +114,7 @@ pub fn uniform(robot: &Robot, traj: &rpr_traj::Trajectory) -> std::result::Resul
 }
 
 /// A constraint for people: `effort of joint 2 d2 at +100 N`.
-pub fn constraint_text(robot: &Robot, c: &ActiveConstraint) -> String {
+pub(crate) fn constraint_text(robot: &Robot, c: &ActiveConstraint) -> String {
     let joint = |j: usize| format!("joint {} {}", j + 1, cut(&robot.joint(j).name));
     match *c {
         ActiveConstraint::Effort { joint: j, upper } => {
@@ -156,7 +156,7 @@ pub fn active_runs(r: &Retimed) -> Vec<(f64, f64, ActiveConstraint)> {
 }
 
 /// The summary text: durations and the active limits (at most `max_runs` lines of them).
-pub fn summary(
+pub(crate) fn summary(
     robot: &Robot,
     title: &str,
     original: f64,
@@ -200,7 +200,7 @@ pub fn summary(
 /// its `rows` (`duration`, `original_duration`, `uniform_duration` (s; `null` when there is
 /// none), `active` [{`s`: [from, to], `limit`: effort|velocity|acceleration|controllable,
 /// `joint`: 1-based or `null`}], `columns`).
-pub fn samples_head(r: &Retimed, n: usize, format: Format, durations: [f64; 3]) -> String {
+pub(crate) fn samples_head(r: &Retimed, n: usize, format: Format, durations: [f64; 3]) -> String {
     let head = header(n);
     let mut buf = String::new();
     match format {
@@ -242,7 +242,7 @@ pub fn samples_head(r: &Retimed, n: usize, format: Format, durations: [f64; 3]) 
 /// or a table, see [`samples_head`]), in pieces of about 64 kB: memory does not grow with
 /// the count. Returns the count.
 #[allow(clippy::too_many_arguments)]
-pub fn write_samples(
+pub(crate) fn write_samples(
     out: &mut dyn Write,
     robot: &Robot,
     r: &Retimed,
@@ -302,7 +302,7 @@ fn gate_retimed(
 }
 
 /// Runs `rpr retime`.
-pub fn run(ctx: &mut Ctx<'_>, a: &RetimeArgs) -> Result<()> {
+pub(crate) fn run(ctx: &mut Ctx<'_>, a: &RetimeArgs) -> Result<()> {
     check_stages(a.stages, a.max_stages)?;
     let loaded = motions::load_file(&a.scenario, &ctx.robot, ctx.robot_given, ctx.err)?;
     let robot = &loaded.robot;

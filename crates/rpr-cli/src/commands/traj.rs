@@ -37,7 +37,7 @@ pub fn header(n: usize) -> Vec<String> {
 
 /// Running peaks of |qd| and |tau| per joint (constant memory).
 #[derive(Debug, Clone)]
-pub struct Peaks {
+pub(crate) struct Peaks {
     /// (peak |qd| signed, time) per joint.
     pub qd: Vec<(f64, f64)>,
     /// (peak |tau| signed, time) per joint.
@@ -48,12 +48,12 @@ pub struct Peaks {
 
 impl Peaks {
     /// No samples yet.
-    pub fn new(n: usize) -> Peaks {
+    pub(crate) fn new(n: usize) -> Peaks {
         Peaks { qd: vec![(0.0, 0.0); n], tau: vec![(0.0, 0.0); n], samples: 0 }
     }
 
     /// Adds one sample.
-    pub fn add(&mut self, t: f64, qd: &[f64], tau: &[f64]) {
+    pub(crate) fn add(&mut self, t: f64, qd: &[f64], tau: &[f64]) {
         for (p, &v) in self.qd.iter_mut().zip(qd) {
             if v.abs() > p.0.abs() {
                 *p = (v, t);
@@ -69,7 +69,7 @@ impl Peaks {
 
     /// Adds the peaks of `later`, samples that come after this one's: the result equals
     /// adding those samples one by one (the earliest of equal peaks is kept).
-    pub fn merge(&mut self, later: &Peaks) {
+    pub(crate) fn merge(&mut self, later: &Peaks) {
         for (mine, theirs) in [(&mut self.qd, &later.qd), (&mut self.tau, &later.tau)] {
             for (p, &(v, t)) in mine.iter_mut().zip(theirs) {
                 if v.abs() > p.0.abs() {
@@ -81,14 +81,14 @@ impl Peaks {
     }
 
     /// Back to no samples (keeps the buffers).
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.qd.fill((0.0, 0.0));
         self.tau.fill((0.0, 0.0));
         self.samples = 0;
     }
 
     /// The summary: one line per joint and quantity, with the verdict.
-    pub fn summary(&self, robot: &rpr_dh::Robot) -> String {
+    pub(crate) fn summary(&self, robot: &rpr_dh::Robot) -> String {
         let mut s = format!("rpr traj: {} samples; limits:\n", self.samples);
         let mut ok = true;
         for (j, joint) in robot.joints().iter().enumerate() {
@@ -170,7 +170,7 @@ pub fn push_row(buf: &mut String, format: Format, first: bool, values: impl Iter
 }
 
 /// Shortest round-trip text of a double (Rust's `Debug`: `0.5`, `2.0`, `2.6645e-16`).
-pub fn push_num(buf: &mut String, x: f64) {
+pub(crate) fn push_num(buf: &mut String, x: f64) {
     use std::fmt::Write as _;
     if x.is_finite() {
         let x = if x == 0.0 { 0.0 } else { x }; // no "-0.0"
@@ -183,7 +183,7 @@ pub fn push_num(buf: &mut String, x: f64) {
 }
 
 /// [`push_num`] for JSON: non-finite values become `null`.
-pub fn push_json_num(buf: &mut String, x: f64) {
+pub(crate) fn push_json_num(buf: &mut String, x: f64) {
     if x.is_finite() {
         push_num(buf, x);
     } else {
@@ -192,7 +192,7 @@ pub fn push_json_num(buf: &mut String, x: f64) {
 }
 
 /// Runs `rpr traj`.
-pub fn run(ctx: &mut Ctx<'_>, a: &TrajArgs) -> Result<()> {
+pub(crate) fn run(ctx: &mut Ctx<'_>, a: &TrajArgs) -> Result<()> {
     let mut loaded = motions::load_file(&a.scenario, &ctx.robot, ctx.robot_given, ctx.err)?;
     if let Some(dt) = a.dt {
         if !(dt.is_finite() && dt > 0.0) {

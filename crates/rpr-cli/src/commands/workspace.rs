@@ -39,12 +39,6 @@ pub fn area_bound(r: &rpr_kin::Region) -> f64 {
 /// An area with the digits its bound supports, and the bound: the area rounded to the
 /// bound's leading decade, the bound to two significant digits (a zero or non-finite bound:
 /// the area as it is).
-///
-/// ```
-/// use rpr_cli::commands::workspace::area_text;
-/// assert_eq!(area_text(151.378, 6.53), ("151 m²".to_string(), Some("6.5 m²".to_string())));
-/// assert_eq!(area_text(151.378, 0.42), ("151.4 m²".to_string(), Some("0.42 m²".to_string())));
-/// ```
 pub fn area_text(area: f64, bound: f64) -> (String, Option<String>) {
     if !(bound.is_finite() && bound > 0.0) {
         return (format!("{} m²", crate::output::fmt_num(area)), None);
@@ -221,4 +215,15 @@ pub fn run(ctx: &mut Ctx<'_>, a: &WorkspaceArgs) -> Result<()> {
         ],
         ctx.out,
     )
+}
+
+/// The examples that were doctests of items private to the crate.
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn area_text() {
+        use crate::commands::workspace::area_text;
+        assert_eq!(area_text(151.378, 6.53), ("151 m²".to_string(), Some("6.5 m²".to_string())));
+        assert_eq!(area_text(151.378, 0.42), ("151.4 m²".to_string(), Some("0.42 m²".to_string())));
+    }
 }

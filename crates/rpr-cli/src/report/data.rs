@@ -17,7 +17,9 @@ use crate::svg::decimate::{Decimator, KEEP_ALL};
 /// The snapshot times of a decimated motion, as fractions of its span: the arm drawings of
 /// the path figures (3 and 5 instants), the animation's 120 frames and the summary's
 /// "moving" state at a quarter of the motion. The errata's state at t = 0.5 s and the start
-/// are kept too.
+/// are kept too. (Read by no code: it states, in one place, the times `snapshot_indices` and
+/// the decimation keep.)
+#[allow(dead_code)]
 pub const SNAPSHOT_TIMES: &str = "k/2, k/4, k/119 and 1/4 of the span; t = 0.5 s";
 
 /// Frames of an animation (at most).

@@ -10,12 +10,12 @@
 //! - `.rpr-lock`: the lock. A run holds an exclusive `flock` on it while it writes DIR (a
 //!   concurrent run waits, saying so on stderr); the check before the computation holds a
 //!   shared one. While a run writes, the file records the prefix of its temporary names
-//!   (`tmp .rpr-tmp-XXXXXXXX-`, see [`crate::atomic::tmp_prefix`]); a run killed midway
+//!   (`tmp .rpr-tmp-XXXXXXXX-`, see `crate::atomic::tmp_prefix`); a run killed midway
 //!   leaves the line, and the next run removes exactly the files with that prefix and a
 //!   counter. Any other `.rpr-tmp-` name is foreign. The lock file is never removed (removing
 //!   a lock file others may wait on breaks the lock).
 //!
-//! Writing ([`write_files`]) goes: lock; check (unless `--force`); remove the temporary files
+//! Writing (`write_files`) goes: lock; check (unless `--force`); remove the temporary files
 //! of unfinished runs; record this run's prefix; write the manifest listing both the old
 //! files still present and the new ones with their new hashes (so a run killed at any later
 //! point, or stopped by a full disk, leaves a directory the next run accepts); write each
@@ -92,15 +92,7 @@ fn file_hash(path: &Path) -> std::io::Result<u64> {
 
 /// Whether `name` is one rpr's report could write: a plain, visible file name ending in
 /// `.svg`, `.md` or `.html`, without path separators or control characters.
-///
-/// ```
-/// use rpr_cli::report::dir::is_report_name;
-/// assert!(is_report_name("fig01-arm.svg") && is_report_name("index.html") && is_report_name("summary.md"));
-/// for n in ["thesis.tex", "../x.svg", "a/b.svg", ".hidden.svg", "x\n.svg", ".svg"] {
-///     assert!(!is_report_name(n), "{n}");
-/// }
-/// ```
-pub fn is_report_name(name: &str) -> bool {
+pub(crate) fn is_report_name(name: &str) -> bool {
     !name.starts_with('.')
         && !name.contains(['/', '\\'])
         && !name.chars().any(char::is_control)
@@ -278,7 +270,7 @@ fn refusal(dir: &Path, st: &State) -> Option<CliError> {
 
 /// A held lock on a report directory (released when dropped).
 #[derive(Debug)]
-pub struct DirLock {
+pub(crate) struct DirLock {
     file: std::fs::File,
     path: PathBuf,
 }
@@ -373,7 +365,7 @@ fn same_file(_: &std::fs::Metadata, _: &std::fs::Metadata) -> bool {
 /// [`CliError::BadArgument`] (exit 2) naming the directory and one foreign file; `--force`
 /// skips this check. A path that exists but is not a directory is refused too. While a run
 /// writes the directory, the check waits for it (calling `on_wait` first).
-pub fn check_with(dir: &Path, on_wait: &mut dyn FnMut()) -> Result<()> {
+pub(crate) fn check_with(dir: &Path, on_wait: &mut dyn FnMut()) -> Result<()> {
     let _lock = if dir.is_dir() { DirLock::acquire(dir, false, on_wait)? } else { None };
     let st = classify(dir)?;
     match refusal(dir, &st) {
@@ -391,7 +383,7 @@ pub fn check_with(dir: &Path, on_wait: &mut dyn FnMut()) -> Result<()> {
 /// the [module documentation](self) describes; `force` writes even where foreign files
 /// are (replacing those with the names written, leaving the others). `on_wait` is called
 /// if another run holds the lock. The names must satisfy [`is_report_name`].
-pub fn write_files(
+pub(crate) fn write_files(
     dir: &Path,
     files: &[(String, &[u8])],
     force: bool,
@@ -573,5 +565,20 @@ mod tests {
         held.unlock().unwrap();
         t.join().unwrap().unwrap();
         assert_eq!(std::fs::read_to_string(d.join("a.svg")).unwrap(), "B");
+    }
+}
+
+/// The examples that were doctests of items private to the crate.
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn is_report_name() {
+        use crate::report::dir::is_report_name;
+        assert!(
+            is_report_name("fig01-arm.svg") && is_report_name("index.html") && is_report_name("summary.md")
+        );
+        for n in ["thesis.tex", "../x.svg", "a/b.svg", ".hidden.svg", "x\n.svg", ".svg"] {
+            assert!(!is_report_name(n), "{n}");
+        }
     }
 }

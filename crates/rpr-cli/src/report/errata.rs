@@ -15,7 +15,7 @@ use crate::report::data::MotionData;
 
 /// One difference between the report and the truth.
 #[derive(Debug, Clone)]
-pub struct Erratum {
+pub(crate) struct Erratum {
     /// Number in PHYSICS.md's list ("1", "10–12", ...).
     pub number: String,
     /// What is wrong, in a sentence.
@@ -113,11 +113,11 @@ pub fn report_velocity(p: &Params, q: &[f64], qd: &[f64]) -> [f64; 3] {
 
 /// The joint values of the report's Table 3, its IK answer for the pose (1.5, 2.0, π/2)
 /// (they reach (1.7975, 1.4776) instead: erratum 3).
-pub const TABLE3: [f64; 3] = [1.5017, 1.7464, 0.0691];
+pub(crate) const TABLE3: [f64; 3] = [1.5017, 1.7464, 0.0691];
 
 /// The report's printed joint-1 IK (the half-angle formula with its discriminant
 /// d2^2 - l1^2 - x'^2), for a pose: returns (d2, theta1, discriminant).
-pub fn report_ik(p: &Params, x: f64, y: f64, phi: f64) -> (f64, f64, f64) {
+pub(crate) fn report_ik(p: &Params, x: f64, y: f64, phi: f64) -> (f64, f64, f64) {
     let xi = x - p.l3 * phi.cos();
     let yi = y - p.l3 * phi.sin();
     let d2 = (xi * xi + yi * yi - p.l1 * p.l1).sqrt();
@@ -127,7 +127,7 @@ pub fn report_ik(p: &Params, x: f64, y: f64, phi: f64) -> (f64, f64, f64) {
 
 /// The report's polynomial fits of the joint velocities and accelerations
 /// (its MATLAB listing, section 5): `(qd, qdd)` at time t.
-pub fn report_fitted_rates(t: f64) -> ([f64; 3], [f64; 3]) {
+pub(crate) fn report_fitted_rates(t: f64) -> ([f64; 3], [f64; 3]) {
     if t <= 1.0 {
         (
             [
@@ -150,7 +150,7 @@ pub fn report_fitted_rates(t: f64) -> ([f64; 3], [f64; 3]) {
 }
 
 /// The report's polynomial fits of the joint positions, equations (38)–(43), at time t.
-pub fn report_fitted_positions(t: f64) -> [f64; 3] {
+pub(crate) fn report_fitted_positions(t: f64) -> [f64; 3] {
     let c = |a: f64, b: f64, c: f64, d: f64| a * t * t * t + b * t * t + c * t + d;
     if t <= 1.0 {
         [
@@ -170,7 +170,7 @@ pub fn report_fitted_positions(t: f64) -> [f64; 3] {
 /// The torques the report's printed model gives along its pick-and-place motion: its
 /// M, V and G (section 4.1) at its fitted joint positions (eqs. 38–43), with its fitted
 /// velocities and accelerations, `tau = M qdd + V + G`.
-pub fn report_torque(p: &Params, t: f64) -> [f64; 3] {
+pub(crate) fn report_torque(p: &Params, t: f64) -> [f64; 3] {
     let q = report_fitted_positions(t);
     let (qd, qdd) = report_fitted_rates(t);
     let m = report_mass_matrix(p, &q);
@@ -185,7 +185,7 @@ pub fn report_torque(p: &Params, t: f64) -> [f64; 3] {
 
 /// Every erratum of PHYSICS.md's list, evaluated on `robot` (the report's arm) and the
 /// pick-and-place motion `pick` (for the state of errors 4–13).
-pub fn errata(robot: &rpr_dh::Robot, pick: Option<&MotionData>) -> Result<Vec<Erratum>> {
+pub(crate) fn errata(robot: &rpr_dh::Robot, pick: Option<&MotionData>) -> Result<Vec<Erratum>> {
     let Some(p) = Params::of(robot) else { return Ok(Vec::new()) };
     let kin = rpr_kin::KinData::new(robot);
     let (sign, q) = ik_sign_erratum(robot, &kin, &p)?;

@@ -140,14 +140,6 @@ fn figure_html(s: &mut String, f: &Figure, label: &str) {
 /// An SVG document made fit to sit inside the page: no XML declaration, every `id` (and
 /// each `url(#…)` and `href="#…"` that names one) prefixed with `prefix-`, so two figures'
 /// clip paths cannot clash.
-///
-/// ```
-/// let svg = "<?xml version=\"1.0\"?>\n<svg><clipPath id=\"area\"/><g clip-path=\"url(#area)\"/></svg>\n";
-/// assert_eq!(
-///     rpr_cli::report::html::inline_svg(svg, "fig01"),
-///     "<svg><clipPath id=\"fig01-area\"/><g clip-path=\"url(#fig01-area)\"/></svg>\n"
-/// );
-/// ```
 pub fn inline_svg(svg: &str, prefix: &str) -> String {
     let body = match svg.strip_prefix("<?xml") {
         Some(rest) => rest.split_once("?>").map_or(rest, |(_, b)| b).trim_start(),
@@ -162,11 +154,6 @@ pub fn inline_svg(svg: &str, prefix: &str) -> String {
 /// The width, CSS px, at which an SVG's smallest text (its smallest `font-size`, in the
 /// units of its `viewBox`) is [`MIN_TEXT_PX`]: its viewBox width times `MIN_TEXT_PX` over
 /// that size. `None` for an SVG without a viewBox or text.
-///
-/// ```
-/// let svg = r#"<svg viewBox="0 0 720 450"><text font-size="12">a</text><text font-size="10">b</text></svg>"#;
-/// assert_eq!(rpr_cli::report::html::min_width(svg), Some(720.0));
-/// ```
 pub fn min_width(svg: &str) -> Option<f64> {
     let vb = svg.split_once("viewBox=\"")?.1.split('"').next()?;
     let width: f64 = vb.split_whitespace().nth(2)?.parse().ok()?;
@@ -280,5 +267,26 @@ mod tests {
             min_width("<svg viewBox=\"0 0 360 200\"><g font-size=\"9\"><text>a</text></g></svg>"),
             Some(400.0)
         );
+    }
+}
+
+/// The examples that were doctests of items private to the crate.
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn inline_svg() {
+        let svg =
+            "<?xml version=\"1.0\"?>\n<svg><clipPath id=\"area\"/><g clip-path=\"url(#area)\"/></svg>\n";
+        assert_eq!(
+            crate::report::html::inline_svg(svg, "fig01"),
+            "<svg><clipPath id=\"fig01-area\"/><g clip-path=\"url(#fig01-area)\"/></svg>\n"
+        );
+    }
+
+    #[test]
+    fn min_width() {
+        let svg =
+            r#"<svg viewBox="0 0 720 450"><text font-size="12">a</text><text font-size="10">b</text></svg>"#;
+        assert_eq!(crate::report::html::min_width(svg), Some(720.0));
     }
 }

@@ -8,7 +8,7 @@
 //!   plus the workspace and an energy plot of a simulation when the libraries provide them;
 //! - an animation of the arm along each motion (`anim-*.svg`, SMIL: plays in a browser);
 //! - `index.html` (every table, then every figure numbered in page order with each animation
-//!   after the figure of its path; see [`html`]) and `summary.md` (the key numbers and where
+//!   after the figure of its path; see `html`) and `summary.md` (the key numbers and where
 //!   the ME-452 report's printed values are wrong, by how much);
 //! - `.rpr-manifest`, the files rpr wrote with a hash of each, and `.rpr-lock`, the lock
 //!   of the directory (see [`dir`]): a re-run replaces those files and removes the ones it
@@ -16,24 +16,24 @@
 //!   any other file in DIR.
 //!
 //! DIR must be new, empty, or hold only rpr's files: a directory with other files is
-//! refused (exit 2, naming one of them) unless `--force` is given ([`check_out_dir`]), so
+//! refused (exit 2, naming one of them) unless `--force` is given (`dir::check_with`), so
 //! `rpr report --out ~` cannot litter a home directory. A run interrupted at any point
 //! (SIGKILL, a full disk) leaves a directory the next run accepts and tidies; a concurrent
 //! run waits for the directory's lock. Figure file names are unique within a run, even when
-//! two scenarios have the same file stem ([`unique_names`], [`unique_files`]).
+//! two scenarios have the same file stem (`unique_names`, `unique_files`).
 //!
-//! Every file is written atomically (temporary file, then rename; [`crate::atomic`]).
+//! Every file is written atomically (temporary file, then rename; `crate::atomic`).
 
-pub mod data;
+pub(crate) mod data;
 pub mod dir;
-pub mod equations;
+pub(crate) mod equations;
 pub mod errata;
-pub mod figures;
-pub mod html;
+pub(crate) mod figures;
+pub(crate) mod html;
 pub mod motions;
-pub mod page;
-pub mod retime;
-pub mod typeset;
+pub(crate) mod page;
+pub(crate) mod retime;
+pub(crate) mod typeset;
 
 use std::path::Path;
 
@@ -47,9 +47,7 @@ pub use dir::{LOCK, MANIFEST};
 
 /// Everything the report computed, for the pages.
 #[derive(Debug, Default)]
-pub struct Report {
-    /// The robot's name.
-    pub robot_name: String,
+pub(crate) struct Report {
     /// The figures (and animations), in page order.
     pub figures: Vec<Figure>,
     /// The motions.
@@ -100,7 +98,7 @@ impl Progress {
 }
 
 /// Builds the whole report in memory (no file is written).
-pub fn build(ctx: &Ctx<'_>, args: &ReportArgs, progress: &dyn Fn(&str)) -> Result<Report> {
+pub(crate) fn build(ctx: &Ctx<'_>, args: &ReportArgs, progress: &dyn Fn(&str)) -> Result<Report> {
     let default_run = args.scenarios.is_empty();
     let mut loaded = Vec::new();
     let mut warnings = Vec::new();
@@ -162,7 +160,6 @@ pub fn build(ctx: &Ctx<'_>, args: &ReportArgs, progress: &dyn Fn(&str)) -> Resul
     let summary_md = page::blocks_md(&blocks);
     let index_html = html::index_html(robot, &figs, &blocks);
     Ok(Report {
-        robot_name: robot.name().to_string(),
         figures: figs,
         motions: data,
         summary_md,
@@ -175,13 +172,7 @@ pub fn build(ctx: &Ctx<'_>, args: &ReportArgs, progress: &dyn Fn(&str)) -> Resul
 /// already taken by an earlier scenario gets `-2`, `-3`, ... (the first suffix no scenario
 /// has), so two `pick-place.toml` from different directories each get their own figures
 /// and section.
-///
-/// ```
-/// let mut n: Vec<String> = ["a", "pick", "a", "a-2", "a"].map(String::from).to_vec();
-/// rpr_cli::report::unique_names(&mut n);
-/// assert_eq!(n, ["a", "pick", "a-3", "a-2", "a-4"]);
-/// ```
-pub fn unique_names(names: &mut [String]) {
+pub(crate) fn unique_names(names: &mut [String]) {
     let mut taken: std::collections::BTreeSet<String> = std::collections::BTreeSet::new();
     let all: std::collections::BTreeSet<String> = names.iter().cloned().collect();
     for n in names.iter_mut() {
@@ -202,14 +193,7 @@ const MAX_STEM: usize = 200;
 /// A figure file name made safe and plain: characters other than letters, digits and
 /// `-_.+` (path separators, spaces, control characters from joint or scenario names) become
 /// `_`, a leading `.` becomes `_`, and the stem is cut to `MAX_STEM` (200) bytes.
-///
-/// ```
-/// use rpr_cli::report::safe_file_name;
-/// assert_eq!(safe_file_name("fig09-q1-position.svg"), "fig09-q1-position.svg");
-/// assert_eq!(safe_file_name("x-../../etc/j-position.svg"), "x-.._.._etc_j-position.svg");
-/// assert_eq!(safe_file_name(".hidden\n.svg"), "_hidden_.svg");
-/// ```
-pub fn safe_file_name(file: &str) -> String {
+pub(crate) fn safe_file_name(file: &str) -> String {
     let (stem, ext) = match file.rfind('.') {
         Some(i) if i > 0 => file.split_at(i),
         _ => (file, ""),
@@ -233,16 +217,7 @@ pub fn safe_file_name(file: &str) -> String {
 /// Makes every figure's file name safe ([`safe_file_name`]) and unique (a clash gets `-2`,
 /// `-3`, ... before the extension), and never `summary.md` or `index.html`, so no figure
 /// overwrites another's file.
-///
-/// ```
-/// use rpr_cli::report::{figures::Figure, unique_files};
-/// let fig = |file: &str| Figure { file: file.into(), number: None, title: String::new(), caption: String::new(), svg: String::new() };
-/// let mut figs = vec![fig("a-q1.svg"), fig("a-q1.svg"), fig("index.html"), fig("x/../../y.svg"), fig("a-q1-2.svg")];
-/// unique_files(&mut figs);
-/// let names: Vec<&str> = figs.iter().map(|f| f.file.as_str()).collect();
-/// assert_eq!(names, ["a-q1.svg", "a-q1-2.svg", "index-2.html", "x_.._.._y.svg", "a-q1-2-2.svg"]);
-/// ```
-pub fn unique_files(figs: &mut [Figure]) {
+pub(crate) fn unique_files(figs: &mut [Figure]) {
     let mut taken: std::collections::BTreeSet<String> =
         ["summary.md", "index.html"].iter().map(|s| s.to_string()).collect();
     for f in figs.iter_mut() {
@@ -262,7 +237,12 @@ pub fn unique_files(figs: &mut [Figure]) {
 /// removed (while their content is still what rpr wrote); other files are left alone.
 /// Without `force`, a directory holding foreign files is refused (exit 2). `on_wait` is
 /// called if another run is writing the directory (this one then waits for it).
-pub fn write(dir: &Path, report: &Report, force: bool, on_wait: &mut dyn FnMut()) -> Result<Vec<String>> {
+pub(crate) fn write(
+    dir: &Path,
+    report: &Report,
+    force: bool,
+    on_wait: &mut dyn FnMut(),
+) -> Result<Vec<String>> {
     let mut files: Vec<(String, &[u8])> =
         report.figures.iter().map(|f| (f.file.clone(), f.svg.as_bytes())).collect();
     files.push(("summary.md".into(), report.summary_md.as_bytes()));
@@ -271,27 +251,8 @@ pub fn write(dir: &Path, report: &Report, force: bool, on_wait: &mut dyn FnMut()
     Ok(files.into_iter().map(|(n, _)| n).collect())
 }
 
-/// Checks that `dir` is a directory `rpr report` may write into: new, empty, or holding
-/// only rpr's files: its `.rpr-manifest` and `.rpr-lock`, the files the manifest lists whose
-/// content still has the hash it gives, and temporary files of an unfinished run the lock
-/// file records (see [`dir`]). Anything else is refused with [`CliError::BadArgument`] (exit
-/// 2) naming the directory and one foreign file; `--force` skips this check. A path that
-/// exists but is not a directory is refused too.
-///
-/// ```
-/// let dir = tempfile::tempdir().unwrap();
-/// rpr_cli::report::check_out_dir(dir.path()).unwrap(); // empty: fine
-/// std::fs::write(dir.path().join("thesis.tex"), "mine").unwrap();
-/// let e = rpr_cli::report::check_out_dir(dir.path()).unwrap_err();
-/// assert!(e.to_string().contains("thesis.tex") && e.to_string().contains("--force"), "{e}");
-/// assert_eq!(e.exit_code(), 2);
-/// ```
-pub fn check_out_dir(dir: &Path) -> Result<()> {
-    dir::check_with(dir, &mut || {})
-}
-
 /// Runs `rpr report`.
-pub fn run(ctx: &mut Ctx<'_>, args: &ReportArgs) -> Result<()> {
+pub(crate) fn run(ctx: &mut Ctx<'_>, args: &ReportArgs) -> Result<()> {
     let waiting = |dir: &Path| {
         format!("rpr report: {} is in use by another rpr report; waiting for it to finish\n", dir.display())
     };
@@ -324,4 +285,58 @@ pub fn run(ctx: &mut Ctx<'_>, args: &ReportArgs) -> Result<()> {
         msg.push_str(&format!("  {}: {} samples, t = {} .. {} s\n", d.name, d.len(), d.span().0, d.span().1));
     }
     ctx.err.write_all(msg.as_bytes()).map_err(CliError::output)
+}
+
+#[cfg(test)]
+mod out_dir_tests {
+    #[test]
+    fn a_foreign_file_is_refused_naming_it_and_force() {
+        let dir = tempfile::tempdir().unwrap();
+        super::dir::check_with(dir.path(), &mut || {}).unwrap(); // empty: fine
+        std::fs::write(dir.path().join("thesis.tex"), "mine").unwrap();
+        let e = super::dir::check_with(dir.path(), &mut || {}).unwrap_err();
+        assert!(e.to_string().contains("thesis.tex") && e.to_string().contains("--force"), "{e}");
+        assert_eq!(e.exit_code(), 2);
+    }
+}
+
+/// The examples that were doctests of items private to the crate.
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn unique_names() {
+        let mut n: Vec<String> = ["a", "pick", "a", "a-2", "a"].map(String::from).to_vec();
+        crate::report::unique_names(&mut n);
+        assert_eq!(n, ["a", "pick", "a-3", "a-2", "a-4"]);
+    }
+
+    #[test]
+    fn safe_file_name() {
+        use crate::report::safe_file_name;
+        assert_eq!(safe_file_name("fig09-q1-position.svg"), "fig09-q1-position.svg");
+        assert_eq!(safe_file_name("x-../../etc/j-position.svg"), "x-.._.._etc_j-position.svg");
+        assert_eq!(safe_file_name(".hidden\n.svg"), "_hidden_.svg");
+    }
+
+    #[test]
+    fn unique_files() {
+        use crate::report::{figures::Figure, unique_files};
+        let fig = |file: &str| Figure {
+            file: file.into(),
+            number: None,
+            title: String::new(),
+            caption: String::new(),
+            svg: String::new(),
+        };
+        let mut figs = vec![
+            fig("a-q1.svg"),
+            fig("a-q1.svg"),
+            fig("index.html"),
+            fig("x/../../y.svg"),
+            fig("a-q1-2.svg"),
+        ];
+        unique_files(&mut figs);
+        let names: Vec<&str> = figs.iter().map(|f| f.file.as_str()).collect();
+        assert_eq!(names, ["a-q1.svg", "a-q1-2.svg", "index-2.html", "x_.._.._y.svg", "a-q1-2-2.svg"]);
+    }
 }

@@ -1,6 +1,6 @@
 //! Scenarios to sampled motions: loading (rpr-traj), sampling (rpr-traj's streaming
 //! [`rpr_traj::Sampler`]: exact IK, qd = J^-1 xdot, qdd = J^-1 (xddot - Jdot qd), RNEA
-//! torques) and collecting the samples into [`MotionData`].
+//! torques) and collecting the samples into `MotionData`.
 
 use std::path::Path;
 
@@ -39,7 +39,7 @@ pub struct Loaded {
 }
 
 /// The report's three motions, built into the binary (configs/scenarios/*.toml).
-pub const BUILTIN: [(&str, &str); 3] = [
+pub(crate) const BUILTIN: [(&str, &str); 3] = [
     ("fk-sweep", include_str!("../../../../configs/scenarios/fk-sweep.toml")),
     ("ik-circle", include_str!("../../../../configs/scenarios/ik-circle.toml")),
     ("pick-place", include_str!("../../../../configs/scenarios/pick-place.toml")),
@@ -48,7 +48,7 @@ pub const BUILTIN: [(&str, &str); 3] = [
 /// Removes a top-level `robot = "..."` line, so a scenario runs on the robot given
 /// instead (the built-in scenarios name `../rpr.toml`, which need not exist beside the binary).
 /// The line is left empty so that line numbers in errors still match the file.
-pub fn strip_robot_line(text: &str) -> String {
+pub(crate) fn strip_robot_line(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     let mut top_level = true;
     for line in text.lines() {
@@ -70,7 +70,13 @@ pub fn strip_robot_line(text: &str) -> String {
 /// relative robot paths start from. With `force_robot` (the built-in motions, or the user
 /// gave `--robot`) the scenario runs on `robot` whatever file it names; otherwise on the
 /// robot file it names, or the built-in arm.
-pub fn load_str(text: &str, file: &str, base: &Path, robot: &Robot, force_robot: bool) -> Result<Loaded> {
+pub(crate) fn load_str(
+    text: &str,
+    file: &str,
+    base: &Path,
+    robot: &Robot,
+    force_robot: bool,
+) -> Result<Loaded> {
     let sc = if force_robot {
         rpr_traj::Scenario::from_toml_str_named(&strip_robot_line(text), file, base)
     } else {
@@ -109,7 +115,7 @@ pub fn load_file(
 /// Samples a loaded scenario in one streaming pass into [`MotionData`] (exact peaks, figure
 /// series decimated to what a figure shows, and the snapshot samples: bounded memory for
 /// any sample count, see [`super::data`]).
-pub fn collect(l: &Loaded) -> Result<MotionData> {
+pub(crate) fn collect(l: &Loaded) -> Result<MotionData> {
     let motion = &l.traj.motion;
     let mut breakpoints = vec![motion.start()];
     breakpoints.extend(motion.breakpoints());

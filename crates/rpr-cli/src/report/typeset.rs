@@ -38,15 +38,6 @@ use crate::svg::arm::subscript;
 /// A joint or quantity name as a symbol: a Greek letter name or one Latin letter, then
 /// digits (an optional `_` between), becomes the letter with a subscript; any other name is
 /// returned as it is (a joint called `shoulder` stays `shoulder`).
-///
-/// ```
-/// use rpr_cli::report::typeset::symbol;
-/// assert_eq!(symbol("theta1"), "θ₁");
-/// assert_eq!(symbol("d2"), "d₂");
-/// assert_eq!(symbol("q_10"), "q₁₀");
-/// assert_eq!(symbol("phi"), "φ");
-/// assert_eq!(symbol("shoulder"), "shoulder");
-/// ```
 pub fn symbol(name: &str) -> String {
     as_symbol(name).unwrap_or_else(|| name.to_string())
 }
@@ -68,13 +59,6 @@ fn as_symbol(name: &str) -> Option<String> {
 
 /// The time derivative of order 1 or 2 of a named joint variable: θ̇₁, d̈₂ (a dot or two
 /// over the letter); a name that is not a symbol becomes "d/dt name" or "d²/dt² name".
-///
-/// ```
-/// use rpr_cli::report::typeset::rate;
-/// assert_eq!(rate("theta1", 1), "θ\u{307}₁");
-/// assert_eq!(rate("d2", 2), "d\u{308}₂");
-/// assert_eq!(rate("elbow", 1), "d/dt elbow");
-/// ```
 pub fn rate(name: &str, order: usize) -> String {
     let mark = if order >= 2 { '\u{308}' } else { '\u{307}' };
     match as_symbol(name) {
@@ -89,11 +73,6 @@ pub fn rate(name: &str, order: usize) -> String {
 }
 
 /// A unit as printed: powers as superscripts ("rad/s^2" → "rad/s²", "kg m^2" → "kg m²").
-///
-/// ```
-/// assert_eq!(rpr_cli::report::typeset::unit("m/s^2"), "m/s²");
-/// assert_eq!(rpr_cli::report::typeset::unit("N m"), "N m");
-/// ```
 pub fn unit(u: &str) -> String {
     u.replace("^-1", "⁻¹").replace("^2", "²").replace("^3", "³")
 }
@@ -111,5 +90,33 @@ mod tests {
         assert_eq!(rate("q", 1), "q\u{307}");
         assert_eq!(rate("tau3", 2), "τ\u{308}₃");
         assert_eq!(subscript("x9"), "x₉");
+    }
+}
+
+/// The examples that were doctests of items private to the crate.
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn symbol() {
+        use crate::report::typeset::symbol;
+        assert_eq!(symbol("theta1"), "θ₁");
+        assert_eq!(symbol("d2"), "d₂");
+        assert_eq!(symbol("q_10"), "q₁₀");
+        assert_eq!(symbol("phi"), "φ");
+        assert_eq!(symbol("shoulder"), "shoulder");
+    }
+
+    #[test]
+    fn rate() {
+        use crate::report::typeset::rate;
+        assert_eq!(rate("theta1", 1), "θ\u{307}₁");
+        assert_eq!(rate("d2", 2), "d\u{308}₂");
+        assert_eq!(rate("elbow", 1), "d/dt elbow");
+    }
+
+    #[test]
+    fn unit() {
+        assert_eq!(crate::report::typeset::unit("m/s^2"), "m/s²");
+        assert_eq!(crate::report::typeset::unit("N m"), "N m");
     }
 }

@@ -120,10 +120,6 @@ fn xy(v: &Vector3<f64>) -> (f64, f64) {
 }
 
 /// Digits as Unicode subscripts ("12" → "₁₂"); other characters unchanged.
-///
-/// ```
-/// assert_eq!(rpr_cli::svg::arm::subscript("0,1"), "\u{2080},\u{2081}");
-/// ```
 pub fn subscript(s: &str) -> String {
     s.chars().map(|c| c.to_digit(10).and_then(|d| char::from_u32(0x2080 + d)).unwrap_or(c)).collect()
 }
@@ -320,5 +316,14 @@ mod tests {
     #[test]
     fn wrong_length_is_an_error() {
         assert!(geometry(&Robot::report_arm(), &[0.0]).is_err());
+    }
+}
+
+/// The examples that were doctests of items private to the crate.
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn subscript() {
+        assert_eq!(crate::svg::arm::subscript("0,1"), "\u{2080},\u{2081}");
     }
 }

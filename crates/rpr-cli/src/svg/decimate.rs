@@ -108,11 +108,13 @@ impl Decimator {
     }
 
     /// Points pushed so far.
+    #[cfg(test)]
     pub fn seen(&self) -> u64 {
         self.seen
     }
 
     /// True when points were dropped (more than [`KEEP_ALL`] were pushed).
+    #[cfg(test)]
     pub fn decimated(&self) -> bool {
         !self.columns.is_empty()
     }

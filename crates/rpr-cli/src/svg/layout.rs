@@ -1,22 +1,22 @@
 //! Text metrics, boxes and label placement for the SVG figures.
 //!
 //! The figures name `Helvetica, Arial, sans-serif`; browsers without Helvetica or
-//! Arial use a metric-compatible face (Liberation Sans on Linux). [`char_width`]
+//! Arial use a metric-compatible face (Liberation Sans on Linux). `char_width`
 //! holds those advance widths (em, from Liberation Sans Regular and Bold), and for
 //! the characters that face lacks (subscript digits, combining dots) the widths of
 //! the usual fallback, DejaVu Sans. A text box spans the font's ascent and descent
-//! ([`ASCENT`], [`DESCENT`]), as a browser's `getBBox` does.
+//! (`ASCENT`, `DESCENT`), as a browser's `getBBox` does.
 //!
-//! [`Placer`] places labels: it keeps the obstacles already drawn (boxes and
+//! `Placer` places labels: it keeps the obstacles already drawn (boxes and
 //! line segments, in pixels) and tries candidate positions around a label's point,
 //! nearest first, keeping the first free one. The writer records every box it
 //! placed ([`Placed`]), and the finished SVG carries them in its `<metadata>`, so a
 //! test can check the drawn geometry itself.
 
 /// Ascent above the baseline, em (the larger of Liberation Sans and DejaVu Sans).
-pub const ASCENT: f64 = 0.93;
+pub(crate) const ASCENT: f64 = 0.93;
 /// Descent below the baseline, em.
-pub const DESCENT: f64 = 0.24;
+pub(crate) const DESCENT: f64 = 0.24;
 
 const ASCII_REGULAR: [f64; 95] = [
     0.278, 0.278, 0.355, 0.556, 0.556, 0.889, 0.667, 0.191, 0.333, 0.333, 0.389, 0.584, 0.278, 0.333, 0.278,
@@ -44,13 +44,7 @@ fn combining(c: char) -> bool {
 
 /// The advance width of `c` in em (regular or bold). Characters outside the
 /// table count as 1 em, wider than any the figures use.
-///
-/// ```
-/// use rpr_cli::svg::layout::char_width;
-/// assert_eq!(char_width('m', false), 0.833);
-/// assert_eq!(char_width('\u{0307}', false), 0.0); // a combining dot
-/// ```
-pub fn char_width(c: char, bold: bool) -> f64 {
+pub(crate) fn char_width(c: char, bold: bool) -> f64 {
     let code = c as u32;
     if (32..127).contains(&code) {
         let i = (code - 32) as usize;
@@ -92,12 +86,7 @@ pub fn char_width(c: char, bold: bool) -> f64 {
 }
 
 /// The advance width of `s` at `size` px.
-///
-/// ```
-/// use rpr_cli::svg::layout::text_width;
-/// assert!((text_width("t (s)", 10.0, false) - 17.22).abs() < 1e-9);
-/// ```
-pub fn text_width(s: &str, size: f64, bold: bool) -> f64 {
+pub(crate) fn text_width(s: &str, size: f64, bold: bool) -> f64 {
     let chars: Vec<char> = s.chars().collect();
     let mut w = 0.0;
     for (k, &c) in chars.iter().enumerate() {
@@ -126,12 +115,12 @@ pub struct Rect {
 
 impl Rect {
     /// The box from its corners (in any order).
-    pub fn new(a: (f64, f64), b: (f64, f64)) -> Rect {
+    pub(crate) fn new(a: (f64, f64), b: (f64, f64)) -> Rect {
         Rect { x0: a.0.min(b.0), y0: a.1.min(b.1), x1: a.0.max(b.0), y1: a.1.max(b.1) }
     }
 
     /// A square of half-side `r` about `c`.
-    pub fn around(c: (f64, f64), r: f64) -> Rect {
+    pub(crate) fn around(c: (f64, f64), r: f64) -> Rect {
         Rect { x0: c.0 - r, y0: c.1 - r, x1: c.0 + r, y1: c.1 + r }
     }
 
@@ -141,12 +130,12 @@ impl Rect {
     }
 
     /// Width.
-    pub fn w(&self) -> f64 {
+    pub(crate) fn w(&self) -> f64 {
         self.x1 - self.x0
     }
 
     /// Height.
-    pub fn h(&self) -> f64 {
+    pub(crate) fn h(&self) -> f64 {
         self.y1 - self.y0
     }
 
@@ -166,14 +155,8 @@ impl Rect {
     }
 
     /// The point of the box's outline nearest to `p`.
-    pub fn nearest(&self, p: (f64, f64)) -> (f64, f64) {
+    pub(crate) fn nearest(&self, p: (f64, f64)) -> (f64, f64) {
         (p.0.clamp(self.x0, self.x1), p.1.clamp(self.y0, self.y1))
-    }
-
-    /// The four edges as segments.
-    pub fn edges(&self) -> [((f64, f64), (f64, f64)); 4] {
-        let (a, b, c, d) = ((self.x0, self.y0), (self.x1, self.y0), (self.x1, self.y1), (self.x0, self.y1));
-        [(a, b), (b, c), (c, d), (d, a)]
     }
 }
 
@@ -234,7 +217,7 @@ pub enum Kind {
 
 impl Kind {
     /// The one-letter code of the `<metadata>` record.
-    pub fn code(self) -> char {
+    pub(crate) fn code(self) -> char {
         match self {
             Kind::Text => 'T',
             Kind::Marker => 'M',
@@ -244,7 +227,7 @@ impl Kind {
     }
 
     /// The kind of a code.
-    pub fn from_code(c: char) -> Option<Kind> {
+    pub(crate) fn from_code(c: char) -> Option<Kind> {
         Some(match c {
             'T' => Kind::Text,
             'M' => Kind::Marker,
@@ -291,7 +274,7 @@ struct Seg {
 
 /// Label placement: obstacles drawn so far, and the region labels must stay in.
 #[derive(Debug, Clone)]
-pub struct Placer {
+pub(crate) struct Placer {
     /// Labels lie inside this box.
     pub area: Rect,
     rects: Vec<Rect>,
@@ -301,21 +284,21 @@ pub struct Placer {
 /// Distances (px) from a label's point at which candidates are tried, nearest first.
 const RINGS: [f64; 11] = [4.0, 9.0, 15.0, 22.0, 30.0, 40.0, 52.0, 66.0, 82.0, 100.0, 125.0];
 /// Beyond this distance a placed label gets a leader line to its point.
-pub const LEADER_FROM: f64 = 20.0;
+pub(crate) const LEADER_FROM: f64 = 20.0;
 
 impl Placer {
     /// No obstacles; labels inside `area`.
-    pub fn new(area: Rect) -> Placer {
+    pub(crate) fn new(area: Rect) -> Placer {
         Placer { area, rects: Vec::new(), segs: Vec::new() }
     }
 
     /// Adds a box obstacle.
-    pub fn add_rect(&mut self, r: Rect) {
+    pub(crate) fn add_rect(&mut self, r: Rect) {
         self.rects.push(r);
     }
 
     /// Adds a stroke of width `width` px from `a` to `b` (only the part inside the area counts).
-    pub fn add_segment(&mut self, a: (f64, f64), b: (f64, f64), width: f64) {
+    pub(crate) fn add_segment(&mut self, a: (f64, f64), b: (f64, f64), width: f64) {
         let grow = self.area.pad(width);
         if let Some((a, b)) = clip_segment(&grow, a, b) {
             self.segs.push(Seg { a, b, bbox: Rect::new(a, b).pad(width / 2.0 + 0.5) });
@@ -323,14 +306,14 @@ impl Placer {
     }
 
     /// Adds a polyline stroke.
-    pub fn add_polyline(&mut self, pts: &[(f64, f64)], width: f64) {
+    pub(crate) fn add_polyline(&mut self, pts: &[(f64, f64)], width: f64) {
         for w in pts.windows(2) {
             self.add_segment(w[0], w[1], width);
         }
     }
 
     /// True when `r` is inside the area and clear of every obstacle.
-    pub fn is_free(&self, r: &Rect) -> bool {
+    pub(crate) fn is_free(&self, r: &Rect) -> bool {
         self.area.contains(r)
             && !self.rects.iter().any(|o| o.overlaps(r))
             && !self.segs.iter().any(|s| s.bbox.overlaps(r) && seg_hits_padded(r, s))
@@ -340,7 +323,7 @@ impl Placer {
     /// `prefer` (unit vectors, pixel axes, y down) first at each distance, then 16
     /// directions around. Returns the box and whether it is far enough to need a leader
     /// line; `None` when no candidate within the largest ring is free.
-    pub fn place(&self, p: (f64, f64), w: f64, h: f64, prefer: &[(f64, f64)]) -> Option<(Rect, bool)> {
+    pub(crate) fn place(&self, p: (f64, f64), w: f64, h: f64, prefer: &[(f64, f64)]) -> Option<(Rect, bool)> {
         let mut dirs: Vec<(f64, f64)> = prefer.to_vec();
         for k in 0..16 {
             let a = std::f64::consts::TAU * k as f64 / 16.0;
@@ -363,7 +346,13 @@ impl Placer {
 
     /// The box placed with [`Placer::place`], or (when nothing is free) the first
     /// candidate moved inside the area.
-    pub fn place_or_nearest(&self, p: (f64, f64), w: f64, h: f64, prefer: &[(f64, f64)]) -> (Rect, bool) {
+    pub(crate) fn place_or_nearest(
+        &self,
+        p: (f64, f64),
+        w: f64,
+        h: f64,
+        prefer: &[(f64, f64)],
+    ) -> (Rect, bool) {
         self.place(p, w, h, prefer).unwrap_or_else(|| {
             let (ux, uy) = prefer.first().copied().unwrap_or((1.0, 0.0));
             let x0 = (p.0 + if ux < 0.0 { -w - 4.0 } else { 4.0 }).clamp(self.area.x0, self.area.x1 - w);
@@ -411,5 +400,22 @@ mod tests {
         // Nothing fits in a box smaller than the label.
         let small = Placer::new(Rect { x0: 0.0, y0: 0.0, x1: 10.0, y1: 10.0 });
         assert!(small.place((5.0, 5.0), 40.0, 12.0, &[]).is_none());
+    }
+}
+
+/// The examples that were doctests of items private to the crate.
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn char_width() {
+        use crate::svg::layout::char_width;
+        assert_eq!(char_width('m', false), 0.833);
+        assert_eq!(char_width('\u{0307}', false), 0.0); // a combining dot
+    }
+
+    #[test]
+    fn text_width() {
+        use crate::svg::layout::text_width;
+        assert!((text_width("t (s)", 10.0, false) - 17.22).abs() < 1e-9);
     }
 }

@@ -1,25 +1,21 @@
 //! A small SVG writer for rpr's figures: line plots with axes, ticks, units,
-//! titles, legends and limit lines ([`plot`]), drawings of an arm with its links,
-//! joints, frames and centres of mass ([`arm`]), and self-contained SMIL
-//! animations ([`plot::Animation`]). No fonts, no system libraries: the output
+//! titles, legends and limit lines (`plot`), drawings of an arm with its links,
+//! joints, frames and centres of mass (`arm`), and self-contained SMIL
+//! animations (`plot::Animation`). No fonts, no system libraries: the output
 //! is plain SVG 1.1 text that every browser shows.
 
-pub mod arm;
-pub mod decimate;
+pub(crate) mod arm;
+pub(crate) mod decimate;
 mod draw;
 pub mod layout;
-pub mod plot;
+pub(crate) mod plot;
 
 use std::fmt::Write as _;
 
 use layout::{Kind, Placed, Rect};
 
 /// Escapes text for XML content and attribute values.
-///
-/// ```
-/// assert_eq!(rpr_cli::svg::esc("a<b & \"c\""), "a&lt;b &amp; &quot;c&quot;");
-/// ```
-pub fn esc(s: &str) -> String {
+pub(crate) fn esc(s: &str) -> String {
     let mut o = String::with_capacity(s.len());
     for c in s.chars() {
         match c {
@@ -35,13 +31,13 @@ pub fn esc(s: &str) -> String {
 }
 
 /// The series colours, in order (colour-blind-safe Okabe–Ito palette, then greys).
-pub const PALETTE: [&str; 8] =
+pub(crate) const PALETTE: [&str; 8] =
     ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#999999"];
 
 /// An SVG document being written: a fixed pixel size, a body of elements, and the
 /// boxes of the texts, markers, legends and plot frame placed so far.
 #[derive(Debug, Clone)]
-pub struct Svg {
+pub(crate) struct Svg {
     width: f64,
     height: f64,
     body: String,
@@ -57,28 +53,23 @@ pub(crate) fn px(x: f64) -> String {
 
 impl Svg {
     /// An empty document of `width` x `height` pixels.
-    pub fn new(width: f64, height: f64) -> Svg {
+    pub(crate) fn new(width: f64, height: f64) -> Svg {
         Svg { width, height, body: String::new(), placed: Vec::new() }
     }
 
     /// Records a box (a marker, a legend, the plot frame) in the layout record.
-    pub fn mark(&mut self, kind: Kind, rect: Rect) {
+    pub(crate) fn mark(&mut self, kind: Kind, rect: Rect) {
         self.placed.push(Placed { kind, rect });
     }
 
-    /// The boxes placed so far.
-    pub fn placed(&self) -> &[Placed] {
-        &self.placed
-    }
-
     /// Appends raw SVG markup (the caller escapes text).
-    pub fn raw(&mut self, markup: &str) {
+    pub(crate) fn raw(&mut self, markup: &str) {
         self.body.push_str(markup);
         self.body.push('\n');
     }
 
     /// A straight line.
-    pub fn line(&mut self, a: (f64, f64), b: (f64, f64), stroke: &str, width: f64, extra: &str) {
+    pub(crate) fn line(&mut self, a: (f64, f64), b: (f64, f64), stroke: &str, width: f64, extra: &str) {
         let _ = writeln!(
             self.body,
             r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{stroke}" stroke-width="{}" {extra}/>"#,
@@ -91,7 +82,7 @@ impl Svg {
     }
 
     /// A circle.
-    pub fn circle(&mut self, c: (f64, f64), r: f64, fill: &str, stroke: &str, extra: &str) {
+    pub(crate) fn circle(&mut self, c: (f64, f64), r: f64, fill: &str, stroke: &str, extra: &str) {
         let _ = writeln!(
             self.body,
             r#"<circle cx="{}" cy="{}" r="{}" fill="{fill}" stroke="{stroke}" {extra}/>"#,
@@ -102,7 +93,7 @@ impl Svg {
     }
 
     /// A rectangle from its top-left corner.
-    pub fn rect(&mut self, (x, y, w, h): (f64, f64, f64, f64), fill: &str, stroke: &str, extra: &str) {
+    pub(crate) fn rect(&mut self, (x, y, w, h): (f64, f64, f64, f64), fill: &str, stroke: &str, extra: &str) {
         let _ = writeln!(
             self.body,
             r#"<rect x="{}" y="{}" width="{}" height="{}" fill="{fill}" stroke="{stroke}" {extra}/>"#,
@@ -115,7 +106,15 @@ impl Svg {
 
     /// Text at a point; `anchor` is `start`, `middle` or `end`; `rotate` in degrees. Its
     /// box ([`layout::text_rect`]; bold when `extra` says so) goes in the layout record.
-    pub fn text(&mut self, at: (f64, f64), s: &str, size: f64, anchor: &str, rotate: f64, extra: &str) {
+    pub(crate) fn text(
+        &mut self,
+        at: (f64, f64),
+        s: &str,
+        size: f64,
+        anchor: &str,
+        rotate: f64,
+        extra: &str,
+    ) {
         let bold = extra.contains(r#"font-weight="bold""#);
         self.mark(Kind::Text, layout::text_rect(at, s, size, anchor, rotate, bold));
         let transform = if rotate != 0.0 {
@@ -136,7 +135,7 @@ impl Svg {
     /// The finished document (with an XML declaration and a white background). Its
     /// `<metadata id="rpr-layout">` lists the placed boxes, one `K x0 y0 x1 y1` a line
     /// (K: [`layout::Kind::code`]; read back by [`layout::parse_record`]).
-    pub fn finish(self, title: &str) -> String {
+    pub(crate) fn finish(self, title: &str) -> String {
         let mut s = String::with_capacity(self.body.len() + 400);
         let _ = writeln!(s, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
         let _ = writeln!(
@@ -161,5 +160,14 @@ impl Svg {
         s.push_str(&self.body);
         s.push_str("</svg>\n");
         s
+    }
+}
+
+/// The examples that were doctests of items private to the crate.
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn esc() {
+        assert_eq!(crate::svg::esc("a<b & \"c\""), "a&lt;b &amp; &quot;c&quot;");
     }
 }

@@ -932,10 +932,6 @@ fn readouts(a: &Animation) -> Vec<(String, f64, f64)> {
 
 /// "Nice" tick positions (steps of 1, 2 or 5 times a power of ten) covering `[lo, hi]`,
 /// about `target` of them, all inside the range.
-///
-/// ```
-/// assert_eq!(rpr_cli::svg::plot::ticks(0.0, 2.0, 5), vec![0.0, 0.5, 1.0, 1.5, 2.0]);
-/// ```
 pub fn ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
     if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
         return vec![lo];
@@ -1042,5 +1038,14 @@ mod tests {
             .series(Series::new("empty", vec![]));
         let s = p.to_svg();
         assert!(!s.contains("NaN") && !s.contains("inf"), "{s}");
+    }
+}
+
+/// The examples that were doctests of items private to the crate.
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn ticks() {
+        assert_eq!(crate::svg::plot::ticks(0.0, 2.0, 5), vec![0.0, 0.5, 1.0, 1.5, 2.0]);
     }
 }
