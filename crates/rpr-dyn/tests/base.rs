@@ -10,12 +10,10 @@ fn puma() -> Robot {
     Robot::from_toml_str_named(include_str!("../../../configs/puma560.toml"), "configs/puma560.toml").unwrap()
 }
 
+/// Numbers in [-1, 1) from the shared test generator, seeded with `seed`.
 fn lcg(seed: u64) -> impl FnMut() -> f64 {
-    let mut s = seed;
-    move || {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
+    let mut g = rpr_dh::test_rng::Lcg(seed);
+    move || g.symmetric()
 }
 
 /// `Y_b beta = Y pi = tau` at fresh states (not those the base parameters came from).
