@@ -124,7 +124,9 @@ def main():
     for root in args.paths:
         walk = [(root, [], [root])] if os.path.isfile(root) else os.walk(root)
         for d, dirs, files in walk:
-            dirs[:] = [x for x in dirs if x not in ("target", ".git")]
+            # benches/generated: machine output of `rpr derive` (README, length rule)
+            dirs[:] = [x for x in dirs if x not in ("target", ".git")
+                       and not (x == "generated" and os.path.basename(d) == "benches")]
             for name in files:
                 if name.endswith(".rs"):
                     p = name if os.path.isfile(root) else os.path.join(d, name)

@@ -146,7 +146,8 @@ fn six_and_seven_joint_arms_get_the_newton_euler_form() {
         let (code, out, _) = run(&["--robot", &path, "derive", "--format", "markdown"]);
         assert_eq!(code, 0);
         assert!(out.contains("Newton–Euler") && out.contains(r"\tau_{1} &="), "{out}");
-        assert!(out.contains("not given by the Newton–Euler form: fk, C"));
+        assert!(out.contains("not given by the Newton–Euler form: fk (use"), "{out}");
+        assert!(out.contains("C_{12} &="), "the Coriolis matrix is given");
         let (code, out, _) = run(&["--robot", &path, "derive", "--format", "rust"]);
         assert_eq!(code, 0);
         assert!(out.contains("pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF]"));
@@ -162,4 +163,56 @@ fn six_and_seven_joint_arms_get_the_newton_euler_form() {
     let (code, out, _) = run(&["derive", "--form", "newton-euler", "--what", "G", "--format", "json"]);
     assert_eq!(code, 0);
     assert!(out.contains("newton-euler"));
+}
+
+/// The Newton–Euler form's C in JSON (the velocity terms' sequence and its derivatives),
+/// evaluated by the grammar's own reader, equals rpr-dyn's Christoffel Coriolis matrix.
+#[test]
+fn newton_euler_json_gives_the_coriolis_matrix() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/puma560.toml");
+    let robot = rpr_dh::Robot::from_toml_file(path).unwrap();
+    for numeric in [false, true] {
+        let mut args =
+            vec!["--robot", path, "derive", "--form", "newton-euler", "--what", "C", "--format", "json"];
+        if numeric {
+            args.push("--numeric");
+        }
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert!(v.get("note").is_none(), "C is given: {}", v["note"]);
+        let q = [0.3, -0.7, 1.1, 0.4, -1.3, 0.9];
+        let qd = [0.5, 1.2, -0.8, 2.0, -0.4, 1.5];
+        let mut vars = std::collections::HashMap::new();
+        if let Some(params) = v["parameters"].as_object() {
+            for (name, p) in params {
+                vars.insert(name.clone(), p["value"].as_f64().unwrap());
+            }
+        }
+        for i in 0..6 {
+            vars.insert(format!("q{}", i + 1), q[i]);
+            vars.insert(format!("qd{}", i + 1), qd[i]);
+        }
+        let eval = |text: &str, vars: &std::collections::HashMap<String, f64>| {
+            let ast = rpr_sym::parse(text).unwrap_or_else(|e| panic!("{text}: {e}"));
+            rpr_sym::parse::eval(&ast, &|n| vars.get(n).copied()).unwrap()
+        };
+        for item in v["C"]["intermediates"].as_array().unwrap() {
+            let x = eval(item["expr"].as_str().unwrap(), &vars);
+            vars.insert(item["name"].as_str().unwrap().to_string(), x);
+        }
+        let c = rpr_dyn::coriolis_matrix_alloc(&robot, &q, &qd).unwrap();
+        let rows = v["C"]["values"].as_array().unwrap();
+        assert_eq!(rows.len(), 6);
+        for (i, row) in rows.iter().enumerate() {
+            for (j, e) in row.as_array().unwrap().iter().enumerate() {
+                let x = eval(e.as_str().unwrap(), &vars);
+                assert!(
+                    (x - c[(i, j)]).abs() <= 1e-10 * c.abs().max().max(1.0),
+                    "C{i}{j}: {x} vs {}",
+                    c[(i, j)]
+                );
+            }
+        }
+    }
 }

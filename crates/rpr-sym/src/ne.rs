@@ -21,7 +21,12 @@
 //!
 //! with `vd_root = −g` (gravity enters as a base acceleration), `MS_i = m_i c_i` the first
 //! moment and `J_i = I_i + m_i (|c_i|² 1 − c_i c_iᵀ)` the inertia about the frame origin
-//! (both parameter-only; [`NeForm::param_only`] marks them). Every scalar is built with
+//! (both parameter-only; [`NeForm::param_only`] marks them). These are then grouped as
+//! Khalil & Kleinfinger do (an exact rewriting that leaves `tau` unchanged): for a revolute
+//! joint `i` the mass, the first moment along `z_i` and the part `YY_i diag(1, 1, 0)` of the
+//! inertia, which `q_i` does not move, are carried into link `i − 1`; for a prismatic joint
+//! the inertia is; what is moved away is an exact zero in link `i` (named grouped constants
+//! `MR`, `MSR`, `JR` when the parameters are symbolic; [`NeForm::with_grouping`]). Every scalar is built with
 //! zero and one folded: a product with an exact zero vanishes, a factor exactly one is not
 //! written, an entry that is a single (possibly negated) variable is not given a name.
 //! A sum is named before it is multiplied (no expansion), equal right-hand sides share one
@@ -173,7 +178,8 @@ pub struct NeForm {
     pub exprs: Vec<Lin>,
     /// True where the right-hand side depends on parameters only (a constant per robot).
     pub param_only: Vec<bool>,
-    /// The joint torques (forces for prismatic joints).
+    /// The outputs: the joint torques (forces for prismatic joints), or, for
+    /// [`NeForm::coriolis`], the entries of C row by row.
     pub tau: Vec<Lin>,
     /// Parameter names, for printing.
     params: Vec<String>,
@@ -334,209 +340,362 @@ impl Builder {
     }
 }
 
-impl NeForm {
-    /// The form of `robot`'s `tau(q, qd, qdd)` with the inputs `inputs` kept; parameters
-    /// symbolic, or substituted by their values when `numeric`.
-    pub fn new(robot: &SymRobot, inputs: Inputs, numeric: bool) -> NeForm {
-        let n = robot.dof();
-        let params: Vec<String> = robot.params.list.iter().map(|p| p.name.clone()).collect();
-        let mut b = Builder {
+/// A link's inertial parameters in its joint's axis frame: the mass `m`, the first moment
+/// `MS = m c` and the inertia `J` about the frame origin (symmetric, both triangles filled).
+#[derive(Debug, Clone, Default)]
+struct Inertial {
+    m: Lin,
+    ms: V3,
+    j: [[Lin; 3]; 3],
+}
+
+impl Inertial {
+    fn add(&mut self, o: &Inertial) {
+        self.m = self.m.add(&o.m);
+        for a in 0..3 {
+            self.ms[a] = self.ms[a].add(&o.ms[a]);
+            for c in 0..3 {
+                self.j[a][c] = self.j[a][c].add(&o.j[a][c]);
+            }
+        }
+    }
+}
+
+/// The constant part `K_i = post_{i−1} · pre_i` of joint `i`'s transform between axis
+/// frames (`T = K_i · Motion_i(q_i)`).
+struct Frame {
+    r: [[Lin; 3]; 3],
+    p: V3,
+}
+
+impl Builder {
+    fn start(robot: &SymRobot, numeric: bool, params: &[String]) -> Builder {
+        Builder {
             names: Vec::new(),
             exprs: Vec::new(),
             param_only: Vec::new(),
             cse: HashMap::new(),
             numeric: numeric.then(|| robot.params.list.iter().map(|p| p.value).collect()),
-            taken: params.clone(),
+            taken: params.to_vec(),
             counter: 0,
-        };
-        // Constant link parameters in the axis frames.
-        let mut ms: Vec<V3> = Vec::with_capacity(n);
-        let mut jj: Vec<[[Lin; 3]; 3]> = Vec::with_capacity(n);
-        let mut mass: Vec<Lin> = Vec::with_capacity(n);
+        }
+    }
+
+    /// `r i0 rᵀ` (symmetric: the lower triangle mirrors the upper).
+    fn rotate_inertia(&mut self, r: &[[Lin; 3]; 3], i0: &[[Lin; 3]; 3]) -> [[Lin; 3]; 3] {
+        let mut ir: [[Lin; 3]; 3] = Default::default();
+        for a in 0..3 {
+            for c in a..3 {
+                let mut s = Lin::zero();
+                for x in 0..3 {
+                    for y in 0..3 {
+                        let t = self.mul(&r[a][x], &i0[x][y]);
+                        s = s.add(&self.mul(&t, &r[c][y]));
+                    }
+                }
+                ir[a][c] = s.clone();
+                ir[c][a] = s;
+            }
+        }
+        ir
+    }
+
+    /// The constant parts of the joint transforms.
+    fn frames(&mut self, robot: &SymRobot) -> Vec<Frame> {
+        (0..robot.dof())
+            .map(|i| {
+                let prev = if i == 0 { &robot.base } else { &robot.joints[i - 1].post };
+                let k: SymTransform = prev.mul(&robot.joints[i].pre);
+                Frame {
+                    r: std::array::from_fn(|a| std::array::from_fn(|c| self.poly(&k.r[a][c]))),
+                    p: std::array::from_fn(|a| self.poly(&k.p[a])),
+                }
+            })
+            .collect()
+    }
+
+    /// Each link's mass, first moment and inertia about the origin, in its axis frame:
+    /// `c = post · com`, `MS = m c`, `J = r I rᵀ + m (|c|² 1 − c cᵀ)`.
+    fn inertials(&mut self, robot: &SymRobot) -> Vec<Inertial> {
+        let mut out = Vec::with_capacity(robot.dof());
         for (i, j) in robot.joints.iter().enumerate() {
             let l = i + 1;
             let post = &j.post;
-            let r: [[Lin; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|c| b.poly(&post.r[a][c])));
-            let m = b.poly(&j.mass);
-            let m = b.name(m, &format!("m{l}"));
-            let com0: V3 = std::array::from_fn(|a| b.poly(&j.com[a]));
-            let rc = b.rot(&r, &com0, false);
-            let com: V3 = std::array::from_fn(|a| rc[a].add(&b.poly(&post.p[a])));
-            let com = b.named3(com, &format!("rc{l}"));
-            let msv: [Lin; 3] = std::array::from_fn(|a| b.mul(&m, &com[a]));
-            let msv = b.named3(msv, &format!("MS{l}"));
-            // r I rᵀ
+            let r: [[Lin; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|c| self.poly(&post.r[a][c])));
+            let m = self.poly(&j.mass);
+            let m = self.name(m, &format!("m{l}"));
+            let com0: V3 = std::array::from_fn(|a| self.poly(&j.com[a]));
+            let rc = self.rot(&r, &com0, false);
+            let com: V3 = std::array::from_fn(|a| rc[a].add(&self.poly(&post.p[a])));
+            let com = self.named3(com, &format!("rc{l}"));
+            let msv: [Lin; 3] = std::array::from_fn(|a| self.mul(&m, &com[a]));
+            let ms = self.named3(msv, &format!("MS{l}"));
             let i0: [[Lin; 3]; 3] =
-                std::array::from_fn(|a| std::array::from_fn(|c| b.poly(&j.inertia[a][c])));
-            let mut ir: [[Lin; 3]; 3] = Default::default();
+                std::array::from_fn(|a| std::array::from_fn(|c| self.poly(&j.inertia[a][c])));
+            let mut jj = self.rotate_inertia(&r, &i0);
             for a in 0..3 {
                 for c in a..3 {
-                    let mut s = Lin::zero();
-                    for x in 0..3 {
-                        for y in 0..3 {
-                            let t = b.mul(&r[a][x], &i0[x][y]);
-                            s = s.add(&b.mul(&t, &r[c][y]));
-                        }
-                    }
                     // + m (|c|² δ − c cᵀ)
+                    let mut s = jj[a][c].clone();
                     if a == c {
-                        for x in 0..3 {
-                            if x != a {
-                                let t = b.mul(&com[x], &msv[x]);
-                                s = s.add(&t);
-                            }
+                        for x in (0..3).filter(|&x| x != a) {
+                            s = s.add(&self.mul(&com[x], &ms[x]));
                         }
                     } else {
-                        let t = b.mul(&com[a], &msv[c]);
-                        s = s.sub(&t);
+                        s = s.sub(&self.mul(&com[a], &ms[c]));
                     }
-                    let name = format!("J{l}{}{}", AXES[a], AXES[c]);
-                    ir[a][c] = b.name(s, &name);
-                    ir[c][a] = ir[a][c].clone();
+                    jj[a][c] = self.name(s, &format!("J{l}{}{}", AXES[a], AXES[c]));
+                    jj[c][a] = jj[a][c].clone();
                 }
             }
-            ms.push(msv);
-            jj.push(ir);
-            mass.push(m);
+            out.push(Inertial { m, ms, j: jj });
         }
-        // Joint transforms between axis frames: K_i · Motion_i, K_i = post_{i−1} · pre_i.
+        out
+    }
+
+    /// Khalil's grouping of the inertial parameters (Khalil & Kleinfinger 1987; Khalil &
+    /// Dombre, *Modeling, identification and control of robots*, §12.3), from the last link
+    /// down, an exact rewriting of the parameters that leaves every `tau` unchanged:
+    ///
+    /// - revolute joint `i`: the part of link `i` that a rotation about `z_i` leaves alone,
+    ///   the mass `MR_i` at the origin, the first moment `MSR_i,z` along `z_i` and the
+    ///   inertia `JR_i,yy · diag(1, 1, 0)`, moves with link `i − 1` whatever `q_i` is; it is
+    ///   carried into link `i − 1` by the constant `K_i = (R, p)` (with `z = R e_z`,
+    ///   `h = MSR_i,z z`: `m += MR_i`, `MS += h + MR_i p`, `J += JR_i,yy (1 − z zᵀ) +
+    ///   2 (p·h) 1 − p hᵀ − h pᵀ + MR_i (|p|² 1 − p pᵀ)`), and link `i` keeps
+    ///   `JR_i,xx = XX − YY`, the products of inertia, `MSR_i,x`, `MSR_i,y`, `ZZ`;
+    /// - prismatic joint `i`: link `i` turns with link `i − 1`, so its inertia about its
+    ///   origin moves there whole, `J_{i−1} += R J_i Rᵀ` (no mass, no first moment: no
+    ///   parallel-axis term), and link `i` keeps its mass and first moment.
+    ///
+    /// Link 1's share goes to the fixed base and drops out. Everything moved away is an
+    /// exact zero, so the recursion folds its terms away.
+    fn group(&mut self, robot: &SymRobot, frames: &[Frame], links: &mut [Inertial]) {
+        for i in (0..robot.dof()).rev() {
+            let l = i + 1;
+            let link = &mut links[i];
+            let sub = match robot.joints[i].kind {
+                JointKind::Revolute => {
+                    let m = self.name(std::mem::take(&mut link.m), &format!("MR{l}"));
+                    let mz = self.name(std::mem::take(&mut link.ms[2]), &format!("MSR{l}z"));
+                    let yy = self.name(std::mem::take(&mut link.j[1][1]), &format!("JR{l}yy"));
+                    let xx = link.j[0][0].sub(&yy);
+                    link.j[0][0] = self.name(xx, &format!("JR{l}xx"));
+                    for a in 0..2 {
+                        link.ms[a] = self.name(link.ms[a].clone(), &format!("MSR{l}{}", AXES[a]));
+                    }
+                    for (a, c) in [(0, 1), (0, 2), (1, 2), (2, 2)] {
+                        let e = self.name(link.j[a][c].clone(), &format!("JR{l}{}{}", AXES[a], AXES[c]));
+                        link.j[a][c] = e.clone();
+                        link.j[c][a] = e;
+                    }
+                    self.revolute_share(&frames[i], &m, &mz, &yy)
+                }
+                JointKind::Prismatic => {
+                    let mut j: [[Lin; 3]; 3] = Default::default();
+                    for a in 0..3 {
+                        for c in a..3 {
+                            let e = link.j[a][c].clone();
+                            j[a][c] = self.name(e, &format!("JR{l}{}{}", AXES[a], AXES[c]));
+                            j[c][a] = j[a][c].clone();
+                        }
+                    }
+                    link.j = Default::default();
+                    Inertial { j: self.rotate_inertia(&frames[i].r, &j), ..Inertial::default() }
+                }
+            };
+            if i > 0 {
+                links[i - 1].add(&sub);
+            }
+        }
+    }
+
+    /// The revolute share of link `i` (mass `m` at the origin, first moment `mz` along z,
+    /// inertia `yy · diag(1, 1, 0)`) in the axis frame of joint `i − 1`, through `k`.
+    fn revolute_share(&mut self, k: &Frame, m: &Lin, mz: &Lin, yy: &Lin) -> Inertial {
+        let z: V3 = std::array::from_fn(|a| k.r[a][2].clone());
+        let p = &k.p;
+        let h: V3 = std::array::from_fn(|a| self.mul(mz, &z[a]));
+        let ms: V3 = std::array::from_fn(|a| h[a].add(&self.mul(m, &p[a])));
+        let mut j: [[Lin; 3]; 3] = Default::default();
+        for a in 0..3 {
+            for c in a..3 {
+                let zz = self.mul(&z[a], &z[c]);
+                let mut s =
+                    if a == c { Lin::constant(Coef::ONE).sub(&zz) } else { zz.scale(Coef::MINUS_ONE) };
+                s = self.mul(yy, &s);
+                if a == c {
+                    for x in (0..3).filter(|&x| x != a) {
+                        let two_h = h[x].scale(Coef::int(2));
+                        s = s.add(&self.mul(&p[x], &two_h));
+                        let pp = self.mul(&p[x], &p[x]);
+                        s = s.add(&self.mul(m, &pp));
+                    }
+                } else {
+                    s = s.sub(&self.mul(&p[a], &h[c])).sub(&self.mul(&h[a], &p[c]));
+                    let pp = self.mul(&p[a], &p[c]);
+                    s = s.sub(&self.mul(m, &pp));
+                }
+                j[a][c] = s.clone();
+                j[c][a] = s;
+            }
+        }
+        Inertial { m: m.clone(), ms, j }
+    }
+
+    /// The joint rotations and translations between axis frames, `K_i · Motion_i`, named.
+    fn joint_transforms(&mut self, robot: &SymRobot, frames: &[Frame]) -> (Vec<[[Lin; 3]; 3]>, Vec<V3>) {
+        let n = robot.dof();
         let mut rots: Vec<[[Lin; 3]; 3]> = Vec::with_capacity(n);
         let mut ps: Vec<V3> = Vec::with_capacity(n);
-        for i in 0..n {
-            let prev = if i == 0 { &robot.base } else { &robot.joints[i - 1].post };
-            let k: SymTransform = prev.mul(&robot.joints[i].pre);
-            let kr: [[Lin; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|c| b.poly(&k.r[a][c])));
-            let mut p: V3 = std::array::from_fn(|a| b.poly(&k.p[a]));
+        for (i, k) in frames.iter().enumerate() {
+            let kr = &k.r;
+            let mut p = k.p.clone();
             let mut r = kr.clone();
             match robot.joints[i].kind {
                 JointKind::Revolute => {
                     let (s, c) =
                         (Lin::sym(Sym::Var(Var::Sin(i as u32))), Lin::sym(Sym::Var(Var::Cos(i as u32))));
                     for a in 0..3 {
-                        let x = b.mul(&kr[a][0], &c).add(&b.mul(&kr[a][1], &s));
-                        let y = b.mul(&kr[a][1], &c).sub(&b.mul(&kr[a][0], &s));
-                        r[a][0] = b.name(x, &format!("R{}{}x", i + 1, AXES[a]));
-                        r[a][1] = b.name(y, &format!("R{}{}y", i + 1, AXES[a]));
+                        let x = self.mul(&kr[a][0], &c).add(&self.mul(&kr[a][1], &s));
+                        let y = self.mul(&kr[a][1], &c).sub(&self.mul(&kr[a][0], &s));
+                        r[a][0] = self.name(x, &format!("R{}{}x", i + 1, AXES[a]));
+                        r[a][1] = self.name(y, &format!("R{}{}y", i + 1, AXES[a]));
                     }
                 }
                 JointKind::Prismatic => {
                     let q = Lin::sym(Sym::Var(Var::Pos(i as u32)));
                     for a in 0..3 {
-                        p[a] = p[a].add(&b.mul(&kr[a][2], &q));
+                        p[a] = p[a].add(&self.mul(&kr[a][2], &q));
                     }
                 }
             }
-            let p = b.named3(p, &format!("p{}", i + 1));
+            let p = self.named3(p, &format!("p{}", i + 1));
             rots.push(r);
             ps.push(p);
         }
-        // Forward recursion.
+        (rots, ps)
+    }
+
+    /// `U = [wd]× + [w]×²`, named `U{l}ab`.
+    fn u_matrix(&mut self, w: &V3, wd: &V3, l: usize) -> [[Lin; 3]; 3] {
+        let mut u: [[Lin; 3]; 3] = Default::default();
+        for a in 0..3 {
+            for c in 0..3 {
+                let mut s = Lin::zero();
+                if a == c {
+                    for x in (0..3).filter(|&x| x != a) {
+                        s = s.sub(&self.mul(&w[x], &w[x]));
+                    }
+                } else {
+                    s = self.mul(&w[a], &w[c]);
+                    let k = 3 - a - c;
+                    let sign = if (c + 3 - a) % 3 == 1 { Coef::MINUS_ONE } else { Coef::ONE };
+                    s = s.add(&wd[k].scale(sign));
+                }
+                u[a][c] = self.name(s, &format!("U{l}{}{}", AXES[a], AXES[c]));
+            }
+        }
+        u
+    }
+
+    /// The forward recursion: per link, `(vd_i, F_i, N_i)`.
+    fn forward(
+        &mut self,
+        robot: &SymRobot,
+        inputs: Inputs,
+        rots: &[[[Lin; 3]; 3]],
+        ps: &[V3],
+        links: &[Inertial],
+    ) -> Vec<[V3; 3]> {
         let mut w: V3 = Default::default();
         let mut wd: V3 = Default::default();
         let mut vd: V3 = if inputs.gravity {
-            std::array::from_fn(|a| {
-                let g = b.poly(&robot.gravity[a]);
-                g.scale(Coef::MINUS_ONE)
-            })
+            std::array::from_fn(|a| self.poly(&robot.gravity[a]).scale(Coef::MINUS_ONE))
         } else {
             Default::default()
         };
         let mut u: [[Lin; 3]; 3] = Default::default();
-        let mut vds: Vec<V3> = Vec::with_capacity(n);
-        let mut fs: Vec<V3> = Vec::with_capacity(n);
-        let mut ns: Vec<V3> = Vec::with_capacity(n);
-        for i in 0..n {
+        let mut out = Vec::with_capacity(robot.dof());
+        for (i, (r, link)) in rots.iter().zip(links).enumerate() {
             let l = i + 1;
-            let r = &rots[i].clone();
             let qd = if inputs.qd { Lin::sym(Sym::Var(Var::Vel(i as u32))) } else { Lin::zero() };
             let qdd = if inputs.qdd { Lin::sym(Sym::Var(Var::Acc(i as u32))) } else { Lin::zero() };
             // vd_i = Rᵀ (vd + U p)
-            let up = b.rot(&u, &ps[i], false);
+            let up = self.rot(&u, &ps[i], false);
             let base: V3 = std::array::from_fn(|a| vd[a].add(&up[a]));
-            let base = b.named3(base, &format!("vp{l}"));
-            let mut vdn = b.rot(r, &base, true);
-            let wj = b.rot(r, &w, true);
-            let wj = b.named3(wj, &format!("wj{l}"));
-            let wdr = b.rot(r, &wd, true);
-            match robot.joints[i].kind {
-                JointKind::Revolute => {
-                    w = [wj[0].clone(), wj[1].clone(), wj[2].add(&qd)];
-                    let x = wdr[0].add(&b.mul(&qd, &wj[1]));
-                    let y = wdr[1].sub(&b.mul(&qd, &wj[0]));
-                    wd = [x, y, wdr[2].add(&qdd)];
-                }
-                JointKind::Prismatic => {
-                    w = wj.clone();
-                    wd = wdr;
-                }
+            let base = self.named3(base, &format!("vp{l}"));
+            let mut vdn = self.rot(r, &base, true);
+            let wj = self.rot(r, &w, true);
+            let wj = self.named3(wj, &format!("wj{l}"));
+            let wdr = self.rot(r, &wd, true);
+            let prismatic = robot.joints[i].kind == JointKind::Prismatic;
+            if prismatic {
+                w = wj;
+                wd = wdr;
+            } else {
+                w = [wj[0].clone(), wj[1].clone(), wj[2].add(&qd)];
+                let x = wdr[0].add(&self.mul(&qd, &wj[1]));
+                let y = wdr[1].sub(&self.mul(&qd, &wj[0]));
+                wd = [x, y, wdr[2].add(&qdd)];
             }
-            w = b.named3(w, &format!("w{l}"));
-            wd = b.named3(wd, &format!("wd{l}"));
-            if robot.joints[i].kind == JointKind::Prismatic {
+            w = self.named3(w, &format!("w{l}"));
+            wd = self.named3(wd, &format!("wd{l}"));
+            if prismatic {
                 // + 2 w × (qd z) + qdd z
                 let two_qd = qd.scale(Coef::int(2));
-                vdn[0] = vdn[0].add(&b.mul(&w[1], &two_qd));
-                vdn[1] = vdn[1].sub(&b.mul(&w[0], &two_qd));
+                vdn[0] = vdn[0].add(&self.mul(&w[1], &two_qd));
+                vdn[1] = vdn[1].sub(&self.mul(&w[0], &two_qd));
                 vdn[2] = vdn[2].add(&qdd);
             }
-            vd = b.named3(vdn, &format!("vd{l}"));
-            // U = [wd]× + [w]×²
-            for a in 0..3 {
-                for c in 0..3 {
-                    let mut s = Lin::zero();
-                    if a == c {
-                        for x in 0..3 {
-                            if x != a {
-                                s = s.sub(&b.mul(&w[x], &w[x]));
-                            }
-                        }
-                    } else {
-                        s = b.mul(&w[a], &w[c]);
-                        let k = 3 - a - c;
-                        let sign = if (c + 3 - a) % 3 == 1 { Coef::MINUS_ONE } else { Coef::ONE };
-                        s = s.add(&wd[k].scale(sign));
-                    }
-                    u[a][c] = b.name(s, &format!("U{l}{}{}", AXES[a], AXES[c]));
-                }
-            }
-            // F, N
-            let ums = b.rot(&u, &ms[i], false);
-            let f: [Lin; 3] = std::array::from_fn(|a| {
-                let t = b.mul(&mass[i], &vd[a]);
-                t.add(&ums[a])
-            });
-            let f = b.named3(f, &format!("F{l}"));
-            let jw = b.rot(&jj[i], &w, false);
-            let jw = b.named3(jw, &format!("Jw{l}"));
-            let jwd = b.rot(&jj[i], &wd, false);
-            let wxjw = b.cross(&w, &jw);
-            let nn: [Lin; 3] = std::array::from_fn(|a| jwd[a].add(&wxjw[a]));
-            let nn = b.named3(nn, &format!("N{l}"));
-            vds.push(vd.clone());
-            fs.push(f);
-            ns.push(nn);
+            vd = self.named3(vdn, &format!("vd{l}"));
+            u = self.u_matrix(&w, &wd, l);
+            // F = m vd + U MS, N = J wd + w × (J w)
+            let ums = self.rot(&u, &link.ms, false);
+            let f: V3 = std::array::from_fn(|a| self.mul(&link.m, &vd[a]).add(&ums[a]));
+            let f = self.named3(f, &format!("F{l}"));
+            let jw = self.rot(&link.j, &w, false);
+            let jw = self.named3(jw, &format!("Jw{l}"));
+            let jwd = self.rot(&link.j, &wd, false);
+            let wxjw = self.cross(&w, &jw);
+            let nn: V3 = std::array::from_fn(|a| jwd[a].add(&wxjw[a]));
+            let nn = self.named3(nn, &format!("N{l}"));
+            out.push([vd.clone(), f, nn]);
         }
-        // Backward recursion.
+        out
+    }
+
+    /// The backward recursion: the joint torques (forces for prismatic joints).
+    fn backward(
+        &mut self,
+        robot: &SymRobot,
+        rots: &[[[Lin; 3]; 3]],
+        ps: &[V3],
+        links: &[Inertial],
+        fwd: &[[V3; 3]],
+    ) -> Vec<Lin> {
+        let n = robot.dof();
         let mut f_next: V3 = Default::default();
         let mut n_next: V3 = Default::default();
         let mut tau = vec![Lin::zero(); n];
         for i in (0..n).rev() {
             let l = i + 1;
+            let [vd, ff, nn] = &fwd[i];
             let (fr, rn, pxf) = if i + 1 < n {
-                let r = rots[i + 1].clone();
-                let fr = b.rot(&r, &f_next, false);
-                let fr = b.named3(fr, &format!("fr{}", i + 2));
-                let rn = b.rot(&r, &n_next, false);
-                let pxf = b.cross(&ps[i + 1], &fr);
+                let r = &rots[i + 1];
+                let fr = self.rot(r, &f_next, false);
+                let fr = self.named3(fr, &format!("fr{}", i + 2));
+                let rn = self.rot(r, &n_next, false);
+                let pxf = self.cross(&ps[i + 1], &fr);
                 (fr, rn, pxf)
             } else {
                 Default::default()
             };
-            let f: [Lin; 3] = std::array::from_fn(|a| fs[i][a].add(&fr[a]));
-            let msxvd = b.cross(&ms[i], &vds[i]);
-            let nv: [Lin; 3] = std::array::from_fn(|a| ns[i][a].add(&rn[a]).add(&pxf[a]).add(&msxvd[a]));
-            let f = b.named3(f, &format!("f{l}"));
-            let nv = b.named3(nv, &format!("n{l}"));
+            let f: V3 = std::array::from_fn(|a| ff[a].add(&fr[a]));
+            let msxvd = self.cross(&links[i].ms, vd);
+            let nv: V3 = std::array::from_fn(|a| nn[a].add(&rn[a]).add(&pxf[a]).add(&msxvd[a]));
+            let f = self.named3(f, &format!("f{l}"));
+            let nv = self.named3(nv, &format!("n{l}"));
             tau[i] = match robot.joints[i].kind {
                 JointKind::Revolute => nv[2].clone(),
                 JointKind::Prismatic => f[2].clone(),
@@ -544,12 +703,91 @@ impl NeForm {
             f_next = f;
             n_next = nv;
         }
+        tau
+    }
+}
+
+impl NeForm {
+    /// The form of `robot`'s `tau(q, qd, qdd)` with the inputs `inputs` kept; parameters
+    /// symbolic, or substituted by their values when `numeric`; the inertial parameters
+    /// grouped (see [`NeForm::with_grouping`]).
+    pub fn new(robot: &SymRobot, inputs: Inputs, numeric: bool) -> NeForm {
+        NeForm::with_grouping(robot, inputs, numeric, true)
+    }
+
+    /// As [`NeForm::new`], with Khalil's grouping of the inertial parameters when `grouping`
+    /// (the masses, first moments and inertias that a joint's motion leaves alone are moved
+    /// into the link before it, exactly, so that they vanish from the recursion; symbolic
+    /// parameters then give named constants `MR_i`, `MSR_i`, `JR_i`, see `Builder::group`), or
+    /// each link's own parameters when not.
+    pub fn with_grouping(robot: &SymRobot, inputs: Inputs, numeric: bool, grouping: bool) -> NeForm {
+        let params: Vec<String> = robot.params.list.iter().map(|p| p.name.clone()).collect();
+        let mut b = Builder::start(robot, numeric, &params);
+        let mut links = b.inertials(robot);
+        let frames = b.frames(robot);
+        if grouping {
+            b.group(robot, &frames, &mut links);
+        }
+        let (rots, ps) = b.joint_transforms(robot, &frames);
+        let fwd = b.forward(robot, inputs, &rots, &ps, &links);
+        let tau = b.backward(robot, &rots, &ps, &links, &fwd);
         let rust_params = (0..params.len()).map(|k| robot.params.rust_name(k)).collect();
         let mut form =
             NeForm { names: b.names, exprs: b.exprs, param_only: b.param_only, tau, params, rust_params };
         form.hoist_products();
         form.prune();
         form
+    }
+
+    /// The Coriolis matrix of the Christoffel symbols as a form: the velocity-terms sequence
+    /// (`qdd = 0`, `g = 0`) followed by its derivatives, whose outputs ([`NeForm::tau`]) are
+    /// the `n²` entries `C_ij`, row by row.
+    ///
+    /// `V(q, qd) = Γ(qd, qd)` is the quadratic form of the Christoffel symbols of the first
+    /// kind (symmetric in their last two indices) and `C(q, qd) y = Γ(qd, y)`, so
+    /// `C e_j = ½ ∂V/∂qd_j`: each intermediate `x` of the sequence that depends on `qd_j`
+    /// gets its derivative `∂x/∂qd_j`, named `xDj` (by the product rule on `x`'s terms;
+    /// every derivative is a name, a constant or zero, so the terms stay products).
+    pub fn coriolis(robot: &SymRobot, numeric: bool) -> NeForm {
+        let v = NeForm::new(robot, Inputs { qd: true, qdd: false, gravity: false }, numeric);
+        let n = robot.dof();
+        let mut out = v.clone();
+        let mut taken: std::collections::HashSet<String> = v.params.iter().chain(&v.names).cloned().collect();
+        let half = Coef::Rat(1, 2);
+        let mut entries = vec![Lin::zero(); n * n];
+        for j in 0..n {
+            let var = Var::Vel(j as u32);
+            let mut d: Vec<Lin> = Vec::with_capacity(v.exprs.len());
+            for (k, e) in v.exprs.iter().enumerate() {
+                let de = partial(e, var, &d);
+                if de.atomic() {
+                    d.push(de);
+                    continue;
+                }
+                let mut name = format!("{}D{}", v.names[k], j + 1);
+                while taken.contains(&name) {
+                    name = format!("ne{name}");
+                }
+                taken.insert(name.clone());
+                let po = de.terms.iter().all(|t| {
+                    t.factors.iter().all(|s| match s {
+                        Sym::Var(Var::Param(_)) => true,
+                        Sym::Tmp(i) => out.param_only[*i as usize],
+                        Sym::Var(_) => false,
+                    })
+                });
+                out.names.push(name);
+                out.exprs.push(de);
+                out.param_only.push(po);
+                d.push(Lin::sym(Sym::Tmp(out.exprs.len() as u32 - 1)));
+            }
+            for i in 0..n {
+                entries[i * n + j] = partial(&v.tau[i], var, &d).scale(half);
+            }
+        }
+        out.tau = entries;
+        out.prune();
+        out
     }
 
     /// Names each product of two intermediates or variables that occurs in more than one
@@ -823,6 +1061,28 @@ impl NeForm {
     }
 }
 
+/// `∂e/∂var`, given the derivative `d[k]` of each intermediate `k` that `e` may use (each
+/// zero, a constant or `±1 ·` one factor).
+fn partial(e: &Lin, var: Var, d: &[Lin]) -> Lin {
+    let mut out = Lin::zero();
+    for t in &e.terms {
+        for (i, f) in t.factors.iter().enumerate() {
+            let df = match f {
+                Sym::Var(v) if *v == var => Lin::constant(Coef::ONE),
+                Sym::Var(_) => continue,
+                Sym::Tmp(k) => d[*k as usize].clone(),
+            };
+            let Some(dt) = df.terms.first() else { continue };
+            let mut factors = t.factors.clone();
+            factors.remove(i);
+            factors.extend_from_slice(&dt.factors);
+            factors.sort();
+            out.push(Term { coef: t.coef.mul(dt.coef), factors });
+        }
+    }
+    out
+}
+
 /// How [`NeForm::text`] writes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NeStyle {
@@ -849,8 +1109,14 @@ fn coef_text(c: Coef, style: NeStyle) -> String {
     }
 }
 
-/// `wd2x` → `\dot{\omega}_{2x}`, `U3xy` → `U_{3,xy}`, `t7` → `t_{7}`.
+/// `wd2x` → `\dot{\omega}_{2x}`, `U3xy` → `U_{3,xy}`, `t7` → `t_{7}`, and a derivative
+/// `w2xD3` ([`NeForm::coriolis`]) → `\partial_{3} \omega_{2,x}`.
 fn latex_tmp(name: &str) -> String {
+    if let Some((base, j)) = name.rsplit_once('D') {
+        if !base.is_empty() && !j.is_empty() && j.bytes().all(|c| c.is_ascii_digit()) {
+            return format!(r"\partial_{{{j}}} {}", latex_tmp(base));
+        }
+    }
     let split = name.find(|c: char| c.is_ascii_digit()).unwrap_or(name.len());
     let (head, rest) = name.split_at(split);
     let head = match head {
@@ -862,6 +1128,9 @@ fn latex_tmp(name: &str) -> String {
         "Jw" => r"(J\omega)",
         "fr" => r"(Rf)",
         "MS" => r"\mathit{MS}",
+        "MSR" => r"\mathit{MSR}",
+        "MR" => r"\mathit{MR}",
+        "JR" => r"\mathit{JR}",
         "ne" => r"\mathit{ne}",
         "rc" => r"\rho",
         h => h,
@@ -878,7 +1147,70 @@ fn latex_tmp(name: &str) -> String {
 /// `WRAPPERS`). Parameter-only intermediates are `const`s (folded by the compiler); the
 /// module carries its own `sin_cos` ([`crate::codegen::sin_cos_source`]).
 pub fn rust_module(robot: &SymRobot) -> String {
-    let n = robot.dof();
+    let mut s = module_header(robot);
+    // Each function has its own module so that the names of its intermediates are private.
+    let forms = [
+        (
+            "tau",
+            Inputs::ALL,
+            "pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF]",
+            false,
+            "/// tau = M(q) qdd + C(q, qd) qd + G(q).",
+        ),
+        (
+            "gravity",
+            Inputs { qd: false, qdd: false, gravity: true },
+            "pub fn gravity(q: &[f64; DOF]) -> [f64; DOF]",
+            false,
+            "/// G(q): the form with qd = qdd = 0.",
+        ),
+        (
+            "velocity_terms",
+            Inputs { qd: true, qdd: false, gravity: false },
+            "pub fn velocity_terms(q: &[f64; DOF], sc: &[(f64, f64); DOF], qd: &[f64; DOF]) -> [f64; DOF]",
+            true,
+            "/// C(q, qd) qd: the form with qdd = 0, g = 0 (sc: the (sin, cos) of each joint angle).",
+        ),
+        (
+            "inertial",
+            Inputs { qd: false, qdd: true, gravity: false },
+            "pub fn inertial(q: &[f64; DOF], sc: &[(f64, f64); DOF], qdd: &[f64; DOF]) -> [f64; DOF]",
+            true,
+            "/// M(q) qdd: the form with qd = 0, g = 0 (sc: the (sin, cos) of each joint angle).",
+        ),
+    ];
+    for (name, inputs, sig, trig_from_array, doc) in forms {
+        let form = NeForm::new(robot, inputs, false);
+        let _ = writeln!(s, "\nmod ne_{name} {{\n    use super::*;");
+        for (k, e) in form.exprs.iter().enumerate() {
+            if form.param_only[k] {
+                let _ = writeln!(s, "    const {}: f64 = {};", form.names[k], form.text(e, NeStyle::Rust));
+            }
+        }
+        let _ = writeln!(s, "    {doc}\n    {sig} {{");
+        for j in form.trig_joints() {
+            if trig_from_array {
+                let _ = writeln!(s, "        let (s{0}, c{0}) = sc[{j}];", j + 1);
+            } else {
+                let _ = writeln!(s, "        let (s{0}, c{0}) = sin_cos(q[{j}]);", j + 1);
+            }
+        }
+        for (k, e) in form.exprs.iter().enumerate() {
+            if !form.param_only[k] {
+                let _ = writeln!(s, "        let {} = {};", form.names[k], form.text(e, NeStyle::Rust));
+            }
+        }
+        let outs: Vec<String> = form.tau.iter().map(|t| form.text(t, NeStyle::Rust)).collect();
+        let _ = writeln!(s, "        [{}]", outs.join(", "));
+        let _ = writeln!(s, "    }}\n}}");
+    }
+    s.push_str(WRAPPERS);
+    s.push_str(&crate::codegen::sin_cos_source());
+    s
+}
+
+/// The module's doc lines, lint allowances, `DOF` and the parameter `const`s.
+fn module_header(robot: &SymRobot) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -890,90 +1222,13 @@ pub fn rust_module(robot: &SymRobot) -> String {
         s,
         "#![allow(clippy::all, clippy::pedantic, unused_variables, unused_parens, non_snake_case, non_upper_case_globals, dead_code)]\n"
     );
-    let _ = writeln!(s, "/// The number of joints.\npub const DOF: usize = {n};");
+    let _ = writeln!(s, "/// The number of joints.\npub const DOF: usize = {};", robot.dof());
     for (k, prm) in robot.params.list.iter().enumerate() {
         let _ = writeln!(s, "/// `{}`, from the robot file ({}).", prm.name, prm.from);
         let v = format!("{:?}", prm.value);
         let v = if v.contains('.') || v.contains('e') { v } else { format!("{v}.0") };
         let _ = writeln!(s, "pub const {}: f64 = {v};", robot.params.rust_name(k));
     }
-    let body = |form: &NeForm, prefix: &str, s: &mut String, trig_from_array: bool| {
-        for j in form.trig_joints() {
-            if trig_from_array {
-                let _ = writeln!(s, "    let (s{0}, c{0}) = sc[{j}];", j + 1);
-            } else {
-                let _ = writeln!(s, "    let (s{0}, c{0}) = sin_cos(q[{j}]);", j + 1);
-            }
-        }
-        for (k, e) in form.exprs.iter().enumerate() {
-            if form.param_only[k] {
-                continue;
-            }
-            let _ = writeln!(s, "    let {} = {};", form.names[k], form.text(e, NeStyle::Rust));
-        }
-        let outs: Vec<String> = form.tau.iter().map(|t| form.text(t, NeStyle::Rust)).collect();
-        let _ = writeln!(s, "    [{}]", outs.join(", "));
-        let _ = prefix;
-    };
-    let consts = |form: &NeForm, prefix: &str, s: &mut String| {
-        for (k, e) in form.exprs.iter().enumerate() {
-            if form.param_only[k] {
-                let _ = writeln!(s, "const {}: f64 = {};", form.names[k], form.text(e, NeStyle::Rust));
-            }
-        }
-        let _ = prefix;
-    };
-    // Each function has its own module so that the names of its intermediates are private.
-    let forms = [
-        (
-            "tau",
-            Inputs::ALL,
-            "pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF]",
-            false,
-        ),
-        (
-            "gravity",
-            Inputs { qd: false, qdd: false, gravity: true },
-            "pub fn gravity(q: &[f64; DOF]) -> [f64; DOF]",
-            false,
-        ),
-        (
-            "velocity_terms",
-            Inputs { qd: true, qdd: false, gravity: false },
-            "pub fn velocity_terms(q: &[f64; DOF], sc: &[(f64, f64); DOF], qd: &[f64; DOF]) -> [f64; DOF]",
-            true,
-        ),
-        (
-            "inertial",
-            Inputs { qd: false, qdd: true, gravity: false },
-            "pub fn inertial(q: &[f64; DOF], sc: &[(f64, f64); DOF], qdd: &[f64; DOF]) -> [f64; DOF]",
-            true,
-        ),
-    ];
-    let docs = [
-        "/// tau = M(q) qdd + C(q, qd) qd + G(q).",
-        "/// G(q): the form with qd = qdd = 0.",
-        "/// C(q, qd) qd: the form with qdd = 0, g = 0 (sc: the (sin, cos) of each joint angle).",
-        "/// M(q) qdd: the form with qd = 0, g = 0 (sc: the (sin, cos) of each joint angle).",
-    ];
-    for ((name, inputs, sig, arr), doc) in forms.iter().zip(docs) {
-        let form = NeForm::new(robot, *inputs, false);
-        let _ = writeln!(s, "\nmod ne_{name} {{\n    use super::*;");
-        let mut c = String::new();
-        consts(&form, name, &mut c);
-        for line in c.lines() {
-            let _ = writeln!(s, "    {line}");
-        }
-        let _ = writeln!(s, "    {doc}\n    {sig} {{");
-        let mut b = String::new();
-        body(&form, name, &mut b, *arr);
-        for line in b.lines() {
-            let _ = writeln!(s, "    {line}");
-        }
-        let _ = writeln!(s, "    }}\n}}");
-    }
-    s.push_str(WRAPPERS);
-    s.push_str(&crate::codegen::sin_cos_source());
     s
 }
 

@@ -7,7 +7,7 @@ mod common;
 use common::{array_literal, run_generated};
 use proptest::prelude::*;
 use rpr_dh::Robot;
-use rpr_sym::ne::{Inputs, NeForm, NeStyle};
+use rpr_sym::ne::{Inputs, NeForm, NeStyle, Sym};
 use rpr_sym::{SymRobot, SymbolSpec, Var};
 
 fn config(name: &str) -> (Robot, SymRobot) {
@@ -48,11 +48,16 @@ fn values<'a>(m: &'a SymRobot, q: &'a [f64], qd: &'a [f64], qdd: &'a [f64]) -> i
 fn check_eval(robot: &Robot, model: &SymRobot, q: &[f64], qd: &[f64], qdd: &[f64]) {
     let t = rpr_dyn::rnea_alloc(robot, q, qd, qdd).unwrap();
     let scale = t.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-    for numeric in [false, true] {
-        let form = NeForm::new(model, Inputs::ALL, numeric);
+    for (numeric, grouping) in [(false, true), (true, true), (false, false), (true, false)] {
+        let form = NeForm::with_grouping(model, Inputs::ALL, numeric, grouping);
         let x = form.eval(&values(model, q, qd, qdd));
         for i in 0..t.len() {
-            assert!(close(x[i], t[i], scale), "tau{i} (numeric {numeric}): {} vs {}", x[i], t[i]);
+            assert!(
+                close(x[i], t[i], scale),
+                "tau{i} (numeric {numeric}, grouped {grouping}): {} vs {}",
+                x[i],
+                t[i]
+            );
         }
         // the JSON grammar, read back by the crate's parser and evaluated
         let mut vars: HashMap<String, f64> = HashMap::new();
@@ -75,6 +80,47 @@ fn check_eval(robot: &Robot, model: &SymRobot, q: &[f64], qd: &[f64], qdd: &[f64
             let text = form.text(e, NeStyle::Infix);
             let v = rpr_sym::parse::eval(&rpr_sym::parse(&text).unwrap(), &|n| vars.get(n).copied()).unwrap();
             assert!(close(v, t[i], scale), "printed tau{i}: {v} vs {}", t[i]);
+        }
+    }
+}
+
+/// The Coriolis form ([`NeForm::coriolis`]), evaluated in order and read back from its
+/// infix text, equals rpr-dyn's Christoffel C.
+fn check_coriolis(robot: &Robot, model: &SymRobot, q: &[f64], qd: &[f64]) {
+    let n = q.len();
+    let c = rpr_dyn::coriolis_matrix_alloc(robot, q, qd).unwrap();
+    let scale = c.abs().max();
+    let zero = vec![0.0; n];
+    for numeric in [false, true] {
+        let form = NeForm::coriolis(model, numeric);
+        assert_eq!(form.tau.len(), n * n);
+        let x = form.eval(&values(model, q, qd, &zero));
+        let mut vars: HashMap<String, f64> = HashMap::new();
+        for p in &model.params.list {
+            vars.insert(p.name.clone(), p.value);
+        }
+        for i in 0..n {
+            vars.insert(format!("q{}", i + 1), q[i]);
+            vars.insert(format!("qd{}", i + 1), qd[i]);
+        }
+        for (k, e) in form.exprs.iter().enumerate() {
+            let text = form.text(e, NeStyle::Infix);
+            let v = rpr_sym::parse::eval(&rpr_sym::parse(&text).unwrap(), &|s| vars.get(s).copied()).unwrap();
+            assert!(vars.insert(form.names[k].clone(), v).is_none(), "{} named twice", form.names[k]);
+        }
+        for i in 0..n {
+            for j in 0..n {
+                let want = c[(i, j)];
+                assert!(
+                    close(x[i * n + j], want, scale),
+                    "C{i}{j} (numeric {numeric}): {} vs {want}",
+                    x[i * n + j]
+                );
+                let text = form.text(&form.tau[i * n + j], NeStyle::Infix);
+                let v =
+                    rpr_sym::parse::eval(&rpr_sym::parse(&text).unwrap(), &|s| vars.get(s).copied()).unwrap();
+                assert!(close(v, want, scale), "printed C{i}{j}: {v} vs {want}");
+            }
         }
     }
 }
@@ -122,6 +168,39 @@ fn industrial_arms_match_rnea() {
         for [q, qd, qdd] in states(robot.dof(), 4) {
             check_eval(&robot, &model, &q, &qd, &qdd);
         }
+        for [q, qd, _] in states(robot.dof(), 2) {
+            check_coriolis(&robot, &model, &q, &qd);
+        }
+    }
+}
+
+/// Khalil's grouping: on an all-revolute arm with symbolic parameters, no mass symbol
+/// reaches the recursion (each is grouped into a named constant `MR_i`, or into the fixed
+/// base), and the grouped form costs less than the ungrouped one.
+#[test]
+fn grouping_moves_the_masses_into_constants_and_saves_work() {
+    for name in ["puma560.toml", "ur5.toml"] {
+        let (_, model) = config(name);
+        let masses: Vec<u32> = (0..model.params.list.len() as u32)
+            .filter(|&k| model.params.list[k as usize].kind == rpr_sym::ParamKind::Mass)
+            .collect();
+        assert!(!masses.is_empty(), "{name}: the masses are symbols");
+        let grouped = NeForm::new(&model, Inputs::ALL, false);
+        let plain = NeForm::with_grouping(&model, Inputs::ALL, false, false);
+        let uses_mass = |f: &NeForm, k: usize, e: &rpr_sym::ne::Lin| {
+            !f.param_only[k]
+                && e.terms.iter().any(|t| {
+                    t.factors.iter().any(|s| matches!(s, Sym::Var(Var::Param(p)) if masses.contains(p)))
+                })
+        };
+        let direct = |f: &NeForm| f.exprs.iter().enumerate().filter(|(k, e)| uses_mass(f, *k, e)).count();
+        assert!(direct(&plain) > 0, "{name}: without grouping the masses enter the recursion");
+        assert_eq!(direct(&grouped), 0, "{name}: a mass symbol reaches the recursion");
+        assert!(grouped.names.iter().any(|n| n.starts_with("MR")), "{name}: named grouped masses");
+        let ((gm, ga), _) = grouped.ops();
+        let ((pm, pa), _) = plain.ops();
+        eprintln!("{name}: grouped {gm} mul {ga} add, ungrouped {pm} mul {pa} add");
+        assert!(gm < pm && ga <= pa, "{name}: grouped {gm}/{ga}, ungrouped {pm}/{pa}");
     }
 }
 
@@ -146,6 +225,7 @@ proptest! {
     ) {
         let model = SymRobot::new(&robot, None, "<random>").unwrap();
         check_eval(&robot, &model, &s.0, &s.1, &s.2);
+        check_coriolis(&robot, &model, &s.0, &s.1);
     }
 }
 
@@ -238,9 +318,11 @@ fn colliding_symbol_names_are_kept_apart() {
 
 /// The RX-90's geometry with a general inertia (`tests/fixtures/rx90_general.toml`, the
 /// model of SYMORO's sample output `Robots/RX90/RX90_idm.txt`, github.com/symoro/symoro at
-/// 23db8e5): the form agrees with RNEA, and costs no more than SYMORO's sequence, which
-/// counts (by `*`, `**2`, `+`, `-`) 360 multiplications and 305 additions once its
-/// friction, rotor-inertia and end-wrench terms are left out (BENCHMARKS.md).
+/// 23db8e5): the form agrees with RNEA, and, on the same (ungrouped) inertial parameters
+/// as that output, costs no more than SYMORO's sequence, which counts (by `*`, `**2`, `+`,
+/// `-`) 360 multiplications and 305 additions once its friction, rotor-inertia and
+/// end-wrench terms are left out (BENCHMARKS.md). The grouped form (the default) costs less
+/// again; SYMORO's sample has no grouped counterpart to set it beside.
 #[test]
 fn rx90_with_general_inertia_costs_no_more_than_symoro() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/rx90_general.toml");
@@ -250,8 +332,10 @@ fn rx90_with_general_inertia_costs_no_more_than_symoro() {
     for [q, qd, qdd] in states(6, 3) {
         check_eval(&robot, &model, &q, &qd, &qdd);
     }
-    let form = NeForm::new(&model, Inputs::ALL, false);
+    let form = NeForm::with_grouping(&model, Inputs::ALL, false, false);
     let ((mul, add), _) = form.ops();
-    eprintln!("RX-90 general inertia, NE tau: {mul} multiplications, {add} additions");
+    let ((gm, ga), _) = NeForm::new(&model, Inputs::ALL, false).ops();
+    eprintln!("RX-90 general inertia, NE tau: {mul} multiplications, {add} additions; grouped {gm}, {ga}");
     assert!(mul <= 360 && add <= 305, "{mul} multiplications, {add} additions");
+    assert!(gm < mul && ga < add, "grouped {gm}/{ga} against {mul}/{add}");
 }

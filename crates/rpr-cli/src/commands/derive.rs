@@ -494,25 +494,45 @@ fn json_of(d: &Derivation, what: What, numeric: bool) -> Value {
     v
 }
 
-/// The sequences the Newton–Euler form gives for `what`: (key, title, inputs, output label).
-fn ne_sequences(what: What) -> Vec<(&'static str, &'static str, Inputs, &'static str)> {
+/// How a printed sequence of the Newton–Euler form is built.
+#[derive(Debug, Clone, Copy)]
+enum NeBuild {
+    /// The form with these inputs kept ([`NeForm::new`]).
+    Inputs(Inputs),
+    /// The Coriolis matrix ([`NeForm::coriolis`]): n² outputs, row by row.
+    Coriolis,
+}
+
+/// One printed sequence: (key, title, how it is built, output label).
+type NeSeq = (&'static str, &'static str, NeBuild, &'static str);
+
+/// The sequences the Newton–Euler form gives for `what`.
+fn ne_sequences(what: What) -> Vec<NeSeq> {
     let mut v = Vec::new();
     if what.tau {
-        v.push(("tau", "The joint torques τ = M q̈ + C q̇ + G", Inputs::ALL, r"\tau"));
+        v.push(("tau", "The joint torques τ = M q̈ + C q̇ + G", NeBuild::Inputs(Inputs::ALL), r"\tau"));
     }
     if what.m {
         v.push((
             "M_qdd",
             "The inertial torques M(q) q̈ (q̇ = 0, g = 0; column j of M is this with q̈ = e_j)",
-            Inputs { qd: false, qdd: true, gravity: false },
+            NeBuild::Inputs(Inputs { qd: false, qdd: true, gravity: false }),
             r"(M\ddot{q})",
+        ));
+    }
+    if what.c {
+        v.push((
+            "C",
+            "The Coriolis matrix C(q, q̇) of the Christoffel symbols: C_ij = ½ ∂V_i/∂q̇_j, from the velocity terms' sequence and its derivatives (∂_j x = ∂x/∂q̇_j)",
+            NeBuild::Coriolis,
+            "C",
         ));
     }
     if what.v {
         v.push((
             "V",
             "The velocity terms V = C(q, q̇) q̇ (q̈ = 0, g = 0)",
-            Inputs { qd: true, qdd: false, gravity: false },
+            NeBuild::Inputs(Inputs { qd: true, qdd: false, gravity: false }),
             "V",
         ));
     }
@@ -520,166 +540,193 @@ fn ne_sequences(what: What) -> Vec<(&'static str, &'static str, Inputs, &'static
         v.push((
             "G",
             "The gravity terms G(q) (q̇ = q̈ = 0)",
-            Inputs { qd: false, qdd: false, gravity: true },
+            NeBuild::Inputs(Inputs { qd: false, qdd: false, gravity: true }),
             "G",
         ));
     }
     v
 }
 
+fn ne_form(model: &SymRobot, build: NeBuild, numeric: bool) -> NeForm {
+    match build {
+        NeBuild::Inputs(inputs) => NeForm::new(model, inputs, numeric),
+        NeBuild::Coriolis => NeForm::coriolis(model, numeric),
+    }
+}
+
 /// `rpr derive --form newton-euler`: the customised Newton–Euler form in `format`.
 fn newton_euler(model: &SymRobot, what: What, format: DeriveFormat, numeric: bool, stats: bool) -> String {
-    let mut skipped: Vec<&str> = Vec::new();
-    for (on, name) in [(what.fk, "fk"), (what.j, "J"), (what.c, "C")] {
-        if on {
-            skipped.push(name);
-        }
+    if stats {
+        return ne_stats(model, numeric);
     }
-    // The form is the form of tau: its sequence always prints, then M q̈, V, G if asked.
-    let seqs = ne_sequences(What { tau: true, ..what });
-    let forms: Vec<NeForm> =
-        seqs.iter().map(|(_, _, inputs, _)| NeForm::new(model, *inputs, numeric)).collect();
+    let skipped: Vec<&str> = [(what.fk, "fk"), (what.j, "J")].iter().filter(|w| w.0).map(|w| w.1).collect();
     let note = if skipped.is_empty() {
         String::new()
     } else {
-        let c = if what.c {
-            "; for C, --format rust gives coriolis(q, qd), the Christoffel matrix from the V sequence by polarisation"
-        } else {
-            ""
-        };
         format!(
-            "not given by the Newton–Euler form: {} (use --form expanded, up to {MAX_DERIVE_JOINTS} joints{c})",
+            "not given by the Newton–Euler form: {} (use --form expanded, up to {MAX_DERIVE_JOINTS} joints)",
             skipped.join(", ")
         )
     };
-    let n = model.dof();
-    if stats {
-        let mut s = format!(
-            "operation counts per evaluation of the Newton–Euler form of {:?} (constants of the parameters alone, such as MS = m c and J, are counted apart: they are computed once):\n",
-            model.name
-        );
-        let all = ne_sequences(What { tau: true, m: true, v: true, g: true, ..What::default() });
-        for (key, _, inputs, _) in all {
-            let f = NeForm::new(model, inputs, numeric);
-            let ((m, a), (pm, pa)) = f.ops();
-            let _ = writeln!(
-                s,
-                "  {key:<6} {m:>6} multiplications {a:>6} additions {:>3} sin_cos   ({} intermediates; parameter constants {pm} multiplications {pa} additions)",
-                f.trig_joints().len(),
-                f.exprs.len()
-            );
-        }
-        return s;
-    }
+    // The form is the form of tau: its sequence always prints, then M q̈, C, V, G if asked.
+    let seqs = ne_sequences(What { tau: true, ..what });
+    let forms: Vec<NeForm> = seqs.iter().map(|s| ne_form(model, s.2, numeric)).collect();
     match format {
         DeriveFormat::Rust => rpr_sym::ne::rust_module(model),
-        DeriveFormat::Json => {
-            let mut v = json!({
-                "robot": model.name,
-                "form": "newton-euler",
-                "grammar": "numbers, names, + - * / ^ (power), parentheses, sin( ), cos( ), sqrt( ); each intermediate is defined before it is used",
-                "variables": (0..n).map(|i| json!({
-                    "joint": model.joints[i].name,
-                    "q": format!("q{}", i + 1),
-                    "qd": format!("qd{}", i + 1),
-                    "qdd": format!("qdd{}", i + 1),
-                    "unit": if model.joints[i].kind == JointKind::Revolute { "rad" } else { "m" },
-                })).collect::<Vec<_>>(),
-            });
-            if !numeric {
-                let mut params = serde_json::Map::new();
-                for prm in &model.params.list {
-                    params.insert(prm.name.clone(), json!({ "value": num(prm.value), "from": prm.from }));
-                }
-                v["parameters"] = Value::Object(params);
-            }
-            if !note.is_empty() {
-                v["note"] = Value::String(note.clone());
-            }
-            for ((key, _, _, _), f) in seqs.iter().zip(&forms) {
-                let seq: Vec<Value> = f
-                    .exprs
-                    .iter()
-                    .enumerate()
-                    .map(|(k, e)| json!({ "name": f.names[k], "expr": f.text(e, NeStyle::Infix) }))
-                    .collect();
-                let vals: Vec<Value> =
-                    f.tau.iter().map(|e| Value::String(f.text(e, NeStyle::Infix))).collect();
-                if *key == "tau" {
-                    v["intermediates"] = Value::Array(seq);
-                    v["tau"] = Value::Array(vals);
-                } else {
-                    v[*key] = json!({ "intermediates": seq, "values": vals });
-                }
-            }
-            let mut s = serde_json::to_string_pretty(&v).unwrap_or_default();
-            s.push('\n');
-            s
+        DeriveFormat::Json => ne_json(model, &seqs, &forms, numeric, &note),
+        DeriveFormat::Markdown => ne_math(model, &seqs, &forms, numeric, &note, true),
+        DeriveFormat::Latex => ne_math(model, &seqs, &forms, numeric, &note, false),
+    }
+}
+
+/// `--stats` of the Newton–Euler form.
+fn ne_stats(model: &SymRobot, numeric: bool) -> String {
+    let mut s = format!(
+        "operation counts per evaluation of the Newton–Euler form of {:?} (inertial parameters grouped; constants of the parameters alone, such as MS = m c, J and the grouped MR, MSR, JR, are counted apart: they are computed once):\n",
+        model.name
+    );
+    let all = ne_sequences(What { tau: true, m: true, v: true, g: true, ..What::default() });
+    for (key, _, build, _) in all {
+        let f = ne_form(model, build, numeric);
+        let ((m, a), (pm, pa)) = f.ops();
+        let _ = writeln!(
+            s,
+            "  {key:<6} {m:>6} multiplications {a:>6} additions {:>3} sin_cos   ({} intermediates; parameter constants {pm} multiplications {pa} additions)",
+            f.trig_joints().len(),
+            f.exprs.len()
+        );
+    }
+    s
+}
+
+/// The outputs of `f` as LaTeX lines `label_i &= …` (`label_ij` for the n² entries of C).
+fn ne_output_lines(f: &NeForm, n: usize, label: &str) -> Vec<String> {
+    let matrix = f.tau.len() == n * n && n > 1 && label == "C";
+    f.tau
+        .iter()
+        .enumerate()
+        .map(|(k, e)| {
+            let sub = if matrix { matrix_index(k / n, k % n, n) } else { (k + 1).to_string() };
+            format!("{label}_{{{sub}}} &= {}", f.text(e, NeStyle::Latex))
+        })
+        .collect()
+}
+
+/// `ij` (1-based), or `i,j` from 10 joints on.
+fn matrix_index(i: usize, j: usize, n: usize) -> String {
+    if n >= 10 { format!("{},{}", i + 1, j + 1) } else { format!("{}{}", i + 1, j + 1) }
+}
+
+/// The JSON of the Newton–Euler form.
+fn ne_json(model: &SymRobot, seqs: &[NeSeq], forms: &[NeForm], numeric: bool, note: &str) -> String {
+    let n = model.dof();
+    let mut v = json!({
+        "robot": model.name,
+        "form": "newton-euler",
+        "grammar": "numbers, names, + - * / ^ (power), parentheses, sin( ), cos( ), sqrt( ); each intermediate is defined before it is used",
+        "variables": (0..n).map(|i| json!({
+            "joint": model.joints[i].name,
+            "q": format!("q{}", i + 1),
+            "qd": format!("qd{}", i + 1),
+            "qdd": format!("qdd{}", i + 1),
+            "unit": if model.joints[i].kind == JointKind::Revolute { "rad" } else { "m" },
+        })).collect::<Vec<_>>(),
+    });
+    if !numeric {
+        let mut params = serde_json::Map::new();
+        for prm in &model.params.list {
+            params.insert(prm.name.clone(), json!({ "value": num(prm.value), "from": prm.from }));
         }
-        DeriveFormat::Markdown | DeriveFormat::Latex => {
-            let md = format == DeriveFormat::Markdown;
-            let mut s = String::new();
-            if md {
-                let _ =
-                    writeln!(s, "# The inverse dynamics of {:?}: customised Newton–Euler form\n", model.name);
-                let _ = writeln!(
-                    s,
-                    "Khalil & Kleinfinger's form: each quantity is named once, in evaluation order, with zeros and ones folded and nothing expanded. Frames are the joint axis frames; w, wd: angular velocity and acceleration; vd: linear acceleration of the frame origin (gravity enters as vd₀ = −g); U = [wd]× + [w]×²; MS = m c, J: inertia about the origin; F, N: link force and moment; f, n: the force and moment joint i transmits; c_i = cos θ_i, s_i = sin θ_i.\n"
-                );
-                if !note.is_empty() {
-                    let _ = writeln!(s, "*{note}.*\n");
-                }
-                if !numeric && !model.params.list.is_empty() {
-                    let _ = writeln!(s, "**Parameters** (`--numeric` substitutes the values):\n");
-                    let _ = writeln!(s, "| symbol | value | from |\n|---|---|---|");
-                    for prm in &model.params.list {
-                        let _ =
-                            writeln!(s, "| ${}$ | {} | `{}` |", latex_name(&prm.name), prm.value, prm.from);
-                    }
-                    let _ = writeln!(s);
-                }
-            } else {
-                let _ = writeln!(
-                    s,
-                    "% The inverse dynamics of {:?} in the customised Newton-Euler form, by `rpr derive` (needs amsmath).",
-                    model.name
-                );
-                if !note.is_empty() {
-                    let _ = writeln!(s, "% {note}.");
-                }
-                if !numeric {
-                    for prm in &model.params.list {
-                        let _ = writeln!(s, "% {} = {} ({})", prm.name, prm.value, prm.from);
-                    }
-                }
+        v["parameters"] = Value::Object(params);
+    }
+    if !note.is_empty() {
+        v["note"] = Value::String(note.to_string());
+    }
+    for ((key, _, build, _), f) in seqs.iter().zip(forms) {
+        let seq: Vec<Value> = f
+            .exprs
+            .iter()
+            .enumerate()
+            .map(|(k, e)| json!({ "name": f.names[k], "expr": f.text(e, NeStyle::Infix) }))
+            .collect();
+        let vals: Vec<Value> = f.tau.iter().map(|e| Value::String(f.text(e, NeStyle::Infix))).collect();
+        let vals = match build {
+            NeBuild::Coriolis => {
+                Value::Array(vals.chunks(n.max(1)).map(|r| Value::Array(r.to_vec())).collect())
             }
-            for ((_, title, _, label), f) in seqs.iter().zip(&forms) {
-                let mut lines: Vec<String> = f
-                    .exprs
-                    .iter()
-                    .enumerate()
-                    .map(|(k, e)| {
-                        format!("{} &= {}", f.name_text(k, NeStyle::Latex), f.text(e, NeStyle::Latex))
-                    })
-                    .collect();
-                for (i, e) in f.tau.iter().enumerate() {
-                    lines.push(format!("{label}_{{{}}} &= {}", i + 1, f.text(e, NeStyle::Latex)));
-                }
-                if md {
-                    let _ = writeln!(
-                        s,
-                        "## {title}\n\n$$\n\\begin{{aligned}}\n{}\n\\end{{aligned}}\n$$\n",
-                        lines.join(" \\\\\n")
-                    );
-                } else {
-                    let _ = writeln!(
-                        s,
-                        "% {title}\n\\begin{{align*}}\n{}\n\\end{{align*}}",
-                        lines.join(" \\\\\n")
-                    );
-                }
-            }
-            s
+            NeBuild::Inputs(_) => Value::Array(vals),
+        };
+        if *key == "tau" {
+            v["intermediates"] = Value::Array(seq);
+            v["tau"] = vals;
+        } else {
+            v[*key] = json!({ "intermediates": seq, "values": vals });
         }
     }
+    let mut s = serde_json::to_string_pretty(&v).unwrap_or_default();
+    s.push('\n');
+    s
+}
+
+/// The Newton–Euler form as markdown (`md`) or a LaTeX snippet.
+fn ne_math(
+    model: &SymRobot,
+    seqs: &[NeSeq],
+    forms: &[NeForm],
+    numeric: bool,
+    note: &str,
+    md: bool,
+) -> String {
+    let mut s = String::new();
+    if md {
+        let _ = writeln!(s, "# The inverse dynamics of {:?}: customised Newton–Euler form\n", model.name);
+        let _ = writeln!(
+            s,
+            "Khalil & Kleinfinger's form: each quantity is named once, in evaluation order, with zeros and ones folded and nothing expanded. Frames are the joint axis frames; w, wd: angular velocity and acceleration; vd: linear acceleration of the frame origin (gravity enters as vd₀ = −g); U = [wd]× + [w]×²; MS = m c, J: inertia about the origin; MR, MSR, JR: the grouped inertial parameters (Khalil's regrouping: for a revolute joint i, the mass, the first moment along z_i and JR_i,yy are carried into link i − 1, exactly, and JR_i,xx = XX_i − YY_i); F, N: link force and moment; f, n: the force and moment joint i transmits (with the grouped parameters); c_i = cos θ_i, s_i = sin θ_i.\n"
+        );
+        if !note.is_empty() {
+            let _ = writeln!(s, "*{note}.*\n");
+        }
+        if !numeric && !model.params.list.is_empty() {
+            let _ = writeln!(s, "**Parameters** (`--numeric` substitutes the values):\n");
+            let _ = writeln!(s, "| symbol | value | from |\n|---|---|---|");
+            for prm in &model.params.list {
+                let _ = writeln!(s, "| ${}$ | {} | `{}` |", latex_name(&prm.name), prm.value, prm.from);
+            }
+            let _ = writeln!(s);
+        }
+    } else {
+        let _ = writeln!(
+            s,
+            "% The inverse dynamics of {:?} in the customised Newton-Euler form (inertial parameters grouped), by `rpr derive` (needs amsmath).",
+            model.name
+        );
+        if !note.is_empty() {
+            let _ = writeln!(s, "% {note}.");
+        }
+        if !numeric {
+            for prm in &model.params.list {
+                let _ = writeln!(s, "% {} = {} ({})", prm.name, prm.value, prm.from);
+            }
+        }
+    }
+    for ((_, title, _, label), f) in seqs.iter().zip(forms) {
+        let mut lines: Vec<String> = f
+            .exprs
+            .iter()
+            .enumerate()
+            .map(|(k, e)| format!("{} &= {}", f.name_text(k, NeStyle::Latex), f.text(e, NeStyle::Latex)))
+            .collect();
+        lines.extend(ne_output_lines(f, model.dof(), label));
+        if md {
+            let _ = writeln!(
+                s,
+                "## {title}\n\n$$\n\\begin{{aligned}}\n{}\n\\end{{aligned}}\n$$\n",
+                lines.join(" \\\\\n")
+            );
+        } else {
+            let _ = writeln!(s, "% {title}\n\\begin{{align*}}\n{}\n\\end{{align*}}", lines.join(" \\\\\n"));
+        }
+    }
+    s
 }
