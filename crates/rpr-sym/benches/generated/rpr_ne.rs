@@ -25,6 +25,7 @@ mod ne_tau {
     const rc3x: f64 = (1.0 / 2.0) * L3;
     const MS3x: f64 = M3 * rc3x;
     const J3yy: f64 = (1.0 / 12.0) * L3 * L3 * M3 + rc3x * MS3x;
+    const t1: f64 = M2 + M3;
     /// tau = M(q) qdd + C(q, qd) qd + G(q).
     pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF] {
         let (s1, c1) = sin_cos(q[0]);
@@ -37,15 +38,14 @@ mod ne_tau {
         let vp2y = vd1y + L1 * qdd[0] - q[1] * U1xx;
         let vd2x = vp2x + 2.0 * qd[0] * qd[1];
         let vd2z = -vp2y + qdd[1];
-        let F2x = M2 * vd2x;
-        let F2z = M2 * vd2z;
+        let F2x = vd2x * t1;
+        let F2z = vd2z * t1;
         let w3z = qd[0] + qd[2];
         let wd3z = qdd[0] + qdd[2];
-        let vd3x = c3 * vd2x - s3 * vd2z;
         let vd3y = -s3 * vd2x - c3 * vd2z;
         let U3xx = -w3z * w3z;
-        let F3x = M3 * vd3x + MS3x * U3xx;
-        let F3y = M3 * vd3y + MS3x * wd3z;
+        let F3x = MS3x * U3xx;
+        let F3y = MS3x * wd3z;
         let N3z = J3yy * wd3z;
         let n3z = N3z + MS3x * vd3y;
         let fr3x = c3 * F3x - s3 * F3y;
@@ -63,25 +63,19 @@ mod ne_gravity {
     const MS1x: f64 = M1 * rc1x;
     const rc3x: f64 = (1.0 / 2.0) * L3;
     const MS3x: f64 = M3 * rc3x;
+    const t1: f64 = M2 + M3;
     /// G(q): the form with qd = qdd = 0.
     pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
         let (s1, c1) = sin_cos(q[0]);
         let (s3, c3) = sin_cos(q[2]);
         let vd1x = G * s1;
         let vd1y = G * c1;
-        let F2x = M2 * vd1x;
-        let F2z = -M2 * vd1y;
-        let vd3x = c3 * vd1x + s3 * vd1y;
+        let F2x = vd1x * t1;
+        let F2z = -vd1y * t1;
         let vd3y = -s3 * vd1x + c3 * vd1y;
-        let F3x = M3 * vd3x;
-        let F3y = M3 * vd3y;
         let n3z = MS3x * vd3y;
-        let fr3x = c3 * F3x - s3 * F3y;
-        let fr3z = -s3 * F3x - c3 * F3y;
-        let f2x = F2x + fr3x;
-        let f2z = F2z + fr3z;
-        let n1z = n3z - L1 * f2z + q[1] * f2x + MS1x * vd1y;
-        [n1z, f2z, n3z]
+        let n1z = n3z - L1 * F2z + q[1] * F2x + MS1x * vd1y;
+        [n1z, F2z, n3z]
     }
 }
 
@@ -89,6 +83,7 @@ mod ne_velocity_terms {
     use super::*;
     const rc3x: f64 = (1.0 / 2.0) * L3;
     const MS3x: f64 = M3 * rc3x;
+    const t1: f64 = M2 + M3;
     /// C(q, qd) qd: the form with qdd = 0, g = 0 (sc: the (sin, cos) of each joint angle).
     pub fn velocity_terms(q: &[f64; DOF], sc: &[(f64, f64); DOF], qd: &[f64; DOF]) -> [f64; DOF] {
         let (s3, c3) = sc[2];
@@ -96,17 +91,15 @@ mod ne_velocity_terms {
         let vp2x = L1 * U1xx;
         let vp2y = -q[1] * U1xx;
         let vd2x = vp2x + 2.0 * qd[0] * qd[1];
-        let F2x = M2 * vd2x;
-        let F2z = -M2 * vp2y;
+        let F2x = vd2x * t1;
+        let F2z = -vp2y * t1;
         let w3z = qd[0] + qd[2];
-        let vd3x = c3 * vd2x + s3 * vp2y;
         let vd3y = -s3 * vd2x + c3 * vp2y;
         let U3xx = -w3z * w3z;
-        let F3x = M3 * vd3x + MS3x * U3xx;
-        let F3y = M3 * vd3y;
+        let F3x = MS3x * U3xx;
         let n3z = MS3x * vd3y;
-        let fr3x = c3 * F3x - s3 * F3y;
-        let fr3z = -s3 * F3x - c3 * F3y;
+        let fr3x = c3 * F3x;
+        let fr3z = -s3 * F3x;
         let f2x = F2x + fr3x;
         let f2z = F2z + fr3z;
         let n1z = n3z - L1 * f2z + q[1] * f2x;
@@ -122,6 +115,7 @@ mod ne_inertial {
     const rc3x: f64 = (1.0 / 2.0) * L3;
     const MS3x: f64 = M3 * rc3x;
     const J3yy: f64 = (1.0 / 12.0) * L3 * L3 * M3 + rc3x * MS3x;
+    const t1: f64 = M2 + M3;
     /// M(q) qdd: the form with qd = 0, g = 0 (sc: the (sin, cos) of each joint angle).
     pub fn inertial(q: &[f64; DOF], sc: &[(f64, f64); DOF], qdd: &[f64; DOF]) -> [f64; DOF] {
         let (s3, c3) = sc[2];
@@ -129,17 +123,15 @@ mod ne_inertial {
         let vp2x = q[1] * qdd[0];
         let vp2y = L1 * qdd[0];
         let vd2z = -vp2y + qdd[1];
-        let F2x = M2 * vp2x;
-        let F2z = M2 * vd2z;
+        let F2x = vp2x * t1;
+        let F2z = vd2z * t1;
         let wd3z = qdd[0] + qdd[2];
-        let vd3x = c3 * vp2x - s3 * vd2z;
         let vd3y = -s3 * vp2x - c3 * vd2z;
-        let F3x = M3 * vd3x;
-        let F3y = M3 * vd3y + MS3x * wd3z;
+        let F3y = MS3x * wd3z;
         let N3z = J3yy * wd3z;
         let n3z = N3z + MS3x * vd3y;
-        let fr3x = c3 * F3x - s3 * F3y;
-        let fr3z = -s3 * F3x - c3 * F3y;
+        let fr3x = -s3 * F3y;
+        let fr3z = -c3 * F3y;
         let f2x = F2x + fr3x;
         let f2z = F2z + fr3z;
         let n1z = N1z + n3z - L1 * f2z + q[1] * f2x;
