@@ -155,6 +155,75 @@ pub fn rust_module(d: &Derivation) -> String {
     let p = Printer::new(&d.robot, false);
     let n = d.robot.dof();
     let dy = &d.dynamics;
+    let mut s = module_header(d);
+    let mat = |prefix: &str, m: &Vec<Vec<crate::Poly>>, symmetric: bool| -> Vec<(String, Expr)> {
+        let mut v = Vec::new();
+        for a in 0..n {
+            for b in 0..n {
+                if symmetric && b < a {
+                    continue;
+                }
+                v.push((format!("{prefix}{}_{}", a + 1, b + 1), p.expr(&m[a][b])));
+            }
+        }
+        v
+    };
+    let vecs = |prefix: &str, g: &Vec<crate::Poly>| -> Vec<(String, Expr)> {
+        (0..n).map(|a| (format!("{prefix}{}", a + 1), p.expr(&g[a]))).collect()
+    };
+    // output locals start with `o` (trig locals are c…/s…, shared ones x…)
+    let m_out = mat("om", &dy.m, true);
+    let c_out = mat("oc", &dy.c, false);
+    let g_out = vecs("og", &dy.g);
+    let v_out = vecs("ov", &dy.v);
+
+    let _ = writeln!(s, "\n/// The mass matrix M(q) (symmetric).");
+    let _ = writeln!(s, "pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {{");
+    s.push_str(&body(&p, &m_out));
+    let _ = writeln!(s, "    {}\n}}", mat_value("om", n, true));
+
+    let _ = writeln!(
+        s,
+        "\n/// The Coriolis matrix C(q, qd) of the Christoffel symbols (Mdot − 2C skew-symmetric)."
+    );
+    let _ = writeln!(s, "pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {{");
+    s.push_str(&body(&p, &c_out));
+    let _ = writeln!(s, "    {}\n}}", mat_value("oc", n, false));
+
+    let _ = writeln!(s, "\n/// The velocity terms V(q, qd) = C(q, qd) qd.");
+    let _ = writeln!(s, "pub fn velocity_terms(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {{");
+    s.push_str(&body(&p, &v_out));
+    let _ = writeln!(s, "    {}\n}}", vec_value("ov", n));
+
+    let _ = writeln!(s, "\n/// The gravity torques G(q).");
+    let _ = writeln!(s, "pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {{");
+    s.push_str(&body(&p, &g_out));
+    let _ = writeln!(s, "    {}\n}}", vec_value("og", n));
+
+    let _ = writeln!(s, "\n/// The joint torques (N m) and forces (N): tau = M qdd + V + G.");
+    let _ = writeln!(s, "pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF] {{");
+    let mut all = m_out.clone();
+    all.extend(v_out.clone());
+    all.extend(g_out.clone());
+    s.push_str(&body(&p, &all));
+    for a in 0..n {
+        let mut terms: Vec<String> = (0..n)
+            .map(|b| {
+                let (x, y) = if b < a { (b, a) } else { (a, b) };
+                format!("om{}_{} * qdd[{b}]", x + 1, y + 1)
+            })
+            .collect();
+        terms.push(format!("ov{}", a + 1));
+        terms.push(format!("og{}", a + 1));
+        let _ = writeln!(s, "    let ot{} = {};", a + 1, terms.join(" + "));
+    }
+    let _ = writeln!(s, "    {}\n}}", vec_value("ot", n));
+    s.push_str(&sin_cos_source());
+    s
+}
+
+/// The module's doc lines, lint allowances, `DOF` and the parameter `const`s.
+fn module_header(d: &Derivation) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -175,93 +244,35 @@ pub fn rust_module(d: &Derivation) -> String {
     );
     let _ = writeln!(s);
     let _ = writeln!(s, "/// The number of joints.");
-    let _ = writeln!(s, "pub const DOF: usize = {n};");
+    let _ = writeln!(s, "pub const DOF: usize = {};", d.robot.dof());
     for (k, prm) in d.robot.params.list.iter().enumerate() {
         let _ = writeln!(s, "/// `{}`, from the robot file ({}).", prm.name, prm.from);
         let _ = writeln!(s, "pub const {}: f64 = {};", d.robot.params.rust_name(k), literal(prm.value));
     }
-    let mat = |prefix: &str, m: &Vec<Vec<crate::Poly>>, symmetric: bool| -> Vec<(String, Expr)> {
-        let mut v = Vec::new();
-        for a in 0..n {
-            for b in 0..n {
-                if symmetric && b < a {
-                    continue;
-                }
-                v.push((format!("{prefix}{}_{}", a + 1, b + 1), p.expr(&m[a][b])));
-            }
-        }
-        v
-    };
-    let vecs = |prefix: &str, g: &Vec<crate::Poly>| -> Vec<(String, Expr)> {
-        (0..n).map(|a| (format!("{prefix}{}", a + 1), p.expr(&g[a]))).collect()
-    };
-    let mat_value = |prefix: &str, symmetric: bool| -> String {
-        let rows: Vec<String> = (0..n)
-            .map(|a| {
-                let cols: Vec<String> = (0..n)
-                    .map(|b| {
-                        let (x, y) = if symmetric && b < a { (b, a) } else { (a, b) };
-                        format!("{prefix}{}_{}", x + 1, y + 1)
-                    })
-                    .collect();
-                format!("[{}]", cols.join(", "))
-            })
-            .collect();
-        format!("[{}]", rows.join(", "))
-    };
-    let vec_value = |prefix: &str| -> String {
-        let cols: Vec<String> = (0..n).map(|a| format!("{prefix}{}", a + 1)).collect();
-        format!("[{}]", cols.join(", "))
-    };
-    // output locals start with `o` (trig locals are c…/s…, shared ones x…)
-    let m_out = mat("om", &dy.m, true);
-    let c_out = mat("oc", &dy.c, false);
-    let g_out = vecs("og", &dy.g);
-    let v_out = vecs("ov", &dy.v);
-
-    let _ = writeln!(s, "\n/// The mass matrix M(q) (symmetric).");
-    let _ = writeln!(s, "pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {{");
-    s.push_str(&body(&p, &m_out));
-    let _ = writeln!(s, "    {}\n}}", mat_value("om", true));
-
-    let _ = writeln!(
-        s,
-        "\n/// The Coriolis matrix C(q, qd) of the Christoffel symbols (Mdot − 2C skew-symmetric)."
-    );
-    let _ = writeln!(s, "pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {{");
-    s.push_str(&body(&p, &c_out));
-    let _ = writeln!(s, "    {}\n}}", mat_value("oc", false));
-
-    let _ = writeln!(s, "\n/// The velocity terms V(q, qd) = C(q, qd) qd.");
-    let _ = writeln!(s, "pub fn velocity_terms(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {{");
-    s.push_str(&body(&p, &v_out));
-    let _ = writeln!(s, "    {}\n}}", vec_value("ov"));
-
-    let _ = writeln!(s, "\n/// The gravity torques G(q).");
-    let _ = writeln!(s, "pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {{");
-    s.push_str(&body(&p, &g_out));
-    let _ = writeln!(s, "    {}\n}}", vec_value("og"));
-
-    let _ = writeln!(s, "\n/// The joint torques (N m) and forces (N): tau = M qdd + V + G.");
-    let _ = writeln!(s, "pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF] {{");
-    let mut all = m_out.clone();
-    all.extend(v_out.clone());
-    all.extend(g_out.clone());
-    s.push_str(&body(&p, &all));
-    for a in 0..n {
-        let mut terms: Vec<String> = (0..n)
-            .map(|b| {
-                let (x, y) = if b < a { (b, a) } else { (a, b) };
-                format!("om{}_{} * qdd[{b}]", x + 1, y + 1)
-            })
-            .collect();
-        terms.push(format!("ov{}", a + 1));
-        terms.push(format!("og{}", a + 1));
-        let _ = writeln!(s, "    let ot{} = {};", a + 1, terms.join(" + "));
-    }
-    let _ = writeln!(s, "    {}\n}}", vec_value("ot"));
-    s.push_str(&sin_cos_source());
     s
+}
+
+/// `[[om1_1, om1_2, ...], ...]`: the matrix of the locals `{prefix}a_b` (the upper triangle's
+/// when `symmetric`).
+fn mat_value(prefix: &str, n: usize, symmetric: bool) -> String {
+    let rows: Vec<String> = (0..n)
+        .map(|a| {
+            let cols: Vec<String> = (0..n)
+                .map(|b| {
+                    let (x, y) = if symmetric && b < a { (b, a) } else { (a, b) };
+                    format!("{prefix}{}_{}", x + 1, y + 1)
+                })
+                .collect();
+            format!("[{}]", cols.join(", "))
+        })
+        .collect();
+    format!("[{}]", rows.join(", "))
+}
+
+/// `[og1, og2, ...]`.
+fn vec_value(prefix: &str, n: usize) -> String {
+    let cols: Vec<String> = (0..n).map(|a| format!("{prefix}{}", a + 1)).collect();
+    format!("[{}]", cols.join(", "))
 }
 
 /// The `sin_cos` every generated module carries: the method of [`rpr_dh::trig::sin_cos`]

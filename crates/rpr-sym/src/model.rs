@@ -224,58 +224,16 @@ impl SymRobot {
         let spec = spec.unwrap_or(&empty);
         let n = robot.dof();
         let conv = robot.convention();
-        let bad = |field: String, value: &str, reason: &str| SymbolError {
-            file: file.to_string(),
-            field,
-            value: value.to_string(),
-            reason: reason.to_string(),
-        };
-        for name in spec.joint.keys() {
-            if !robot.joints().iter().any(|j| &j.name == name) {
-                let names: Vec<&str> = robot.joints().iter().map(|j| j.name.as_str()).collect();
-                return Err(bad(
-                    format!("symbols.joint.{name}"),
-                    name,
-                    &format!("is not a joint of this robot; its joints are {}", names.join(", ")),
-                ));
-            }
-        }
-        let mut slots: Vec<Slot<'_>> = Vec::new();
+        check_joint_names(robot, spec, file)?;
+        let (mut slots, single) = gravity_slots(robot, spec, file)?;
         let g = robot.gravity();
-        let axes = (0..3).filter(|&i| g[i] != 0.0).count();
         let gnorm = g.norm();
-        let single = axes == 1 || (spec.gravity.is_some() && gnorm > 0.0);
-        if spec.gravity.is_some() && gnorm == 0.0 {
-            return Err(bad(
-                "symbols.gravity".into(),
-                spec.gravity.as_deref().unwrap_or(""),
-                "names a gravity that is zero",
-            ));
-        }
-        if single {
-            slots.push(Slot {
-                field: "symbols.gravity".into(),
-                default: "g".into(),
-                value: gnorm,
-                kind: ParamKind::Gravity,
-                entry: spec.gravity.as_deref(),
-            });
-        } else {
-            for (i, axis) in ["x", "y", "z"].iter().enumerate() {
-                slots.push(Slot {
-                    field: format!("gravity[{i}]"),
-                    default: format!("g{axis}"),
-                    value: g[i],
-                    kind: ParamKind::Gravity,
-                    entry: None,
-                });
-            }
-        }
         // Tool lengths.
         let tool_row = robot.tool().dh().copied();
         if let (Some(ts), None) = (&spec.tool, tool_row) {
             if ts.a.is_some() || ts.d.is_some() {
                 return Err(bad(
+                    file,
                     "symbols.tool".into(),
                     "",
                     "names DH lengths, but the tool is given by xyz/rpy",
@@ -302,68 +260,8 @@ impl SymRobot {
             });
         }
         let joint_start = slots.len();
-        const PER_JOINT: usize = 2 + 1 + 3 + 6;
         for (i, j) in robot.joints().iter().enumerate() {
-            let js = spec.joint.get(&j.name);
-            let at = |f: &str| format!("symbols.joint.{}.{f}", j.name);
-            let row = j.dh().copied();
-            if row.is_none() && js.is_some_and(|s| s.a.is_some() || s.d.is_some()) {
-                return Err(bad(at("a"), "", "names DH lengths, but this joint is placed by origin/axis"));
-            }
-            let (a, d) = row.map_or((0.0, 0.0), |r| (r.a, r.d));
-            let a_index = if conv == Convention::Modified { i } else { i + 1 };
-            let d_default = match j.kind {
-                JointKind::Revolute => format!("d{}", i + 1),
-                JointKind::Prismatic => format!("d{}0", i + 1),
-            };
-            slots.push(Slot {
-                field: at("a"),
-                default: format!("a{a_index}"),
-                value: a,
-                kind: ParamKind::Length,
-                entry: js.and_then(|s| s.a.as_deref()),
-            });
-            slots.push(Slot {
-                field: at("d"),
-                default: d_default,
-                value: d,
-                kind: ParamKind::Length,
-                entry: js.and_then(|s| s.d.as_deref()),
-            });
-            slots.push(Slot {
-                field: at("mass"),
-                default: format!("m{}", i + 1),
-                value: j.link.mass,
-                kind: ParamKind::Mass,
-                entry: js.and_then(|s| s.mass.as_deref()),
-            });
-            for (k, axis) in ["x", "y", "z"].iter().enumerate() {
-                slots.push(Slot {
-                    field: format!("{}[{k}]", at("com")),
-                    default: format!("c{axis}{}", i + 1),
-                    value: j.link.com[k],
-                    kind: ParamKind::Length,
-                    entry: js.and_then(|s| s.com.as_ref()).map(|c| c[k].as_str()),
-                });
-            }
-            let ins = js.and_then(|s| s.inertia.as_ref());
-            let elems: [(&str, (usize, usize), Option<&String>); 6] = [
-                ("xx", (0, 0), ins.and_then(|s| s.ixx.as_ref())),
-                ("yy", (1, 1), ins.and_then(|s| s.iyy.as_ref())),
-                ("zz", (2, 2), ins.and_then(|s| s.izz.as_ref())),
-                ("xy", (0, 1), ins.and_then(|s| s.ixy.as_ref())),
-                ("xz", (0, 2), ins.and_then(|s| s.ixz.as_ref())),
-                ("yz", (1, 2), ins.and_then(|s| s.iyz.as_ref())),
-            ];
-            for (e, (r, c), entry) in elems {
-                slots.push(Slot {
-                    field: format!("{}.i{e}", at("inertia")),
-                    default: format!("I{e}{}", i + 1),
-                    value: j.link.inertia[(r, c)],
-                    kind: ParamKind::Inertia,
-                    entry: entry.map(String::as_str),
-                });
-            }
+            slots.extend(joint_slots(j, i, spec.joint.get(&j.name), conv, file)?);
         }
         let (params, polys) = resolve(&slots, file)?;
 
@@ -383,36 +281,15 @@ impl SymRobot {
             }
             Tool::Offset(o) => SymTransform::numeric(&o.transform()),
         };
-        let mut joints = Vec::with_capacity(n);
-        for (i, j) in robot.joints().iter().enumerate() {
-            let s = &polys[joint_start + i * PER_JOINT..joint_start + (i + 1) * PER_JOINT];
-            let (pre, post) = match (&j.geometry, conv) {
-                (Geometry::Dh(row), Convention::Modified) => {
-                    (modified_row(row.alpha, &s[0], row.theta, &s[1]), SymTransform::identity())
-                }
-                (Geometry::Dh(row), Convention::Standard) => {
-                    (z_screw(row.theta, &s[1]), x_screw(&s[0], row.alpha))
-                }
-                (Geometry::Origin(_), _) => {
-                    let p = &robot.placements()[i];
-                    (SymTransform::numeric(&p.pre), SymTransform::numeric(&p.post))
-                }
-            };
-            let inertia = [
-                [s[6].clone(), s[9].clone(), s[10].clone()],
-                [s[9].clone(), s[7].clone(), s[11].clone()],
-                [s[10].clone(), s[11].clone(), s[8].clone()],
-            ];
-            joints.push(SymJoint {
-                kind: j.kind,
-                name: j.name.clone(),
-                pre,
-                post,
-                mass: s[2].clone(),
-                com: [s[3].clone(), s[4].clone(), s[5].clone()],
-                inertia,
-            });
-        }
+        let joints = robot
+            .joints()
+            .iter()
+            .enumerate()
+            .map(|(i, j)| {
+                let s = &polys[joint_start + i * PER_JOINT..joint_start + (i + 1) * PER_JOINT];
+                sym_joint(robot, i, j, s)
+            })
+            .collect();
         Ok(SymRobot {
             name: robot.name().to_string(),
             joints,
@@ -427,4 +304,168 @@ impl SymRobot {
     pub fn dof(&self) -> usize {
         self.joints.len()
     }
+}
+
+/// The parameter slots per joint: `a`, `d`, mass, COM (3), inertia (6).
+const PER_JOINT: usize = 2 + 1 + 3 + 6;
+
+fn bad(file: &str, field: String, value: &str, reason: &str) -> SymbolError {
+    SymbolError { file: file.to_string(), field, value: value.to_string(), reason: reason.to_string() }
+}
+
+/// Every `[symbols.joint.NAME]` names a joint of `robot`.
+fn check_joint_names(robot: &Robot, spec: &SymbolSpec, file: &str) -> Result<(), SymbolError> {
+    for name in spec.joint.keys() {
+        if !robot.joints().iter().any(|j| &j.name == name) {
+            let names: Vec<&str> = robot.joints().iter().map(|j| j.name.as_str()).collect();
+            return Err(bad(
+                file,
+                format!("symbols.joint.{name}"),
+                name,
+                &format!("is not a joint of this robot; its joints are {}", names.join(", ")),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The [`PER_JOINT`] slots of joint `i` (`js`: its `[symbols.joint.NAME]` table).
+fn joint_slots<'a>(
+    j: &rpr_dh::Joint,
+    i: usize,
+    js: Option<&'a crate::symbols::JointSymbols>,
+    conv: Convention,
+    file: &str,
+) -> Result<Vec<Slot<'a>>, SymbolError> {
+    let mut slots = Vec::with_capacity(PER_JOINT);
+    let at = |f: &str| format!("symbols.joint.{}.{f}", j.name);
+    let row = j.dh().copied();
+    if row.is_none() && js.is_some_and(|s| s.a.is_some() || s.d.is_some()) {
+        return Err(bad(file, at("a"), "", "names DH lengths, but this joint is placed by origin/axis"));
+    }
+    let (a, d) = row.map_or((0.0, 0.0), |r| (r.a, r.d));
+    let a_index = if conv == Convention::Modified { i } else { i + 1 };
+    let d_default = match j.kind {
+        JointKind::Revolute => format!("d{}", i + 1),
+        JointKind::Prismatic => format!("d{}0", i + 1),
+    };
+    slots.push(Slot {
+        field: at("a"),
+        default: format!("a{a_index}"),
+        value: a,
+        kind: ParamKind::Length,
+        entry: js.and_then(|s| s.a.as_deref()),
+    });
+    slots.push(Slot {
+        field: at("d"),
+        default: d_default,
+        value: d,
+        kind: ParamKind::Length,
+        entry: js.and_then(|s| s.d.as_deref()),
+    });
+    slots.push(Slot {
+        field: at("mass"),
+        default: format!("m{}", i + 1),
+        value: j.link.mass,
+        kind: ParamKind::Mass,
+        entry: js.and_then(|s| s.mass.as_deref()),
+    });
+    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+        slots.push(Slot {
+            field: format!("{}[{k}]", at("com")),
+            default: format!("c{axis}{}", i + 1),
+            value: j.link.com[k],
+            kind: ParamKind::Length,
+            entry: js.and_then(|s| s.com.as_ref()).map(|c| c[k].as_str()),
+        });
+    }
+    let ins = js.and_then(|s| s.inertia.as_ref());
+    let elems: [(&str, (usize, usize), Option<&String>); 6] = [
+        ("xx", (0, 0), ins.and_then(|s| s.ixx.as_ref())),
+        ("yy", (1, 1), ins.and_then(|s| s.iyy.as_ref())),
+        ("zz", (2, 2), ins.and_then(|s| s.izz.as_ref())),
+        ("xy", (0, 1), ins.and_then(|s| s.ixy.as_ref())),
+        ("xz", (0, 2), ins.and_then(|s| s.ixz.as_ref())),
+        ("yz", (1, 2), ins.and_then(|s| s.iyz.as_ref())),
+    ];
+    for (e, (r, c), entry) in elems {
+        slots.push(Slot {
+            field: format!("{}.i{e}", at("inertia")),
+            default: format!("I{e}{}", i + 1),
+            value: j.link.inertia[(r, c)],
+            kind: ParamKind::Inertia,
+            entry: entry.map(String::as_str),
+        });
+    }
+    Ok(slots)
+}
+
+/// Joint `i` of the model, from its [`PER_JOINT`] resolved slots `s`.
+fn sym_joint(robot: &Robot, i: usize, j: &rpr_dh::Joint, s: &[Poly]) -> SymJoint {
+    let (pre, post) = match (&j.geometry, robot.convention()) {
+        (Geometry::Dh(row), Convention::Modified) => {
+            (modified_row(row.alpha, &s[0], row.theta, &s[1]), SymTransform::identity())
+        }
+        (Geometry::Dh(row), Convention::Standard) => (z_screw(row.theta, &s[1]), x_screw(&s[0], row.alpha)),
+        (Geometry::Origin(_), _) => {
+            let p = &robot.placements()[i];
+            (SymTransform::numeric(&p.pre), SymTransform::numeric(&p.post))
+        }
+    };
+    let inertia = [
+        [s[6].clone(), s[9].clone(), s[10].clone()],
+        [s[9].clone(), s[7].clone(), s[11].clone()],
+        [s[10].clone(), s[11].clone(), s[8].clone()],
+    ];
+    SymJoint {
+        kind: j.kind,
+        name: j.name.clone(),
+        pre,
+        post,
+        mass: s[2].clone(),
+        com: [s[3].clone(), s[4].clone(), s[5].clone()],
+        inertia,
+    }
+}
+
+/// The gravity's slots: one magnitude `g` (true) when gravity lies along one axis or the
+/// file names it, else its three components.
+fn gravity_slots<'a>(
+    robot: &Robot,
+    spec: &'a SymbolSpec,
+    file: &str,
+) -> Result<(Vec<Slot<'a>>, bool), SymbolError> {
+    let mut slots: Vec<Slot<'_>> = Vec::new();
+    let g = robot.gravity();
+    let axes = (0..3).filter(|&i| g[i] != 0.0).count();
+    let gnorm = g.norm();
+    let single = axes == 1 || (spec.gravity.is_some() && gnorm > 0.0);
+    if spec.gravity.is_some() && gnorm == 0.0 {
+        return Err(bad(
+            file,
+            "symbols.gravity".into(),
+            spec.gravity.as_deref().unwrap_or(""),
+            "names a gravity that is zero",
+        ));
+    }
+    if single {
+        slots.push(Slot {
+            field: "symbols.gravity".into(),
+            default: "g".into(),
+            value: gnorm,
+            kind: ParamKind::Gravity,
+            entry: spec.gravity.as_deref(),
+        });
+    } else {
+        for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+            slots.push(Slot {
+                field: format!("gravity[{i}]"),
+                default: format!("g{axis}"),
+                value: g[i],
+                kind: ParamKind::Gravity,
+                entry: None,
+            });
+        }
+    }
+    Ok((slots, single))
 }

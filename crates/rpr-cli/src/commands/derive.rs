@@ -307,6 +307,50 @@ fn joint_symbol(kind: JointKind, i: usize) -> String {
     }
 }
 
+/// `label &= text` lines joined by `\\`, each ending in a newline.
+fn aligned(entries: &[(String, String)]) -> String {
+    let mut s = String::new();
+    for (k, (label, text)) in entries.iter().enumerate() {
+        let end = if k + 1 < entries.len() { r" \\" } else { "" };
+        let _ = writeln!(s, "{label} &= {text}{end}");
+    }
+    s
+}
+
+/// The legend of the short names: `c_i`, `s_i` (when `revolute`) and the angle sums used.
+fn short_names(p: &Printer<'_>, sums: &BTreeSet<(bool, Vec<(u32, i32)>)>, revolute: bool) -> Vec<String> {
+    let mut legend: Vec<String> = Vec::new();
+    if revolute {
+        legend.push(r"c_{i} = \cos\theta_{i}, \; s_{i} = \sin\theta_{i}".into());
+    }
+    for (cos, ang) in sums {
+        let short = p.atom(&if *cos { Atom::Cos(ang.clone()) } else { Atom::Sin(ang.clone()) }, Style::Latex);
+        let arg: Vec<String> = ang
+            .iter()
+            .enumerate()
+            .map(|(k, (j, m))| {
+                let sign = if *m < 0 {
+                    "-"
+                } else if k > 0 {
+                    "+"
+                } else {
+                    ""
+                };
+                let mag = if m.unsigned_abs() == 1 { String::new() } else { m.unsigned_abs().to_string() };
+                format!("{sign} {mag}\\theta_{{{}}}", j + 1)
+            })
+            .collect();
+        if short.starts_with('c') || short.starts_with('s') {
+            legend.push(format!(
+                r"{short} = \{}({})",
+                if *cos { "cos" } else { "sin" },
+                arg.join(" ").trim()
+            ));
+        }
+    }
+    legend
+}
+
 /// Markdown (`md`) or a LaTeX snippet.
 fn math_document(d: &Derivation, what: What, numeric: bool, md: bool) -> String {
     let p = Printer::new(&d.robot, numeric);
@@ -343,35 +387,7 @@ fn math_document(d: &Derivation, what: What, numeric: bool, md: bool) -> String 
                 .collect()
         })
         .collect();
-    let mut legend: Vec<String> = Vec::new();
-    if !rev.is_empty() {
-        legend.push(r"c_{i} = \cos\theta_{i}, \; s_{i} = \sin\theta_{i}".into());
-    }
-    for (cos, ang) in &sums {
-        let short = p.atom(&if *cos { Atom::Cos(ang.clone()) } else { Atom::Sin(ang.clone()) }, Style::Latex);
-        let arg: Vec<String> = ang
-            .iter()
-            .enumerate()
-            .map(|(k, (j, m))| {
-                let sign = if *m < 0 {
-                    "-"
-                } else if k > 0 {
-                    "+"
-                } else {
-                    ""
-                };
-                let mag = if m.unsigned_abs() == 1 { String::new() } else { m.unsigned_abs().to_string() };
-                format!("{sign} {mag}\\theta_{{{}}}", j + 1)
-            })
-            .collect();
-        if short.starts_with('c') || short.starts_with('s') {
-            legend.push(format!(
-                r"{short} = \{}({})",
-                if *cos { "cos" } else { "sin" },
-                arg.join(" ").trim()
-            ));
-        }
-    }
+    let legend = short_names(&p, &sums, !rev.is_empty());
     let params: Vec<&rpr_sym::Param> = d.robot.params.list.iter().collect();
     if md {
         let _ = writeln!(s, "# The equations of motion of {name:?}\n");
@@ -393,12 +409,11 @@ fn math_document(d: &Derivation, what: What, numeric: bool, md: bool) -> String 
             let _ = writeln!(s);
         }
         for ((title, _, _), entries) in secs.iter().zip(&rendered) {
-            let _ = writeln!(s, "## {title}\n\n$$\n\\begin{{aligned}}");
-            for (k, (label, text)) in entries.iter().enumerate() {
-                let end = if k + 1 < entries.len() { r" \\" } else { "" };
-                let _ = writeln!(s, "{label} &= {text}{end}");
-            }
-            let _ = writeln!(s, "\\end{{aligned}}\n$$\n");
+            let _ = writeln!(
+                s,
+                "## {title}\n\n$$\n\\begin{{aligned}}\n{}\\end{{aligned}}\n$$\n",
+                aligned(entries)
+            );
         }
     } else {
         let _ = writeln!(s, "% The equations of motion of {name:?}, by `rpr derive` (needs amsmath).");
@@ -412,12 +427,7 @@ fn math_document(d: &Derivation, what: What, numeric: bool, md: bool) -> String 
             }
         }
         for ((title, _, _), entries) in secs.iter().zip(&rendered) {
-            let _ = writeln!(s, "% {title}\n\\begin{{align*}}");
-            for (k, (label, text)) in entries.iter().enumerate() {
-                let end = if k + 1 < entries.len() { r" \\" } else { "" };
-                let _ = writeln!(s, "{label} &= {text}{end}");
-            }
-            let _ = writeln!(s, "\\end{{align*}}");
+            let _ = writeln!(s, "% {title}\n\\begin{{align*}}\n{}\\end{{align*}}", aligned(entries));
         }
     }
     s
