@@ -64,8 +64,8 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use rpr_dh::{Link, Robot, check_len};
 
 use crate::DynError;
-use crate::data::{DynData, Node, by_dof, cross, place_in, with_v3};
-use crate::rnea::{check, outward};
+use crate::data::{DynData, by_dof, cross, place_in, with_v3};
+use crate::rnea::{check, outward_with};
 
 /// Standard inertial parameters per link.
 pub const LINK_PARAMETERS: usize = 10;
@@ -151,19 +151,92 @@ struct Post {
     p: Vector3<f64>,
 }
 
+/// Link i's body regressor at the current state: its ten entries of `Y` for a joint
+/// motion `(sw, sv)` seen in link frame i (module docs) are
+///
+/// ```text
+/// m:    a · sv
+/// h:    M sv + a × sw,     M = −[wd×] + w wᵀ − |w|² E   (M sv = sv × wd + w × (w × sv))
+/// I_o:  k_c · sw,          c = xx, xy, yy, xz, yz, zz
+/// ```
+///
+/// with `k_c = E_c wd + w × (E_c w)` (`E_c` the symmetric unit tensor of entry c), since
+/// `sw ᵀ I_o wd + (sw × w)ᵀ I_o w = sw · (I_o wd + w × (I_o w))`. Made once per link, used
+/// by every joint at or before it.
+#[derive(Debug, Clone, Copy)]
+struct Coef {
+    a: Vector3<f64>,
+    m: Matrix3<f64>,
+    k: [Vector3<f64>; 6],
+}
+
+impl Coef {
+    const ZERO: Coef = Coef {
+        a: Vector3::new(0.0, 0.0, 0.0),
+        m: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        k: [Vector3::new(0.0, 0.0, 0.0); 6],
+    };
+
+    /// From the link's angular velocity `w`, angular acceleration `wd` and origin
+    /// acceleration `a` (gravity included), all in link frame i.
+    #[inline(always)]
+    fn new(w: &Vector3<f64>, wd: &Vector3<f64>, a: &Vector3<f64>) -> Coef {
+        let (xx, yy, zz) = (w.x * w.x, w.y * w.y, w.z * w.z);
+        let (xy, xz, yz) = (w.x * w.y, w.x * w.z, w.y * w.z);
+        #[rustfmt::skip]
+        let m = Matrix3::new(
+            -(yy + zz), xy + wd.z, xz - wd.y,
+            xy - wd.z, -(xx + zz), yz + wd.x,
+            xz + wd.y, yz - wd.x, -(xx + yy),
+        );
+        let k = [
+            Vector3::new(wd.x, xz, -xy),
+            Vector3::new(wd.y - xz, wd.x + yz, xx - yy),
+            Vector3::new(-yz, wd.y, xy),
+            Vector3::new(wd.z + xy, zz - xx, wd.x - yz),
+            Vector3::new(yy - zz, wd.z - xy, wd.y + xz),
+            Vector3::new(yz, -xz, wd.z),
+        ];
+        Coef { a: *a, m, k }
+    }
+
+    /// The ten entries for the joint motion `(sw, sv)` in link frame i.
+    #[inline(always)]
+    fn block(&self, sw: &Vector3<f64>, sv: &Vector3<f64>) -> [f64; LINK_PARAMETERS] {
+        let h = self.m * sv + cross(&self.a, sw);
+        let k = &self.k;
+        [
+            self.a.dot(sv),
+            h.x,
+            h.y,
+            h.z,
+            k[0].dot(sw),
+            k[1].dot(sw),
+            k[2].dot(sw),
+            k[3].dot(sw),
+            k[4].dot(sw),
+            k[5].dot(sw),
+        ]
+    }
+}
+
 /// The caller-owned scratch data of [`regressor`]: a [`DynData`] (geometry and the
-/// outward pass's buffers) and the constant placement of each link frame in its joint's
-/// motion frame. Build it once per robot; the regressor then allocates nothing.
+/// outward pass's buffers), the constant placement of each link frame in its joint's
+/// motion frame, and the per-link body regressors. Build it once per robot; the regressor
+/// then allocates nothing.
 #[derive(Debug, Clone)]
 pub struct RegressorData {
     dynamics: DynData,
     post: Vec<Option<Post>>,
+    coef: Vec<Coef>,
+    /// One row of `Y` (the longest, every joint term on), for [`regressor_into`].
+    row: Vec<f64>,
 }
 
 impl RegressorData {
     /// Precomputes the constants of `robot`.
     pub fn new(robot: &Robot) -> RegressorData {
-        let post = robot
+        let post: Vec<_> = robot
             .motion_chain()
             .to_frame
             .iter()
@@ -171,7 +244,13 @@ impl RegressorData {
                 t.map(|t| Post { r: *t.rotation.to_rotation_matrix().matrix(), p: t.translation.vector })
             })
             .collect();
-        RegressorData { dynamics: DynData::new(robot), post }
+        let n = post.len();
+        RegressorData {
+            dynamics: DynData::new(robot),
+            post,
+            coef: vec![Coef::ZERO; n],
+            row: vec![0.0; RegressorOptions::ALL.columns(n)],
+        }
     }
 
     /// Number of joints of the robot this data was built for.
@@ -180,12 +259,14 @@ impl RegressorData {
     }
 }
 
-/// Where the regressor's entries go.
+/// Where the regressor's rows go: [`fill`] writes row j into `row(j)` (`p` entries),
+/// then calls `done(j)`.
 trait Sink {
-    fn set(&mut self, row: usize, col: usize, v: f64);
+    fn row(&mut self, j: usize) -> &mut [f64];
+    fn done(&mut self, j: usize);
 }
 
-/// A row-major `n × p` buffer.
+/// A row-major `n × p` buffer, written in place.
 struct RowMajor<'a> {
     y: &'a mut [f64],
     p: usize,
@@ -193,15 +274,32 @@ struct RowMajor<'a> {
 
 impl Sink for RowMajor<'_> {
     #[inline(always)]
-    fn set(&mut self, row: usize, col: usize, v: f64) {
-        self.y[row * self.p + col] = v;
+    fn row(&mut self, j: usize) -> &mut [f64] {
+        &mut self.y[j * self.p..(j + 1) * self.p]
     }
+
+    #[inline(always)]
+    fn done(&mut self, _: usize) {}
 }
 
-impl Sink for MatMut<'_, f64> {
+/// A faer view of any strides, each row made in a scratch row and then copied.
+struct Strided<'a, 'r> {
+    y: MatMut<'a, f64>,
+    row: &'r mut [f64],
+}
+
+impl Sink for Strided<'_, '_> {
     #[inline(always)]
-    fn set(&mut self, row: usize, col: usize, v: f64) {
-        self[(row, col)] = v;
+    fn row(&mut self, _: usize) -> &mut [f64] {
+        let p = self.y.ncols();
+        &mut self.row[..p]
+    }
+
+    #[inline(always)]
+    fn done(&mut self, j: usize) {
+        for (c, v) in self.row[..self.y.ncols()].iter().enumerate() {
+            self.y[(j, c)] = *v;
+        }
     }
 }
 
@@ -249,12 +347,17 @@ pub fn regressor_into(
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
-    mut y: MatMut<'_, f64>,
+    y: MatMut<'_, f64>,
 ) -> Result<(), DynError> {
     let n = robot.dof();
     check_len("regressor rows", n, y.nrows())?;
     check_len("regressor columns", opts.columns(n), y.ncols())?;
-    run(robot, ws, opts, q, qd, qdd, &mut y)
+    // Taken out for the call (no allocation) so that the sink and the rest of `ws` can be
+    // borrowed apart.
+    let mut row = std::mem::take(&mut ws.row);
+    let done = run(robot, ws, opts, q, qd, qdd, &mut Strided { y, row: &mut row });
+    ws.row = row;
+    done
 }
 
 /// The allocating twin of [`regressor`]: `Y` as a new `n × p` matrix.
@@ -306,51 +409,67 @@ fn fill<S: Sink>(
     out: &mut S,
 ) {
     let n = ws.post.len();
-    let RegressorData { dynamics, post } = ws;
+    let RegressorData { dynamics, post, coef, .. } = ws;
     let DynData { bodies, nodes, .. } = dynamics;
     by_dof!(n, |k| {
-        let (bodies, nodes, post) = (&bodies[..k], &mut nodes[..k], &post[..k]);
+        let (bodies, nodes, post, coef) = (&bodies[..k], &mut nodes[..k], &post[..k], &mut coef[..k]);
         place_in(bodies, nodes, &q[..k]);
-        outward::<true, true>(bodies, nodes, &qd[..k], &qdd[..k], a0);
-        // The links' kinematics in their own frames (w, wd, a of node i now in frame i).
-        for (node, post) in nodes.iter_mut().zip(post) {
-            if let Some(t) = post {
-                let a = node.a + cross(&node.wd, &t.p) + cross(&node.w, &cross(&node.w, &t.p));
-                node.w = t.r.tr_mul(&node.w);
-                node.wd = t.r.tr_mul(&node.wd);
-                node.a = t.r.tr_mul(&a);
-            }
+        // The kinematics only (w, wd, a in J_i): the regressor needs no body forces.
+        outward_with::<true, true>(
+            bodies,
+            nodes,
+            &qd[..k],
+            &qdd[..k],
+            a0,
+            #[inline(always)]
+            |_, node, w, wd, a| {
+                node.w = *w;
+                node.wd = *wd;
+                node.a = *a;
+            },
+        );
+        // Each link's body regressor, in its own frame.
+        for ((c, node), post) in coef.iter_mut().zip(nodes.iter()).zip(post) {
+            *c = match post {
+                None => Coef::new(&node.w, &node.wd, &node.a),
+                Some(t) => {
+                    let a = node.a + cross(&node.wd, &t.p) + cross(&node.w, &cross(&node.w, &t.p));
+                    Coef::new(&t.r.tr_mul(&node.w), &t.r.tr_mul(&node.wd), &t.r.tr_mul(&a))
+                }
+            };
         }
         for j in 0..k {
-            for col in 0..LINK_PARAMETERS * j {
-                out.set(j, col, 0.0);
-            }
+            let row = out.row(j);
+            let (links, terms) = row.split_at_mut(LINK_PARAMETERS * k);
+            let (blocks, _) = links.as_chunks_mut::<LINK_PARAMETERS>();
+            // Y[j, link i] = 0 for i < j: a joint carries only the links after it.
+            let (before, blocks) = blocks.split_at_mut(j);
+            before.fill([0.0; LINK_PARAMETERS]);
+            // Joint j's unit motion, carried out link by link (in J_i, then link frame i).
             let z = Vector3::new(0.0, 0.0, 1.0);
             let (mut sw, mut sv) =
                 if bodies[j].revolute { (z, Vector3::zeros()) } else { (Vector3::zeros(), z) };
-            for i in j..k {
-                let node = &nodes[i];
-                if i > j {
+            let links = blocks.iter_mut().zip(&coef[j..]).zip(&nodes[j..]).zip(&bodies[j..]).zip(&post[j..]);
+            for (i, ((((block, c), node), body), post)) in links.enumerate() {
+                if i > 0 {
                     let v = sv + cross(&sw, &node.p);
-                    [sw, sv] = bodies[i].rot_t_n(node, [&sw, &v]);
+                    [sw, sv] = body.rot_t_n(node, [&sw, &v]);
                 }
-                let row = match &post[i] {
-                    None => link_row(node, &sw, &sv),
-                    Some(t) => link_row(node, &t.r.tr_mul(&sw), &t.r.tr_mul(&(sv + cross(&sw, &t.p)))),
+                *block = match post {
+                    None => c.block(&sw, &sv),
+                    Some(t) => c.block(&t.r.tr_mul(&sw), &t.r.tr_mul(&(sv + cross(&sw, &t.p)))),
                 };
-                for (c, v) in row.into_iter().enumerate() {
-                    out.set(j, LINK_PARAMETERS * i + c, v);
-                }
             }
-            let mut col = LINK_PARAMETERS * k;
+            let mut col = 0;
             for (on, v) in [(opts.viscous, qd[j]), (opts.coulomb, sign(qd[j])), (opts.armature, qdd[j])] {
                 if on {
-                    for jj in 0..k {
-                        out.set(j, col + jj, if jj == j { v } else { 0.0 });
-                    }
+                    let block = &mut terms[col..col + k];
+                    block.fill(0.0);
+                    block[j] = v;
                     col += k;
                 }
             }
+            out.done(j);
         }
     });
 }
@@ -365,27 +484,6 @@ fn sign(x: f64) -> f64 {
     } else {
         x * 0.0
     }
-}
-
-/// Link i's ten entries for a joint motion `(sw, sv)` seen in frame i (module docs).
-#[inline(always)]
-fn link_row(node: &Node, sw: &Vector3<f64>, sv: &Vector3<f64>) -> [f64; LINK_PARAMETERS] {
-    let (w, wd, a) = (&node.w, &node.wd, &node.a);
-    let m = sv.dot(a);
-    let h = cross(sv, wd) + w * sv.dot(w) - sv * w.norm_squared() + cross(a, sw);
-    let u = cross(sw, w);
-    [
-        m,
-        h.x,
-        h.y,
-        h.z,
-        sw.x * wd.x + u.x * w.x,
-        sw.x * wd.y + sw.y * wd.x + u.x * w.y + u.y * w.x,
-        sw.y * wd.y + u.y * w.y,
-        sw.x * wd.z + sw.z * wd.x + u.x * w.z + u.z * w.x,
-        sw.y * wd.z + sw.z * wd.y + u.y * w.z + u.z * w.y,
-        sw.z * wd.z + u.z * w.z,
-    ]
 }
 
 /// A link's ten standard parameters (module docs): `[m, m c, I_o (xx, xy, yy, xz, yz, zz)]`

@@ -156,6 +156,20 @@ pub(crate) fn outward<const VEL: bool, const ACC: bool>(
     qdd: &[f64],
     a0: Vector3<f64>,
 ) {
+    outward_with::<VEL, ACC>(bodies, nodes, qd, qdd, a0, forces::<VEL, ACC>);
+}
+
+/// The outward pass's kinematics, handing each body's `w`, `wd`, `a` (in `J_i`) to `body`
+/// ([`outward`] passes the body forces; the regressor only stores them).
+#[inline(always)]
+pub(crate) fn outward_with<const VEL: bool, const ACC: bool>(
+    bodies: &[Body],
+    nodes: &mut [Node],
+    qd: &[f64],
+    qdd: &[f64],
+    a0: Vector3<f64>,
+    mut body: impl FnMut(&Body, &mut Node, &Vector3<f64>, &Vector3<f64>, &Vector3<f64>),
+) {
     let n = bodies.len();
     let mut w;
     let mut wd;
@@ -175,7 +189,7 @@ pub(crate) fn outward<const VEL: bool, const ACC: bool>(
             wd = Vector3::zeros();
             a.z += qddi;
         }
-        forces::<VEL, ACC>(b, node, &w, &wd, &a);
+        body(b, node, &w, &wd, &a);
     }
     for i in 1..n {
         let b = &bodies[i];
@@ -208,7 +222,7 @@ pub(crate) fn outward<const VEL: bool, const ACC: bool>(
         } else {
             a = b.rot_t(node, &a);
         }
-        forces::<VEL, ACC>(b, node, &w, &wd, &a);
+        body(b, node, &w, &wd, &a);
     }
 }
 
