@@ -162,20 +162,20 @@ struct Post {
 ///
 /// with `k_c = E_c wd + w × (E_c w)` (`E_c` the symmetric unit tensor of entry c), since
 /// `sw ᵀ I_o wd + (sw × w)ᵀ I_o w = sw · (I_o wd + w × (I_o w))`. Made once per link, used
-/// by every joint at or before it.
+/// by every joint at or before it. Stored by columns (the coefficients of each component
+/// of `sv` and `sw`), so that a block is a few short vector multiply-adds.
 #[derive(Debug, Clone, Copy)]
 struct Coef {
-    a: Vector3<f64>,
-    m: Matrix3<f64>,
-    k: [Vector3<f64>; 6],
+    /// Entries `m, h` (0..4): the coefficients of `sv.x`, `sv.y`, `sv.z`.
+    v: [[f64; 4]; 3],
+    /// Entries `m, h` (0..4): the coefficients of `sw.x`, `sw.y`, `sw.z` (`[a×]`; none in `m`).
+    w: [[f64; 4]; 3],
+    /// Entries `I_o` (4..10): the coefficients of `sw.x`, `sw.y`, `sw.z`.
+    i: [[f64; 6]; 3],
 }
 
 impl Coef {
-    const ZERO: Coef = Coef {
-        a: Vector3::new(0.0, 0.0, 0.0),
-        m: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
-        k: [Vector3::new(0.0, 0.0, 0.0); 6],
-    };
+    const ZERO: Coef = Coef { v: [[0.0; 4]; 3], w: [[0.0; 4]; 3], i: [[0.0; 6]; 3] };
 
     /// From the link's angular velocity `w`, angular acceleration `wd` and origin
     /// acceleration `a` (gravity included), all in link frame i.
@@ -183,40 +183,50 @@ impl Coef {
     fn new(w: &Vector3<f64>, wd: &Vector3<f64>, a: &Vector3<f64>) -> Coef {
         let (xx, yy, zz) = (w.x * w.x, w.y * w.y, w.z * w.z);
         let (xy, xz, yz) = (w.x * w.y, w.x * w.z, w.y * w.z);
-        #[rustfmt::skip]
-        let m = Matrix3::new(
-            -(yy + zz), xy + wd.z, xz - wd.y,
-            xy - wd.z, -(xx + zz), yz + wd.x,
-            xz + wd.y, yz - wd.x, -(xx + yy),
-        );
-        let k = [
-            Vector3::new(wd.x, xz, -xy),
-            Vector3::new(wd.y - xz, wd.x + yz, xx - yy),
-            Vector3::new(-yz, wd.y, xy),
-            Vector3::new(wd.z + xy, zz - xx, wd.x - yz),
-            Vector3::new(yy - zz, wd.z - xy, wd.y + xz),
-            Vector3::new(yz, -xz, wd.z),
+        // Columns of M (row r of column c: M_rc), behind a's component for m.
+        let v = [
+            [a.x, -(yy + zz), xy - wd.z, xz + wd.y],
+            [a.y, xy + wd.z, -(xx + zz), yz - wd.x],
+            [a.z, xz - wd.y, yz + wd.x, -(xx + yy)],
         ];
-        Coef { a: *a, m, k }
+        // Columns of [a×].
+        let cw = [[0.0, 0.0, a.z, -a.y], [0.0, -a.z, 0.0, a.x], [0.0, a.y, -a.x, 0.0]];
+        // Component c of k_xx, k_xy, k_yy, k_xz, k_yz, k_zz.
+        let i = [
+            [wd.x, wd.y - xz, -yz, wd.z + xy, yy - zz, yz],
+            [xz, wd.x + yz, wd.y, zz - xx, wd.z - xy, -xz],
+            [-xy, xx - yy, xy, wd.x - yz, wd.y + xz, wd.z],
+        ];
+        Coef { v, w: cw, i }
+    }
+
+    /// [`Coef::block`] of the link's own joint when link frame i is `J_i`: `(sw, sv) = (z, 0)`
+    /// (revolute) or `(0, z)` (prismatic), the products with 0 and 1 left out.
+    #[inline(always)]
+    fn own(&self, revolute: bool) -> [f64; LINK_PARAMETERS] {
+        let mut out = [0.0; LINK_PARAMETERS];
+        if revolute {
+            out[..4].copy_from_slice(&self.w[2]);
+            out[4..].copy_from_slice(&self.i[2]);
+        } else {
+            out[..4].copy_from_slice(&self.v[2]);
+        }
+        out
     }
 
     /// The ten entries for the joint motion `(sw, sv)` in link frame i.
     #[inline(always)]
     fn block(&self, sw: &Vector3<f64>, sv: &Vector3<f64>) -> [f64; LINK_PARAMETERS] {
-        let h = self.m * sv + cross(&self.a, sw);
-        let k = &self.k;
-        [
-            self.a.dot(sv),
-            h.x,
-            h.y,
-            h.z,
-            k[0].dot(sw),
-            k[1].dot(sw),
-            k[2].dot(sw),
-            k[3].dot(sw),
-            k[4].dot(sw),
-            k[5].dot(sw),
-        ]
+        let (v, w, i) = (&self.v, &self.w, &self.i);
+        let mut out = [0.0; LINK_PARAMETERS];
+        for l in 0..4 {
+            out[l] = (v[0][l] * sv.x + v[1][l] * sv.y + v[2][l] * sv.z)
+                + (w[0][l] * sw.x + w[1][l] * sw.y + w[2][l] * sw.z);
+        }
+        for l in 0..6 {
+            out[4 + l] = i[0][l] * sw.x + i[1][l] * sw.y + i[2][l] * sw.z;
+        }
+        out
     }
 }
 
@@ -449,12 +459,17 @@ fn fill<S: Sink>(
             let z = Vector3::new(0.0, 0.0, 1.0);
             let (mut sw, mut sv) =
                 if bodies[j].revolute { (z, Vector3::zeros()) } else { (Vector3::zeros(), z) };
-            let links = blocks.iter_mut().zip(&coef[j..]).zip(&nodes[j..]).zip(&bodies[j..]).zip(&post[j..]);
-            for (i, ((((block, c), node), body), post)) in links.enumerate() {
-                if i > 0 {
-                    let v = sv + cross(&sw, &node.p);
-                    [sw, sv] = body.rot_t_n(node, [&sw, &v]);
-                }
+            let mut links =
+                blocks.iter_mut().zip(&coef[j..]).zip(&nodes[j..]).zip(&bodies[j..]).zip(&post[j..]);
+            if let Some(((((block, c), _), body), post)) = links.next() {
+                *block = match post {
+                    None => c.own(body.revolute),
+                    Some(t) => c.block(&t.r.tr_mul(&sw), &t.r.tr_mul(&(sv + cross(&sw, &t.p)))),
+                };
+            }
+            for ((((block, c), node), body), post) in links {
+                let v = sv + cross(&sw, &node.p);
+                [sw, sv] = body.rot_t_n(node, [&sw, &v]);
                 *block = match post {
                     None => c.block(&sw, &sv),
                     Some(t) => c.block(&t.r.tr_mul(&sw), &t.r.tr_mul(&(sv + cross(&sw, &t.p)))),
