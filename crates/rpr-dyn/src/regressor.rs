@@ -46,9 +46,15 @@
 //! I_o:  the coefficients of sw ᵀ I_o wd + (sw × w)ᵀ I_o w
 //! ```
 //!
-//! One outward pass gives `w`, `wd`, `a` (the RNEA's), then for each joint j its motion
-//! is carried outward through the links after it: `n (n + 1) / 2` transforms of one
-//! spatial vector, about 90 flops per (j, i) pair. Pinocchio's
+//! One outward pass gives `w`, `wd`, `a` (the RNEA's kinematics, without its body
+//! forces), from which each link's coefficients above are made once (`M`, `a`, and the six
+//! vectors of the `I_o` entries: 30 numbers); then for each joint j its motion is carried
+//! outward through the links after it: `n (n − 1) / 2` transforms of one spatial vector
+//! (about 25 flops each) and as many 10-entry blocks (about 60 flops each, as short
+//! vector multiply-adds); the block of a joint's own link is read off the coefficients.
+//! Chains of up to 8 joints run a copy compiled for their length, under the AVX2 + FMA
+//! dispatch of the RNEA (no fused multiply-adds: the arithmetic is the same either way).
+//! Pinocchio's
 //! `computeJointTorqueRegressor` instead carries each body's 6 × 10 force regressor
 //! inward (ten spatial force transforms per pair); the result is the same matrix
 //! (`scripts/check-peers.sh` compares them on imported URDFs).
@@ -451,29 +457,32 @@ fn fill<S: Sink>(
         for j in 0..k {
             let row = out.row(j);
             let (links, terms) = row.split_at_mut(LINK_PARAMETERS * k);
-            let (blocks, _) = links.as_chunks_mut::<LINK_PARAMETERS>();
             // Y[j, link i] = 0 for i < j: a joint carries only the links after it.
-            let (before, blocks) = blocks.split_at_mut(j);
-            before.fill([0.0; LINK_PARAMETERS]);
+            let (before, blocks) = links.split_at_mut(LINK_PARAMETERS * j);
+            before.fill(0.0);
             // Joint j's unit motion, carried out link by link (in J_i, then link frame i).
             let z = Vector3::new(0.0, 0.0, 1.0);
             let (mut sw, mut sv) =
                 if bodies[j].revolute { (z, Vector3::zeros()) } else { (Vector3::zeros(), z) };
-            let mut links =
-                blocks.iter_mut().zip(&coef[j..]).zip(&nodes[j..]).zip(&bodies[j..]).zip(&post[j..]);
+            let mut links = blocks
+                .chunks_exact_mut(LINK_PARAMETERS)
+                .zip(&coef[j..])
+                .zip(&nodes[j..])
+                .zip(&bodies[j..])
+                .zip(&post[j..]);
             if let Some(((((block, c), _), body), post)) = links.next() {
-                *block = match post {
+                block.copy_from_slice(&match post {
                     None => c.own(body.revolute),
                     Some(t) => c.block(&t.r.tr_mul(&sw), &t.r.tr_mul(&(sv + cross(&sw, &t.p)))),
-                };
+                });
             }
             for ((((block, c), node), body), post) in links {
                 let v = sv + cross(&sw, &node.p);
                 [sw, sv] = body.rot_t_n(node, [&sw, &v]);
-                *block = match post {
+                block.copy_from_slice(&match post {
                     None => c.block(&sw, &sv),
                     Some(t) => c.block(&t.r.tr_mul(&sw), &t.r.tr_mul(&(sv + cross(&sw, &t.p)))),
-                };
+                });
             }
             let mut col = 0;
             for (on, v) in [(opts.viscous, qd[j]), (opts.coulomb, sign(qd[j])), (opts.armature, qdd[j])] {
