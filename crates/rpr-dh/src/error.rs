@@ -57,6 +57,8 @@ pub enum Rule {
     LowerAboveUpper,
     /// A negative velocity or effort limit.
     NegativeLimit,
+    /// A negative armature inertia or friction coefficient.
+    NegativeDriveTerm,
     /// A joint axis that is zero (or not finite): a moving joint needs a direction.
     ZeroAxis,
     /// Two ways of placing the same frame given together (DH fields and `origin`, or DH
@@ -95,6 +97,10 @@ impl fmt::Display for Rule {
                 write!(f, "has lower > upper; the lower limit must not exceed the upper")
             }
             Rule::NegativeLimit => write!(f, "is negative; velocity and effort limits must be >= 0"),
+            Rule::NegativeDriveTerm => write!(
+                f,
+                "is negative; armature and friction coefficients must be >= 0 (a negative one would feed energy into the joint)"
+            ),
             Rule::EmptyChain => write!(f, "is empty; a robot needs at least one [[joint]]"),
             Rule::TooManyJoints => write!(f, "is more than the {} joints rpr supports", crate::MAX_JOINTS),
             Rule::DuplicateName => write!(f, "is used by an earlier joint; joint names must be unique"),

@@ -17,6 +17,8 @@
 //! | `joint.link` | massless |
 //! | `joint.link.com` | `[0, 0, 0]` |
 //! | `joint.link.inertia` and each of its six entries | 0 |
+//! | `joint.armature` | 0 (kg m² or kg) |
+//! | `joint.friction` and each of `viscous`, `coulomb` | 0 (N m s/rad and N m, or N s/m and N) |
 //! | `tool` and each of its entries | 0 (identity) |
 
 use std::cell::RefCell;
@@ -31,7 +33,7 @@ use toml::Spanned;
 use crate::dh::{Convention, DhRow, JointKind};
 use crate::error::{DhError, Location, Rule};
 use crate::geometry::{Geometry, Offset, Origin, Tool};
-use crate::robot::{Joint, Limits, Link, Parts, Robot, Spans};
+use crate::robot::{Friction, Joint, Limits, Link, Parts, Robot, Spans};
 use crate::toml_reader::{Fields, Format, Length, NumError, NumKind, ReadError, SNum, line_col, parse};
 
 #[derive(Debug, Deserialize)]
@@ -80,6 +82,15 @@ struct RawJoint {
     axis: Option<Spanned<Vec<SNum>>>,
     limits: Option<Spanned<RawLimits>>,
     link: Option<Spanned<RawLink>>,
+    armature: Option<SNum>,
+    friction: Option<Spanned<RawFriction>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFriction {
+    viscous: Option<SNum>,
+    coulomb: Option<SNum>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -293,7 +304,20 @@ impl Reader<'_> {
             None => Link::MASSLESS,
             Some(l) => self.link(l.get_ref())?,
         };
-        let joint = Joint { name: self.joint_names[i].clone(), kind, geometry, limits, link };
+        let armature = self.opt("armature", &j.armature, NumKind::Plain, 0.0)?;
+        let friction = match &j.friction {
+            None => Friction::NONE,
+            Some(f) => {
+                self.seen("friction", &f.span());
+                let f = f.get_ref();
+                Friction {
+                    viscous: self.opt("friction.viscous", &f.viscous, NumKind::Plain, 0.0)?,
+                    coulomb: self.opt("friction.coulomb", &f.coulomb, NumKind::Plain, 0.0)?,
+                }
+            }
+        };
+        let joint =
+            Joint { name: self.joint_names[i].clone(), kind, geometry, limits, link, armature, friction };
         self.joint = None;
         Ok(joint)
     }
@@ -394,7 +418,7 @@ impl Reader<'_> {
 }
 
 /// The raw structs' serde names in the file's words (see [`crate::toml_reader::parse`]).
-const WORDS: [(&str, &str); 7] = [
+const WORDS: [(&str, &str); 8] = [
     ("struct RawRobot", "a robot table"),
     ("struct RawJoint", "a [[joint]] table"),
     ("struct RawTool", "a tool table { alpha, a, d, theta } or { xyz, rpy }"),
@@ -402,6 +426,7 @@ const WORDS: [(&str, &str); 7] = [
     ("struct RawLimits", "a table { lower, upper, velocity, effort }"),
     ("struct RawLink", "a table { mass, com, inertia }"),
     ("struct RawInertia", "a table { ixx, iyy, izz, ixy, ixz, iyz }"),
+    ("struct RawFriction", "a table { viscous, coulomb }"),
 ];
 
 /// The raw robot of a text (the size checks, then the TOML reader), errors naming `file`
@@ -524,7 +549,7 @@ impl Robot {
 
     /// Writes the robot as TOML in the format [`Robot::from_toml_str`] reads; reading the
     /// text back gives an equal robot, with the same [`Robot::symbols`] table. Unbounded
-    /// limits and zero defaults are omitted.
+    /// limits and zero defaults (among them a zero `armature` and `friction`) are omitted.
     ///
     /// ```
     /// let robot = rpr_dh::Robot::report_arm();
@@ -553,6 +578,11 @@ impl Robot {
                         row,
                         origin,
                         axis,
+                        armature: (j.armature != 0.0).then_some(j.armature),
+                        friction: (!j.friction.is_zero()).then_some(OutFriction {
+                            viscous: j.friction.viscous,
+                            coulomb: j.friction.coulomb,
+                        }),
                         limits: OutLimits {
                             lower: finite(j.limits.lower),
                             upper: finite(j.limits.upper),
@@ -637,8 +667,18 @@ struct OutJoint<'a> {
     origin: Option<OutOffset>,
     #[serde(skip_serializing_if = "Option::is_none")]
     axis: Option<[f64; 3]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    armature: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    friction: Option<OutFriction>,
     limits: OutLimits,
     link: OutLink,
+}
+
+#[derive(Serialize)]
+struct OutFriction {
+    viscous: f64,
+    coulomb: f64,
 }
 
 #[derive(Serialize)]

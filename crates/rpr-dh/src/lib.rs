@@ -76,7 +76,7 @@ pub use geometry::{Geometry, MotionChain, MotionRow, Offset, Origin, Tool, axis_
 pub use interop::{
     ImportError, MJCF_MIN_INERTIA, UNBOUNDED_LIMIT, UrdfImport, from_urdf_str, import_urdf, to_mjcf, to_urdf,
 };
-pub use robot::{Joint, Limits, Link, MAX_JOINTS, Placement, Robot};
+pub use robot::{Friction, Joint, Limits, Link, MAX_JOINTS, Placement, Robot};
 
 /// The robot file of the ME-452 report's RPR arm (`configs/rpr.toml`), built in.
 pub const REPORT_ARM_TOML: &str = include_str!("../../../configs/rpr.toml");

@@ -98,8 +98,60 @@ impl Default for Link {
     }
 }
 
+/// Friction at a joint, reflected to the joint (the drive's gearbox and bearings), as in the
+/// Robotics Toolbox's `Link.B`/`Link.Tc` and Pinocchio's `model.damping`/`model.friction`:
+///
+/// ```text
+/// tau_friction = viscous · qd + coulomb · sign(qd),      sign(0) = 0
+/// ```
+///
+/// Units follow the joint: N m s/rad and N m for revolute joints, N s/m and N for prismatic
+/// ones. Both are `>= 0` (validated). The Coulomb term is discontinuous at `qd = 0` and has
+/// no stiction: at rest it is 0, so it never holds a joint still (the model of the
+/// identification literature, not of a stick–slip simulator).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Friction {
+    /// Viscous coefficient `b`: N m s/rad (revolute) or N s/m (prismatic).
+    pub viscous: f64,
+    /// Coulomb level `fc`: N m (revolute) or N (prismatic).
+    pub coulomb: f64,
+}
+
+impl Friction {
+    /// No friction.
+    pub const NONE: Friction = Friction { viscous: 0.0, coulomb: 0.0 };
+
+    /// Viscous `b` and Coulomb `fc` friction.
+    pub fn new(viscous: f64, coulomb: f64) -> Friction {
+        Friction { viscous, coulomb }
+    }
+
+    /// `viscous · qd + coulomb · sign(qd)`, with `sign(0) = 0` (N m or N).
+    #[inline]
+    pub fn torque(&self, qd: f64) -> f64 {
+        self.viscous * qd + self.coulomb * Friction::sign(qd)
+    }
+
+    /// `sign(x)`: 1, -1, or 0 at 0 (and NaN for NaN), the convention of the Coulomb term.
+    #[inline(always)]
+    pub fn sign(x: f64) -> f64 {
+        if x > 0.0 {
+            1.0
+        } else if x < 0.0 {
+            -1.0
+        } else {
+            x * 0.0
+        }
+    }
+
+    /// True when both coefficients are 0.
+    pub fn is_zero(&self) -> bool {
+        self.viscous == 0.0 && self.coulomb == 0.0
+    }
+}
+
 /// One joint: where it sits (a DH row or a URDF-style origin and axis), its kind, limits,
-/// and the link it moves.
+/// the link it moves, and the drive's armature and friction.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Joint {
     /// Unique name, e.g. `"theta1"`.
@@ -113,6 +165,13 @@ pub struct Joint {
     pub limits: Limits,
     /// The link the joint moves, in the joint's frame.
     pub link: Link,
+    /// Armature (motor rotor) inertia reflected to the joint, `Ia = Jm G²` for a rotor of
+    /// inertia `Jm` behind a gear ratio `G` (the Robotics Toolbox's `Link.Jm · G²`,
+    /// Pinocchio's `model.armature`): kg m² (revolute) or kg (prismatic), `>= 0`. It adds
+    /// `Ia qdd` to the joint's torque, that is `Ia` to the diagonal of the mass matrix.
+    pub armature: f64,
+    /// Viscous and Coulomb friction at the joint.
+    pub friction: Friction,
 }
 
 impl Joint {
@@ -124,6 +183,8 @@ impl Joint {
             geometry: Geometry::Dh(dh),
             limits: Limits::UNBOUNDED,
             link: Link::MASSLESS,
+            armature: 0.0,
+            friction: Friction::NONE,
         }
     }
 
@@ -143,6 +204,8 @@ impl Joint {
             geometry: Geometry::Origin(origin),
             limits: Limits::UNBOUNDED,
             link: Link::MASSLESS,
+            armature: 0.0,
+            friction: Friction::NONE,
         }
     }
 
@@ -169,6 +232,23 @@ impl Joint {
     pub fn with_link(mut self, link: Link) -> Joint {
         self.link = link;
         self
+    }
+
+    /// Sets the armature inertia (kg m² or kg).
+    pub fn with_armature(mut self, armature: f64) -> Joint {
+        self.armature = armature;
+        self
+    }
+
+    /// Sets the friction.
+    pub fn with_friction(mut self, friction: Friction) -> Joint {
+        self.friction = friction;
+        self
+    }
+
+    /// True when the joint has armature or friction (terms beyond the rigid links).
+    pub fn has_drive_terms(&self) -> bool {
+        self.armature != 0.0 || !self.friction.is_zero()
     }
 }
 
@@ -475,6 +555,12 @@ impl Robot {
             .map(|(i, (j, qi))| (i, qi, j.limits.lower, j.limits.upper))
     }
 
+    /// True when some joint has armature or friction ([`Joint::has_drive_terms`]): the
+    /// dynamics then has terms beyond the rigid bodies'.
+    pub fn has_drive_terms(&self) -> bool {
+        self.joints.iter().any(Joint::has_drive_terms)
+    }
+
     /// Total mass of the links, kg.
     pub fn total_mass(&self) -> f64 {
         self.joints.iter().map(|j| j.link.mass).sum()
@@ -654,6 +740,7 @@ fn validate(
             }
         }
         validate_limits(&j.limits, who, spans)?;
+        validate_drive(j, who, spans)?;
         if let Some(w) = validate_link(&j.link, who, spans)? {
             warnings.push(w);
         }
@@ -713,6 +800,23 @@ fn validate_limits(l: &Limits, who: Option<(usize, &str)>, spans: &Spans<'_>) ->
         }
         if v < 0.0 {
             return Err(invalid(spans.at(who, field), v, Rule::NegativeLimit));
+        }
+    }
+    Ok(())
+}
+
+/// Armature and friction coefficients: finite and `>= 0`.
+fn validate_drive(j: &Joint, who: Option<(usize, &str)>, spans: &Spans<'_>) -> Result<(), DhError> {
+    for (field, v) in [
+        ("armature", j.armature),
+        ("friction.viscous", j.friction.viscous),
+        ("friction.coulomb", j.friction.coulomb),
+    ] {
+        if !v.is_finite() {
+            return Err(invalid(spans.at(who, field), v, Rule::NotFinite));
+        }
+        if v < 0.0 {
+            return Err(invalid(spans.at(who, field), v, Rule::NegativeDriveTerm));
         }
     }
     Ok(())

@@ -56,6 +56,8 @@ pub fn joint(index: usize) -> impl Strategy<Value = Joint> {
             geometry: crate::Geometry::Dh(DhRow { alpha, a, d, theta }),
             limits: Limits { lower: -lo, upper: hi, velocity: 5.0, effort: 200.0 },
             link,
+            armature: 0.0,
+            friction: crate::Friction::NONE,
         })
 }
 
@@ -125,6 +127,8 @@ pub fn placed_joint(index: usize) -> impl Strategy<Value = Joint> {
                 geometry: Geometry::Origin(origin),
                 limits: Limits { lower: -lo, upper: hi, velocity: 5.0, effort: 200.0 },
                 link,
+                armature: 0.0,
+                friction: crate::Friction::NONE,
             }
         })
 }
@@ -153,6 +157,28 @@ pub fn any_robots(dof: std::ops::RangeInclusive<usize>) -> impl Strategy<Value =
     prop_oneof![robots(dof.clone()), placed_robots(dof)]
 }
 
+/// Random armature and friction for each joint of `robot`: each term is 0 with probability
+/// 1/3 (so mixed cases, and robots with none, are drawn), else armature in (0, 0.5) kg m²,
+/// viscous in (0, 2), Coulomb in (0, 3) (SI units of the joint).
+pub fn with_drives(robot: Robot) -> impl Strategy<Value = Robot> {
+    let term = |hi: f64| prop_oneof![1 => Just(0.0), 2 => 0.0f64..hi];
+    let n = robot.dof();
+    proptest::collection::vec((term(0.5), term(2.0), term(3.0)), n).prop_map(move |terms| {
+        let joints = robot
+            .joints()
+            .iter()
+            .zip(terms)
+            .map(|(j, (ia, b, fc))| j.clone().with_armature(ia).with_friction(crate::Friction::new(b, fc)))
+            .collect();
+        robot.with_joints(joints).expect("armature and friction >= 0 are valid")
+    })
+}
+
+/// Random robots of [`any_robots`] with random armature and friction ([`with_drives`]).
+pub fn any_robots_with_drives(dof: std::ops::RangeInclusive<usize>) -> impl Strategy<Value = Robot> {
+    any_robots(dof).prop_flat_map(with_drives)
+}
+
 /// The same robot written with `origin`/`axis` joints: joint i's origin is its motion
 /// chain placement `P_i` with axis z, its link moved into the motion frame `M_i`, the tool
 /// and base offsets those of the chain. Tool poses and dynamics are those of `robot`; link
@@ -172,6 +198,8 @@ pub fn as_placed(robot: &Robot) -> Robot {
                 geometry: Geometry::Origin(Origin { offset, axis: Vector3::z_axis() }),
                 limits: j.limits,
                 link: Link { mass: j.link.mass, com, inertia: (inertia + inertia.transpose()) * 0.5 },
+                armature: j.armature,
+                friction: j.friction,
             }
         })
         .collect();

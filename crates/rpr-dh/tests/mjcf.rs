@@ -225,3 +225,20 @@ fn empty_ranges_and_zero_efforts_are_not_written() {
     assert!(xml.contains("joint \"theta1\": position limits [0.0, 0.0] written unlimited"), "{xml}");
     assert!(xml.contains("effort limit 0 not written"), "{xml}");
 }
+
+#[test]
+fn armature_and_friction_become_armature_damping_and_frictionloss() {
+    let robot = Robot::report_arm();
+    let mut joints = robot.joints().to_vec();
+    joints[1] = joints[1].clone().with_armature(0.5).with_friction(rpr_dh::Friction::new(2.0, 3.5));
+    let doc = parse(&to_mjcf(&robot.with_joints(joints).unwrap()));
+    let b = bodies(&doc);
+    let j = b[1].kid("joint").unwrap();
+    assert_eq!(
+        (j.attr("armature"), j.attr("damping"), j.attr("frictionloss")),
+        (Some("0.5"), Some("2.0"), Some("3.5"))
+    );
+    // Zero terms are MuJoCo's defaults and not written.
+    let j0 = b[0].kid("joint").unwrap();
+    assert_eq!((j0.attr("armature"), j0.attr("damping"), j0.attr("frictionloss")), (None, None, None));
+}

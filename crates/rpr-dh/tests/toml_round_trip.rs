@@ -15,6 +15,16 @@ proptest! {
     }
 
     #[test]
+    fn random_robots_with_armature_and_friction_round_trip(
+        robot in rpr_dh::strategy::any_robots_with_drives(1..=7)
+    ) {
+        let text = robot.to_toml_string();
+        let again = Robot::from_toml_str(&text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
+        prop_assert_eq!(&robot, &again);
+        prop_assert_eq!(text, again.to_toml_string());
+    }
+
+    #[test]
     fn random_rpr_arms_round_trip(robot in rpr_dh::strategy::rpr_arms()) {
         let again = Robot::from_toml_str(&robot.to_toml_string()).unwrap();
         prop_assert_eq!(robot, again);
@@ -85,4 +95,26 @@ fn axes_that_normalise_to_a_norm_just_under_one_round_trip() {
     let robot = Robot::from_toml_str(text).unwrap();
     let again = Robot::from_toml_str(&robot.to_toml_string()).unwrap();
     assert_eq!(robot, again);
+}
+
+#[test]
+fn armature_and_friction_are_read_with_zero_defaults() {
+    let r = Robot::from_toml_str(
+        "[[joint]]\nkind = \"revolute\"\narmature = 0.25\nfriction = { viscous = 0.5, coulomb = 1.5 }\n\
+         [[joint]]\nkind = \"prismatic\"\nfriction = { coulomb = \"2/4\" }\n[[joint]]\nkind = \"revolute\"\n",
+    )
+    .unwrap();
+    assert_eq!((r.joint(0).armature, r.joint(0).friction), (0.25, rpr_dh::Friction::new(0.5, 1.5)));
+    assert_eq!((r.joint(1).armature, r.joint(1).friction), (0.0, rpr_dh::Friction::new(0.0, 0.5)));
+    assert_eq!((r.joint(2).armature, r.joint(2).friction), (0.0, rpr_dh::Friction::NONE));
+    assert!(r.has_drive_terms() && !Robot::report_arm().has_drive_terms());
+    let text = r.to_toml_string();
+    assert!(text.contains("armature = 0.25") && text.contains("coulomb = 0.5"), "{text}");
+    assert_eq!(Robot::from_toml_str(&text).unwrap(), r);
+    // A robot without them writes neither key.
+    let plain = Robot::report_arm().to_toml_string();
+    assert!(!plain.contains("armature") && !plain.contains("friction"), "{plain}");
+    // sign(0) = 0: no Coulomb torque at rest.
+    let f = rpr_dh::Friction::new(0.5, 1.5);
+    assert_eq!((f.torque(0.0), f.torque(2.0), f.torque(-2.0)), (0.0, 2.5, -2.5));
 }

@@ -608,3 +608,41 @@ fn an_imported_robot_with_a_diagonal_axis_reads_back_from_its_file_equal() {
     let again = rpr_dh::Robot::from_toml_str(&robot.to_toml_string()).unwrap();
     assert_eq!(robot, again);
 }
+
+/// `<dynamics damping friction>` is the joint's viscous and Coulomb friction, both ways;
+/// URDF has no armature, so export names it in a comment and import reads 0.
+#[test]
+fn joint_dynamics_are_viscous_and_coulomb_friction_both_ways() {
+    let text = format!(
+        "{HEAD}{}</robot>\n",
+        joint(
+            "j",
+            "revolute",
+            "a",
+            "b",
+            "<axis xyz=\"0 0 1\"/><dynamics damping=\"0.7\" friction=\"1.25\"/>"
+        )
+    );
+    let r = from_urdf_str(&text, "d.urdf").unwrap();
+    assert_eq!(r.joint(0).friction, rpr_dh::Friction::new(0.7, 1.25));
+    let with_armature = {
+        let j = r.joint(0).clone().with_armature(0.3);
+        r.with_joints(vec![j]).unwrap()
+    };
+    let urdf = to_urdf(&with_armature);
+    let doc = parse(&urdf);
+    let d = doc.all("joint").find(|j| j.attr("name") == Some("j")).unwrap().kid("dynamics").unwrap();
+    assert_eq!((d.attr("damping"), d.attr("friction")), (Some("0.7"), Some("1.25")));
+    assert!(urdf.contains("armature 0.3 not written"), "{urdf}");
+    let back = from_urdf_str(&urdf, "back.urdf").unwrap();
+    assert_eq!((back.joint(0).friction, back.joint(0).armature), (r.joint(0).friction, 0.0));
+    // No friction: no <dynamics>.
+    assert!(!to_urdf(&Robot::report_arm()).contains("<dynamics"));
+    // A negative damping is refused by the robot's validation, naming the joint.
+    let bad = format!(
+        "{HEAD}{}</robot>\n",
+        joint("j", "revolute", "a", "b", "<axis xyz=\"0 0 1\"/><dynamics damping=\"-1\"/>")
+    );
+    let msg = import_err(&bad).to_string();
+    assert!(msg.contains("friction.viscous") && msg.contains("-1") && msg.contains("bad.urdf"), "{msg}");
+}

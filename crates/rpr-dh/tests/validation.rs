@@ -381,3 +381,34 @@ fn done_when_examples() {
         assert!(msg.contains(&format!("arm.toml:{line}:")), "{msg}");
     }
 }
+
+#[test]
+fn negative_or_unknown_drive_terms_name_joint_field_value_and_line() {
+    let cases = [
+        ("armature = -0.5", "armature", "-0.5"),
+        ("friction = { viscous = -1.0 }", "friction.viscous", "-1"),
+        ("friction = { viscous = 0.1, coulomb = -2.0 }", "friction.coulomb", "-2"),
+    ];
+    for (line, field, value) in cases {
+        let text = file(&[("kind = \"prismatic\"", &format!("kind = \"prismatic\"\n{line}"))]);
+        let err = load(&text);
+        assert_invalid(
+            &err,
+            |r| matches!(r, Rule::NegativeDriveTerm),
+            Some((2, "slider")),
+            field,
+            Some(line_of(&text, line)),
+        );
+        let msg = err.to_string();
+        assert!(msg.contains(&format!("value {value}")) && msg.contains(">= 0"), "{msg}");
+    }
+    let text = file(&[("kind = \"prismatic\"", "kind = \"prismatic\"\narmature = nan")]);
+    assert_invalid(&load(&text), |r| matches!(r, Rule::NotFinite), Some((2, "slider")), "armature", None);
+    let text = file(&[("kind = \"prismatic\"", "kind = \"prismatic\"\nfriction = { dry = 1.0 }")]);
+    let msg = load(&text).to_string();
+    assert!(msg.contains("unknown field `dry`") && msg.contains("viscous"), "{msg}");
+    // From code: the same rule, no file.
+    let j = Joint::new("q1", JointKind::Revolute, DhRow::IDENTITY).with_armature(-1.0);
+    let err = Robot::new("r", Convention::Modified, Vector3::zeros(), vec![j], DhRow::IDENTITY).unwrap_err();
+    assert!(matches!(err.rule(), Some(Rule::NegativeDriveTerm)), "{err}");
+}

@@ -32,8 +32,10 @@ use crate::{Link, Robot};
 /// Joint ranges: `limited="true"` with `range` when both position limits are finite and
 /// lower < upper (MuJoCo refuses an empty range; a joint with lower = upper is written
 /// unlimited, with a comment); a positive finite effort limit becomes `actuatorfrcrange`;
-/// MJCF has no velocity limit. Joint damping, armature and friction loss are MuJoCo's
-/// defaults, zero.
+/// MJCF has no velocity limit. The joint's armature, viscous friction and Coulomb friction
+/// are written, when not zero, as MuJoCo's `armature`, `damping` and `frictionloss` (MuJoCo
+/// models the latter as a soft dry-friction constraint, which holds a joint at rest where
+/// rpr's `fc sign(qd)` is zero at rest).
 ///
 /// ```
 /// let xml = rpr_dh::to_mjcf(&rpr_dh::Robot::report_arm());
@@ -142,6 +144,15 @@ impl Bodies<'_> {
             ("type", kind_words(joint.kind).1.to_string()),
             ("axis", vec3(&link.axis)),
         ];
+        for (key, v) in [
+            ("armature", joint.armature),
+            ("damping", joint.friction.viscous),
+            ("frictionloss", joint.friction.coulomb),
+        ] {
+            if v != 0.0 {
+                attrs.push((key, num(v)));
+            }
+        }
         let mut notes = Vec::new();
         if lim.lower.is_finite() && lim.upper.is_finite() && lim.lower < lim.upper {
             attrs.push(("limited", "true".to_string()));

@@ -24,7 +24,9 @@ use crate::{Joint, JointKind, Link, Offset, Robot};
 /// `post_{i-1} · pre_i`. A base offset becomes a root link `world` and a fixed joint
 /// `base_joint` to `base_link` (none when the base is the identity). See the
 /// [module docs](crate::interop) for frames, gravity (which URDF lacks: consumers must set
-/// it) and unbounded limits.
+/// it) and unbounded limits. A joint's friction becomes `<dynamics damping friction>`
+/// (viscous and Coulomb, as [`crate::from_urdf_str`] reads them back); URDF has no
+/// armature field, so a nonzero armature is named in an XML comment and not written.
 ///
 /// ```
 /// let urdf = rpr_dh::to_urdf(&rpr_dh::Robot::report_arm());
@@ -127,6 +129,16 @@ fn write_joint(
     .filter(|(_, v, shown)| *shown && v.is_infinite())
     .map(|(n, _, _)| *n)
     .collect();
+    if joint.armature != 0.0 {
+        comment(
+            w,
+            &format!(
+                "joint {:?}: armature {} not written (URDF has no armature field)",
+                joint.name,
+                num(joint.armature)
+            ),
+        )?;
+    }
     if !unbounded.is_empty() {
         comment(
             w,
@@ -160,6 +172,12 @@ fn write_joint(
                         ("effort", effort.as_str()),
                         ("velocity", velocity.as_str()),
                     ])
+                    .write_empty()?;
+            }
+            if !joint.friction.is_zero() {
+                let (damping, friction) = (num(joint.friction.viscous), num(joint.friction.coulomb));
+                w.create_element("dynamics")
+                    .with_attributes([("damping", damping.as_str()), ("friction", friction.as_str())])
                     .write_empty()?;
             }
             Ok(())

@@ -14,7 +14,7 @@ use super::xml::{self, Element};
 use super::{read_limit, rpy, z_onto};
 use crate::geometry::{Geometry, Offset, Origin, Tool, is_identity};
 use crate::robot::{Parts, Spans};
-use crate::{Convention, DhError, DhRow, Joint, JointKind, Limits, Link, Robot, dh_transform};
+use crate::{Convention, DhError, DhRow, Friction, Joint, JointKind, Limits, Link, Robot, dh_transform};
 
 /// At most this many candidate tips are named in [`ImportError::AmbiguousChain`]'s message.
 const SHOWN_CANDIDATES: usize = 20;
@@ -211,10 +211,13 @@ const FIT: f64 = 1e-12;
 /// the import reads the first `<origin>`, `<axis>`, ... of an element.
 const URDF_KEEP: xml::Keep<'static> = xml::Keep {
     many_at_root: &["link", "joint"],
-    first: &["rpr", "inertial", "origin", "mass", "inertia", "parent", "child", "axis", "limit", "mimic"],
+    first: &[
+        "rpr", "inertial", "origin", "mass", "inertia", "parent", "child", "axis", "limit", "dynamics",
+        "mimic",
+    ],
     attrs: &[
         "name", "type", "link", "joint", "xyz", "rpy", "value", "ixx", "ixy", "ixz", "iyy", "iyz", "izz",
-        "lower", "upper", "effort", "velocity", "gravity",
+        "lower", "upper", "effort", "velocity", "gravity", "damping", "friction",
     ],
 };
 
@@ -1094,6 +1097,17 @@ impl Ctx<'_> {
         Ok(lim)
     }
 
+    /// `<dynamics damping friction>` of a joint: viscous and Coulomb friction (0 when
+    /// absent; a negative value is refused by the robot's validation, naming the joint's line).
+    fn dynamics(&self, j: &UrdfJoint<'_>) -> Result<Friction, ImportError> {
+        let who = format!("joint {:?}", j.name);
+        let Some(el) = j.el.child("dynamics") else { return Ok(Friction::NONE) };
+        Ok(Friction {
+            viscous: self.number(el, "damping", &who)?.unwrap_or(0.0),
+            coulomb: self.number(el, "friction", &who)?.unwrap_or(0.0),
+        })
+    }
+
     /// The chain as modified-DH rows, when it is a DH chain: the base, each joint's row
     /// and its link moved into the DH frame, and the tool row.
     fn dh_rows(&self, tree: &Tree<'_>, chain: &Chain) -> Option<DhForm> {
@@ -1165,7 +1179,15 @@ impl Ctx<'_> {
                     (Geometry::Origin(origin), m.link)
                 }
             };
-            joints.push(Joint { name: j.name.to_string(), kind, geometry, limits: self.limits(j)?, link });
+            joints.push(Joint {
+                name: j.name.to_string(),
+                kind,
+                geometry,
+                limits: self.limits(j)?,
+                link,
+                armature: 0.0,
+                friction: self.dynamics(j)?,
+            });
         }
         let (base, tool) = match &dh {
             Some(f) => (f.base, Tool::Dh(f.tool)),
