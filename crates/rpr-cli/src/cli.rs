@@ -141,10 +141,10 @@ pub struct IdentifyArgs {
     /// Write the robot file with the identified parameters here (atomically).
     #[arg(long, value_name = "FILE.toml")]
     pub out: Option<PathBuf>,
-    /// Identify viscous and Coulomb friction per joint too (printed; the robot file has no friction fields).
+    /// Identify viscous and Coulomb friction per joint too (written to --out as `friction`; without it they are held at the robot file's values).
     #[arg(long)]
     pub friction: bool,
-    /// Identify the motor (armature) inertia per joint too (printed, not written).
+    /// Identify the motor (armature) inertia per joint too (written to --out as `armature`; without it held at the robot file's value).
     #[arg(long)]
     pub armature: bool,
     /// Derive qd and qdd from t and q (zero-phase smoothing spline); qd and qdd columns may be missing.

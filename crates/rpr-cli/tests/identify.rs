@@ -145,6 +145,113 @@ fn round_trip_on_the_puma_560() {
     );
 }
 
+/// The report arm with armature and friction on every joint, as a robot file in `dir`.
+fn arm_with_drives(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(root().join("configs/rpr.toml")).unwrap();
+    let mut out = String::new();
+    let terms = [
+        "armature = 0.05\nfriction = { viscous = 0.3, coulomb = 0.8 }",
+        "armature = 0.4\nfriction = { viscous = 1.5, coulomb = 2.0 }",
+        "armature = 0.02\nfriction = { viscous = 0.1, coulomb = 0.25 }",
+    ];
+    let mut k = 0;
+    for line in text.lines() {
+        out.push_str(line);
+        out.push('\n');
+        if line.trim_start().starts_with("kind = ") {
+            out.push_str(terms[k]);
+            out.push('\n');
+            k += 1;
+        }
+    }
+    assert_eq!(k, 3);
+    let path = dir.join("truth.toml");
+    std::fs::write(&path, out).unwrap();
+    path
+}
+
+/// The joint terms of an identification's JSON, by name.
+fn joint_terms(v: &Value) -> Vec<(String, f64)> {
+    v["joint_terms"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| (t["name"].as_str().unwrap().to_string(), t["value"].as_f64().unwrap()))
+        .collect()
+}
+
+/// A robot with armature and friction, simulated (rpr simulate includes them) and identified
+/// with --friction --armature: noise-free to 1e-9 and noisy within 3 standard deviations of
+/// the truth; from a prior without them, the written robot file has the truth's friction and
+/// gives the truth's torques.
+#[test]
+fn friction_and_armature_round_trip_into_the_robot_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let truth = arm_with_drives(dir.path());
+    let truth_s = truth.to_str().unwrap();
+    let excite =
+        ["--duration", "4", "--harmonics", "3", "--restarts", "1", "--evaluations", "40", "--grid", "60"];
+    let data = simulate(dir.path(), Some(truth_s), &excite);
+    let terms = ["--friction", "--armature"];
+    let exact = identify(dir.path(), Some(truth_s), "data.csv", &terms);
+    let b = base(&exact);
+    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.3.abs()));
+    for (name, value, _, truth) in &b {
+        assert!((value - truth).abs() <= 1e-9 * scale, "noise-free {name}: {value} vs {truth}");
+    }
+    assert!(b.iter().any(|x| x.0.contains("fc2")) && b.iter().any(|x| x.0.contains("Ia2")), "{b:?}");
+    add_noise(&data, &dir.path().join("noisy.csv"), 0x00C0_FFEE);
+    let noisy = identify(dir.path(), Some(truth_s), "noisy.csv", &terms);
+    for (name, value, std, truth) in base(&noisy) {
+        assert!(std > 0.0 && std.is_finite(), "{name}: std {std}");
+        assert!((value - truth).abs() <= 3.0 * std, "noisy {name}: {value} vs {truth}, std {std}");
+    }
+
+    // From the report arm's file (no armature, no friction) as the prior.
+    let v = identify(dir.path(), None, "data.csv", &["--friction", "--armature", "--out", "id.toml"]);
+    let want = [("fv1", 0.3), ("fv2", 1.5), ("fv3", 0.1), ("fc1", 0.8), ("fc2", 2.0), ("fc3", 0.25)];
+    let got = joint_terms(&v);
+    for (name, value) in want {
+        let g = got.iter().find(|t| t.0 == name).unwrap().1;
+        assert!((g - value).abs() <= 1e-9, "{name}: {g} vs {value}");
+    }
+    let id = rpr_dh::Robot::from_toml_file(dir.path().join("id.toml")).unwrap();
+    for (j, (fv, fc)) in [(0.3, 0.8), (1.5, 2.0), (0.1, 0.25)].iter().enumerate() {
+        let f = id.joint(j).friction;
+        assert!((f.viscous - fv).abs() <= 1e-9 && (f.coulomb - fc).abs() <= 1e-9, "joint {}: {f:?}", j + 1);
+    }
+    // Ia1 is not identifiable apart from the link inertias about z0 (its base parameter sums
+    // them); the torques are, at any state.
+    let tau = |robot: &str, qd: &str| -> Vec<f64> {
+        let args = [
+            "--robot",
+            robot,
+            "dynamics",
+            "--q",
+            "0.3,1.7,-0.4",
+            "--qd",
+            qd,
+            "--qdd",
+            "1,2,3",
+            "--format",
+            "json",
+        ];
+        let v: Value = serde_json::from_slice(&ok(&args, dir.path()).stdout).unwrap();
+        v["tau"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+    };
+    for qd in ["0.2,-0.1,0.5", "-1,0.5,0", "0,0,0"] {
+        let (a, b) = (tau("id.toml", qd), tau(truth_s, qd));
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 1e-9 * (1.0 + y.abs()), "qd {qd}: {a:?} vs {b:?}");
+        }
+    }
+    // Without --friction the truth's friction is held (subtracted before the fit): exact too.
+    let held = identify(dir.path(), Some(truth_s), "data.csv", &[]);
+    for (name, value, _, truth) in base(&held) {
+        assert!((value - truth).abs() <= 1e-9 * scale, "held {name}: {value} vs {truth}");
+    }
+}
+
 /// The robot file written from exact data is the prior's (the parameters it cannot see are
 /// the prior's, the ones it can are exact), and it loads.
 #[test]
@@ -324,4 +431,17 @@ fn excite_is_deterministic_and_within_the_limits() {
     for (name, value, _, truth) in base(&v) {
         assert!((value - truth).abs() < 1e-9 * (1.0 + truth.abs()), "{name}");
     }
+}
+
+/// `rpr derive` derives the rigid bodies' equations only: on a robot with armature and
+/// friction it says so on stderr (and not on one without).
+#[test]
+fn derive_notes_the_joint_terms_it_leaves_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let truth = arm_with_drives(dir.path());
+    let out = ok(&["--robot", truth.to_str().unwrap(), "derive", "--what", "g"], dir.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("armature and friction are not in the derived equations"), "{err}");
+    let plain = ok(&["derive", "--what", "g"], dir.path());
+    assert!(!String::from_utf8_lossy(&plain.stderr).contains("armature"));
 }

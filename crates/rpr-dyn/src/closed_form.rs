@@ -51,6 +51,10 @@
 //!
 //! which for `g = (0, −g, 0)` is PHYSICS.md's `G1 = g [m1 l1 c1/2 + mu (l1 c1 + d2 s1)
 //! + m3 l3 c13/2]`, `G2 = −mu g c1`, `G3 = m3 g l3 c13/2`.
+//!
+//! The joints' armature and friction ([`crate::drive`]) add `Ia_j` to `M_jj` and
+//! `Ia_j qdd_j + b_j qd_j + fc_j sign(qd_j)` to `tau_j`, as in the recursive algorithms;
+//! `V` and `G` stay the rigid bodies'.
 
 use std::f64::consts::FRAC_PI_2;
 
@@ -173,7 +177,18 @@ impl RprClosedForm {
         let g = chain.gravity;
         let offset = Vector3::new(rows[0].2, rows[1].3, rows[2].2);
         let (c0, mul1, a) = (j1 + j3 + mu * l1 * l1, mu * l1, m1 * r1 + mu * l1);
+        let drive = robot.has_drive_terms();
+        let (ia, fv, fc) = (
+            j.iter().map(|j| j.armature).collect::<Vec<_>>(),
+            j.iter().map(|j| j.friction.viscous).collect::<Vec<_>>(),
+            j.iter().map(|j| j.friction.coulomb).collect::<Vec<_>>(),
+        );
+        let three = |v: Vec<f64>| [v[0], v[1], v[2]];
         let folded = Constants {
+            drive,
+            ia: three(ia),
+            fv: three(fv),
+            fc: three(fc),
             o1: offset.x,
             o2: offset.y,
             o3: offset.z,
@@ -193,12 +208,23 @@ impl RprClosedForm {
         Ok(RprClosedForm { offset, l1, mu, k, j3, c0, mul1, a, gx: g.x, gy: g.y, folded })
     }
 
-    /// Inverse dynamics `tau = M qdd + V + G` (N m, N, N m). Allocates nothing.
+    /// Inverse dynamics `tau = M qdd + V + G + Ia qdd + F(qd)` (N m, N, N m; the joints'
+    /// armature and friction skipped when the robot has none). Allocates nothing.
     #[inline]
     pub fn tau(&self, q: &Vector3<f64>, qd: &Vector3<f64>, qdd: &Vector3<f64>) -> Vector3<f64> {
+        let mut t = self.rigid(q, qd, qdd);
+        if self.folded.drive {
+            t = drive_terms::<false>(&self.folded, (*qd).into(), (*qdd).into(), t);
+        }
+        Vector3::from(t)
+    }
+
+    /// The rigid bodies' `M qdd + V + G`.
+    #[inline(always)]
+    fn rigid(&self, q: &Vector3<f64>, qd: &Vector3<f64>, qdd: &Vector3<f64>) -> [f64; 3] {
         let (s1, c1) = sin_cos(q.x + self.offset.x);
         let (s3, c3) = sin_cos(q.z + self.offset.z);
-        Vector3::from(body::<false>(&self.folded, [s1, c1, s3, c3], (*q).into(), (*qd).into(), (*qdd).into()))
+        body::<false>(&self.folded, [s1, c1, s3, c3], (*q).into(), (*qd).into(), (*qdd).into())
     }
 
     /// `g·n`, `g·u`, `g·e⊥` with `u = (c1, s1)`, `n = (−s1, c1)`, `e⊥ = (−s13, c13)`.
@@ -209,7 +235,8 @@ impl RprClosedForm {
         (-self.gx * s1 + self.gy * c1, self.gx * c1 + self.gy * s1, -self.gx * s13 + self.gy * c13)
     }
 
-    /// The mass matrix `M(q)` (symmetric; kg, kg m, kg m^2).
+    /// The mass matrix `M(q)` (symmetric; kg, kg m, kg m^2), with the joints' armature on
+    /// its diagonal.
     pub fn mass_matrix(&self, q: &Vector3<f64>) -> Matrix3<f64> {
         let (d2, t3) = (q.y + self.offset.y, q.z + self.offset.z);
         let (s3, c3) = sin_cos(t3);
@@ -218,7 +245,8 @@ impl RprClosedForm {
         let m12 = -(self.mul1 + self.k * c3);
         let m13 = self.j3 + kp;
         let m23 = -self.k * c3;
-        Matrix3::new(m11, m12, m13, m12, self.mu, m23, m13, m23, self.j3)
+        let ia = &self.folded.ia;
+        Matrix3::new(m11 + ia[0], m12, m13, m12, self.mu + ia[1], m23, m13, m23, self.j3 + ia[2])
     }
 
     /// The Coriolis matrix `C(q, qd)` from the Christoffel symbols of M (module docs):
@@ -243,9 +271,9 @@ impl RprClosedForm {
         )
     }
 
-    /// The velocity terms `V(q, qd) = C(q, qd) qd`.
+    /// The velocity terms `V(q, qd) = C(q, qd) qd` (rigid bodies; no friction).
     pub fn velocity_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Vector3<f64> {
-        self.tau(q, qd, &Vector3::zeros()) - self.gravity(q)
+        Vector3::from(self.rigid(q, qd, &Vector3::zeros())) - self.gravity(q)
     }
 
     /// The gravity torques `G(q) = ∂U/∂q`.
@@ -263,6 +291,12 @@ impl RprClosedForm {
 /// `A = m1 r1 + mu l1`, with the gravity products folded in.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Constants {
+    /// Some joint has armature or friction (then [`drive_terms`] adds them).
+    pub(crate) drive: bool,
+    /// Armature, viscous and Coulomb coefficients per joint.
+    pub(crate) ia: [f64; 3],
+    pub(crate) fv: [f64; 3],
+    pub(crate) fc: [f64; 3],
     /// Joint offsets (rad, m, rad).
     pub(crate) o1: f64,
     pub(crate) o2: f64,
@@ -285,7 +319,22 @@ pub(crate) struct Constants {
     pub(crate) kgy: f64,
 }
 
-/// One state of the closed form, `tau = M qdd + V + G` (module docs), given the sines and
+/// `tau + Ia qdd + b qd + fc sign(qd)` per joint: the joints' terms of [`crate::drive`], for
+/// [`RprClosedForm::tau`] and the batch kernel.
+#[inline(always)]
+pub(crate) fn drive_terms<const FMA: bool>(
+    c: &Constants,
+    qd: [f64; 3],
+    qdd: [f64; 3],
+    tau: [f64; 3],
+) -> [f64; 3] {
+    let m = mad::<FMA>;
+    std::array::from_fn(|j| {
+        m(c.ia[j], qdd[j], m(c.fv[j], qd[j], m(c.fc[j], rpr_dh::Friction::sign(qd[j]), tau[j])))
+    })
+}
+
+/// One state of the rigid closed form, `tau = M qdd + V + G` (module docs), given the sines and
 /// cosines `[s1, c1, s3, c3]` of the offset angles `theta1 + o1`, `theta3 + o3`: the one
 /// definition of the formula, for [`RprClosedForm::tau`] (unfused) and the batch kernel
 /// (`crate::batch`, fused under AVX2 + FMA).

@@ -22,7 +22,8 @@ use crate::DynError;
 use crate::data::{Body, DynData, Node, cross, place, with_v3};
 
 /// The mass matrix `M(q)` (n×n, symmetric positive definite for a chain whose every
-/// sub-chain has mass; entries in kg, kg m, kg m^2) into the `DynData`. Allocates nothing.
+/// sub-chain has mass; entries in kg, kg m, kg m^2) into the `DynData`, with the joints'
+/// armature `Ia` on its diagonal (as Pinocchio's `crba`; [`crate::drive`]). Allocates nothing.
 ///
 /// ```
 /// use rpr_dyn::{DynData, crba};
@@ -43,6 +44,9 @@ pub fn crba<'w>(robot: &Robot, ws: &'w mut DynData, q: &[f64]) -> Result<&'w DMa
             composite(ws);
         },
     );
+    if ws.drives.armature {
+        ws.drives.add_armature_diagonal(ws.mass.as_mut_slice());
+    }
     Ok(&ws.mass)
 }
 

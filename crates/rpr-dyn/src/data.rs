@@ -320,9 +320,12 @@ pub struct DynData {
     pub(crate) coriolis: DMatrix<f64>,
     /// Per-body world-frame spatial quantities for the Coriolis matrix.
     pub(crate) spatial: Vec<crate::coriolis::WorldBody>,
+    /// The joints' armature and friction, with the flags that let the hot paths skip them
+    /// (see [`crate::drive`]).
+    pub(crate) drives: crate::drive::Drives,
     /// The model it was built from, for the debug-build check that each call's robot is it.
     #[cfg(debug_assertions)]
-    model: (Vec<rpr_dh::Placement>, Vec<rpr_dh::Link>),
+    model: (Vec<rpr_dh::Placement>, Vec<rpr_dh::Link>, Vec<(f64, rpr_dh::Friction)>),
 }
 
 impl DynData {
@@ -376,8 +379,13 @@ impl DynData {
             chol: DMatrix::zeros(n, n),
             coriolis: DMatrix::zeros(n, n),
             spatial: vec![crate::coriolis::WorldBody::ZERO; n],
+            drives: crate::drive::Drives::of(robot),
             #[cfg(debug_assertions)]
-            model: (robot.placements().to_vec(), robot.joints().iter().map(|j| j.link).collect()),
+            model: (
+                robot.placements().to_vec(),
+                robot.joints().iter().map(|j| j.link).collect(),
+                robot.joints().iter().map(|j| (j.armature, j.friction)).collect(),
+            ),
         }
     }
 
@@ -406,8 +414,14 @@ impl DynData {
         &self.qdd
     }
 
+    /// True when some joint has armature or friction (the terms of [`crate::drive`]).
+    pub fn has_drive_terms(&self) -> bool {
+        self.drives.armature || self.drives.friction
+    }
+
     /// A robot of another size is an error; in debug builds, a robot of the same size with
-    /// other placements or links (gravity may differ) is a logic error and panics.
+    /// other placements, links, armature or friction (gravity may differ) is a logic error
+    /// and panics.
     pub(crate) fn check(&self, robot: &Robot) -> Result<(), DynError> {
         if robot.dof() != self.bodies.len() {
             return Err(DynError::DataMismatch { built_for: self.bodies.len(), robot: robot.dof() });
@@ -415,7 +429,8 @@ impl DynData {
         #[cfg(debug_assertions)]
         debug_assert!(
             robot.placements() == self.model.0.as_slice()
-                && robot.joints().iter().map(|j| &j.link).eq(self.model.1.iter()),
+                && robot.joints().iter().map(|j| &j.link).eq(self.model.1.iter())
+                && robot.joints().iter().map(|j| (j.armature, j.friction)).eq(self.model.2.iter().copied()),
             "rpr-dyn: a DynData was used with a robot ({:?}) other than the one it was built from",
             robot.name()
         );

@@ -1,11 +1,13 @@
 //! Mechanical energy and power.
 //!
-//! * kinetic `T = ½ qdᵀ M(q) qd = Σ_i ½ (m_i v_i·v_i + 2 v_i·(w_i × h_i) + w_i·I_i w_i)`, J,
-//!   summed over the bodies' velocities (an O(n) outward pass; no mass matrix);
+//! * kinetic `T = ½ qdᵀ (M(q) + Ia) qd = Σ_i ½ (m_i v_i·v_i + 2 v_i·(w_i × h_i) + w_i·I_i w_i)
+//!   + Σ_j ½ Ia_j qd_j²`, J, summed over the bodies' velocities (an O(n) outward pass; no mass
+//!   matrix), with the rotors' energy of the joints' armature;
 //! * potential `U = −Σ_i m_i g·p_com_i`, J, with `g` = [`Robot::gravity`] and the COM in
 //!   the base frame (zero at the base origin);
-//! * total `E = T + U`, conserved when `tau = 0` (no friction in the model);
-//! * power `P = tau·qd`, W, and `dE/dt = P`.
+//! * total `E = T + U`, conserved when `tau = 0` and the joints have no friction;
+//! * power `P = tau·qd`, W, and `dE/dt = P − F(qd)·qd` with the joint friction `F`
+//!   ([`crate::drive`]), which only dissipates (`F·qd >= 0`).
 
 use nalgebra::Vector3;
 use rpr_dh::{Robot, check_len};
@@ -24,7 +26,7 @@ pub struct Energy {
     pub total: f64,
 }
 
-/// Kinetic energy `½ qdᵀ M(q) qd`, J. Allocates nothing.
+/// Kinetic energy `½ qdᵀ (M(q) + Ia) qd`, J (armature included). Allocates nothing.
 pub fn kinetic_energy(robot: &Robot, ws: &mut DynData, q: &[f64], qd: &[f64]) -> Result<f64, DynError> {
     ws.check(robot)?;
     check_len("q", robot.dof(), q.len())?;
@@ -47,6 +49,9 @@ fn kinetic_placed(ws: &DynData, qd: &[f64]) -> f64 {
             v.z += qdi;
         }
         t += 0.5 * (b.mass * v.norm_squared() + w.dot(&(b.io * w))) + v.dot(&cross(&w, &b.h));
+    }
+    if ws.drives.armature {
+        t += ws.drives.joints.iter().zip(qd).map(|((ia, _), v)| 0.5 * ia * v * v).sum::<f64>();
     }
     t
 }

@@ -1,4 +1,5 @@
-//! Forward dynamics `qdd = M(q)⁻¹ (tau − V(q, qd) − G(q))`.
+//! Forward dynamics `qdd = (M(q) + Ia)⁻¹ (tau − V(q, qd) − G(q) − F(qd))`, with the joints'
+//! armature `Ia` and friction `F` of [`crate::drive`] (none for most robots: then skipped).
 //!
 //! One placement of the joint frames is shared by the RNEA pass that gives the
 //! nonlinear effects `b = RNEA(q, qd, 0) = V + G` and by the CRBA that gives `M`; then
@@ -43,7 +44,7 @@ pub fn forward_dynamics<'w>(
     check_len("qd", n, qd.len())?;
     check_len("tau", n, tau.len())?;
     let a0 = -robot.motion_chain().gravity;
-    let DynData { bodies, nodes, tau: b, qdd, mass, chol, .. } = ws;
+    let DynData { bodies, nodes, tau: b, qdd, mass, chol, drives, .. } = ws;
     let (mass, chol) = (mass.as_mut_slice(), chol.as_mut_slice());
     let solved = with_v3(
         #[inline(always)]
@@ -54,6 +55,12 @@ pub fn forward_dynamics<'w>(
                 outward::<true, false>(bodies, nodes, &qd[..k], &qd[..k], a0);
                 inward(bodies, nodes, &mut b[..k]);
                 composite_in(bodies, nodes, &mut mass[..k * k]);
+                if drives.friction {
+                    drives.add_friction(&qd[..k], &mut b[..k]);
+                }
+                if drives.armature {
+                    drives.add_armature_diagonal(&mut mass[..k * k]);
+                }
                 solve(&mass[..k * k], &mut chol[..k * k], &tau[..k], &b[..k], &mut qdd[..k])
             })
         },

@@ -3,8 +3,11 @@
 //! The joint-space equation of motion
 //!
 //! ```text
-//! tau = M(q) qdd + C(q, qd) qd + G(q)
+//! tau = M(q) qdd + C(q, qd) qd + G(q) + Ia qdd + F(qd)
 //! ```
+//!
+//! (the last two terms are the joints' armature and friction, zero unless the robot file
+//! gives them: [`drive`] says which function includes which)
 //!
 //! for any `rpr_dh::Robot` (either DH convention), with an immutable robot and a
 //! caller-owned [`DynData`] (Pinocchio's Model/Data split): the in-place functions
@@ -12,13 +15,14 @@
 //!
 //! | quantity | in-place function (`DynData`) | file |
 //! |---|---|---|
-//! | `tau(q, qd, qdd)` (RNEA) | [`rnea`] | `rnea.rs` |
-//! | `G(q) = RNEA(q, 0, 0)` | [`gravity`] | `rnea.rs` |
-//! | `V = C qd = RNEA(q, qd, 0) - G` | [`velocity_terms`] | `rnea.rs` |
-//! | `RNEA(q, qd, 0) = V + G` | [`nonlinear_effects`] | `rnea.rs` |
-//! | `M(q)` (CRBA) | [`crba`] | `crba.rs` |
+//! | `tau(q, qd, qdd)` (RNEA, with armature and friction) | [`rnea`] | `rnea.rs` |
+//! | `G(q)` (rigid bodies) | [`gravity`] | `rnea.rs` |
+//! | `V = C qd` (rigid bodies, no friction) | [`velocity_terms`] | `rnea.rs` |
+//! | `RNEA(q, qd, 0) = V + G + F` | [`nonlinear_effects`] | `rnea.rs` |
+//! | `M(q)` (CRBA, armature on the diagonal) | [`crba`] | `crba.rs` |
 //! | `C(q, qd)`, `Mdot - 2C` skew | [`coriolis_matrix`] | `coriolis.rs` |
-//! | `qdd = M⁻¹ (tau - V - G)` | [`forward_dynamics`] | `forward.rs` |
+//! | `F(qd) = b qd + fc sign(qd)`: joint friction | [`joint_friction`] | `drive.rs` |
+//! | `qdd = (M + Ia)⁻¹ (tau - V - G - F)` | [`forward_dynamics`] | `forward.rs` |
 //! | kinetic, potential, total energy; power | [`energy`], [`power`] | `energy.rs` |
 //! | the RPR arm in closed form (tau, M, C, V, G) | [`RprClosedForm`] | `closed_form.rs` |
 //! | `tau = Y(q, qd, qdd) pi`: the torque regressor, standard parameters | [`regressor()`] | `regressor.rs` |
@@ -79,6 +83,7 @@ mod coriolis;
 mod crba;
 mod data;
 mod dopri5;
+pub mod drive;
 mod energy;
 mod error;
 mod forward;
@@ -93,6 +98,7 @@ pub use closed_form::RprClosedForm;
 pub use coriolis::{coriolis_matrix, coriolis_matrix_alloc};
 pub use crba::{crba, crba_alloc};
 pub use data::DynData;
+pub use drive::joint_friction;
 pub use energy::{Energy, energy, kinetic_energy, potential_energy, power};
 pub use error::DynError;
 pub use forward::{forward_dynamics, forward_dynamics_alloc};

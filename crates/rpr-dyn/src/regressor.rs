@@ -21,8 +21,10 @@
 //! per-joint terms chosen by [`RegressorOptions`], each a block of `n` (joint 1 first), in
 //! this order: viscous friction `fvj` (`tau_j += fv_j qd_j`, N m s/rad or N s/m), Coulomb
 //! friction `fcj` (`tau_j += fc_j sign(qd_j)`, with `sign(0) = 0`; N m or N), motor or
-//! armature inertia `Iaj` (`tau_j += Ia_j qdd_j`, kg m² or kg). The robot file has no
-//! friction or armature fields: for it those parameters are 0.
+//! armature inertia `Iaj` (`tau_j += Ia_j qdd_j`, kg m² or kg): the robot file's
+//! `friction.viscous`, `friction.coulomb` and `armature` ([`parameters`] reads the whole
+//! vector, [`set_parameters`] writes it back; `rnea` includes the three terms, so
+//! `Y(ALL) · parameters(robot, ALL) = rnea`).
 //!
 //! # Algorithm
 //!
@@ -65,6 +67,7 @@ use rpr_dh::{Link, Robot, check_len};
 
 use crate::DynError;
 use crate::data::{DynData, Node, by_dof, cross, place_in, with_v3};
+pub use crate::drive::{parameters, set_parameters};
 use crate::rnea::{check, outward};
 
 /// Standard inertial parameters per link.
@@ -343,7 +346,11 @@ fn fill<S: Sink>(
                 }
             }
             let mut col = LINK_PARAMETERS * k;
-            for (on, v) in [(opts.viscous, qd[j]), (opts.coulomb, sign(qd[j])), (opts.armature, qdd[j])] {
+            for (on, v) in [
+                (opts.viscous, qd[j]),
+                (opts.coulomb, rpr_dh::Friction::sign(qd[j])),
+                (opts.armature, qdd[j]),
+            ] {
                 if on {
                     for jj in 0..k {
                         out.set(j, col + jj, if jj == j { v } else { 0.0 });
@@ -353,18 +360,6 @@ fn fill<S: Sink>(
             }
         }
     });
-}
-
-/// `sign(x)` with `sign(0) = 0` (and NaN for NaN).
-#[inline(always)]
-fn sign(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        x * 0.0
-    }
 }
 
 /// Link i's ten entries for a joint motion `(sw, sv)` seen in frame i (module docs).
@@ -429,9 +424,8 @@ pub fn link_from_parameters(p: &[f64; LINK_PARAMETERS]) -> Result<Link, DynError
     Ok(Link { mass: m, com: c, inertia: (ic + ic.transpose()) * 0.5 })
 }
 
-/// The standard parameters of the robot file, `10 n` entries (module docs); append the
-/// joint terms' values (0 for the robot file, which has none) for a regressor with
-/// [`RegressorOptions`].
+/// The standard parameters of the robot file, `10 n` entries (module docs); [`parameters`]
+/// appends the joint terms' values for a regressor with [`RegressorOptions`].
 pub fn standard_parameters(robot: &Robot) -> Vec<f64> {
     robot.joints().iter().flat_map(|j| link_parameters(&j.link)).collect()
 }

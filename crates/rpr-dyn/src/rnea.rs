@@ -1,7 +1,8 @@
 //! Inverse dynamics by the recursive Newton–Euler algorithm (RNEA), and its special cases:
-//! the generalized gravity `G(q) = RNEA(q, 0, 0)`, the velocity terms
-//! `V(q, qd) = C(q, qd) qd = RNEA(q, qd, 0) - G(q)` and the nonlinear effects
-//! `RNEA(q, qd, 0) = V + G`.
+//! the generalized gravity `G(q)`, the velocity terms `V(q, qd) = C(q, qd) qd` and the
+//! nonlinear effects `RNEA(q, qd, 0) = V + G + F(qd)`. The joints' armature `Ia qdd` and
+//! friction `F(qd)` are added to the rigid-body recursion's torques (see [`crate::drive`]
+//! for which function includes which); `G` and `V` are the rigid bodies' alone.
 //!
 //! Each body is handled in its motion frame `J_i` (joint axis = z; see
 //! [`DynData`]). Outward pass, for body i with parent quantities in `J_{i-1}`
@@ -31,7 +32,9 @@ use rpr_dh::{Robot, check_len};
 use crate::DynError;
 use crate::data::{Body, DynData, Node, by_dof, cross, place_in, with_v3};
 
-/// Inverse dynamics `tau = M(q) qdd + C(q, qd) qd + G(q)` by RNEA, into the `DynData`.
+/// Inverse dynamics `tau = M(q) qdd + C(q, qd) qd + G(q) + Ia qdd + F(qd)` by RNEA, into
+/// the `DynData`: the rigid bodies' torques, plus the joints' armature and friction
+/// ([`crate::drive`]; skipped for a robot that has none).
 ///
 /// `q` (rad or m), `qd` (rad/s or m/s), `qdd` (rad/s^2 or m/s^2) have `robot.dof()`
 /// entries each; the result holds the joint torques (N m) or forces (N) and stays in
@@ -58,6 +61,12 @@ pub fn rnea<'w>(
         #[inline(always)]
         || pass::<true, true>(ws, q, qd, qdd, a0),
     );
+    if ws.drives.armature {
+        ws.drives.add_armature(qdd, &mut ws.tau);
+    }
+    if ws.drives.friction {
+        ws.drives.add_friction(qd, &mut ws.tau);
+    }
     Ok(&ws.tau)
 }
 
@@ -83,9 +92,9 @@ pub fn gravity_alloc(robot: &Robot, q: &[f64]) -> Result<Vec<f64>, DynError> {
     Ok(gravity(robot, &mut ws, q)?.to_vec())
 }
 
-/// The velocity (centrifugal and Coriolis) terms `V(q, qd) = C(q, qd) qd
-/// = RNEA(q, qd, 0) - G(q)`, computed as one RNEA pass with zero gravity and zero
-/// acceleration. Allocates nothing.
+/// The velocity (centrifugal and Coriolis) terms of the rigid bodies, `V(q, qd) = C(q, qd) qd
+/// = RNEA(q, qd, 0) - G(q) - F(qd)`, computed as one RNEA pass with zero gravity and zero
+/// acceleration; joint friction is not in it ([`crate::joint_friction`]). Allocates nothing.
 pub fn velocity_terms<'w>(
     robot: &Robot,
     ws: &'w mut DynData,
@@ -103,8 +112,9 @@ pub fn velocity_terms_alloc(robot: &Robot, q: &[f64], qd: &[f64]) -> Result<Vec<
     Ok(velocity_terms(robot, &mut ws, q, qd)?.to_vec())
 }
 
-/// The nonlinear effects `RNEA(q, qd, 0) = V(q, qd) + G(q)` (Pinocchio's
-/// `nonLinearEffects`): the torque needed for zero acceleration. Allocates nothing.
+/// The nonlinear effects `RNEA(q, qd, 0) = V(q, qd) + G(q) + F(qd)` (Pinocchio's
+/// `nonLinearEffects`, with the joint friction of [`crate::drive`]): the torque needed for
+/// zero acceleration. Allocates nothing.
 pub fn nonlinear_effects<'w>(
     robot: &Robot,
     ws: &'w mut DynData,
@@ -113,6 +123,9 @@ pub fn nonlinear_effects<'w>(
 ) -> Result<&'w [f64], DynError> {
     check(robot, ws, q, qd, qd)?;
     pass::<true, false>(ws, q, qd, qd, -robot.motion_chain().gravity);
+    if ws.drives.friction {
+        ws.drives.add_friction(qd, &mut ws.tau);
+    }
     Ok(&ws.tau)
 }
 

@@ -148,6 +148,12 @@ pub fn run(ctx: &mut Ctx<'_>, a: &DeriveArgs) -> Result<()> {
             robot.dof()
         )));
     }
+    if robot.has_drive_terms() {
+        let _ = writeln!(
+            ctx.err,
+            "rpr derive: note: the joints' armature and friction are not in the derived equations (rigid bodies only); the full torque adds Ia qdd + b qd + fc sign(qd) per joint"
+        );
+    }
     let (text, file) = match &a.robot_file {
         Some(p) => (
             std::fs::read_to_string(p)

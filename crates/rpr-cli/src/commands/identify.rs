@@ -16,9 +16,10 @@
 //!   standard parameters the data cannot see keep the prior's values. `--physical` first
 //!   projects them onto physically consistent ones (positive semi-definite pseudo-inertia:
 //!   mass >= 0, inertia PSD and within the triangle inequality) keeping the base
-//!   parameters where possible, and reports how far that moved them. The robot file has no
-//!   friction fields: friction (`--friction`) and armature (`--armature`) are printed, not
-//!   written.
+//!   parameters where possible, and reports how far that moved them. `--friction` (viscous
+//!   and Coulomb) and `--armature` identify the joints' terms too and write them as the
+//!   robot file's `friction` and `armature`; without them those terms are held at the
+//!   `--robot` file's values (subtracted from the measured torque before the fit).
 //! - **`--stats`** prints the time of each stage to stderr (reading and regressor, QR and
 //!   SVD, writing).
 
@@ -34,7 +35,7 @@ use crate::error::{CliError, Result};
 use crate::output::{Format, gate, num};
 use rpr_dh::text::{cut, escape, num as num_text};
 use rpr_dyn::identify::{Identifier, physical, smoothing};
-use rpr_dyn::regressor::{RegressorOptions, set_standard_parameters, standard_parameters};
+use rpr_dyn::regressor::{RegressorOptions, parameters, set_parameters};
 
 /// Samples `--filter` keeps in memory at most (t, q and tau of each).
 pub const MAX_FILTER_SAMPLES: usize = 10_000_000;
@@ -142,28 +143,51 @@ fn at_line(e: rpr_dyn::DynError, file: &str, line: usize) -> CliError {
     CliError::BadArgument(format!("{file}:{line}: {e}"))
 }
 
-/// Runs `rpr identify`.
-pub fn run(ctx: &mut Ctx<'_>, a: &IdentifyArgs) -> Result<()> {
-    let start = Instant::now();
-    let robot = &ctx.robot;
-    let n = robot.dof();
-    let file = escape(&a.data.display().to_string());
-    let opts = RegressorOptions { viscous: a.friction, coulomb: a.friction, armature: a.armature };
-    let mut id = Identifier::new(robot, opts).map_err(dyn_err)?;
-    let (samples, skipped) = feed(&mut id, a, n)?;
-    let read_time = start.elapsed();
-    let result = id.finish().map_err(|e| id_err(e, &file))?;
-    let fit = &result.fit;
-    let solve_time = start.elapsed() - read_time;
+/// What the fit gives: the identifier (its base map), the result, and the sample counts.
+struct Fitted {
+    id: Identifier,
+    result: rpr_dyn::identify::Identified,
+    samples: usize,
+    skipped: usize,
+    /// Reading, regressor and streaming QR; the final solves.
+    read_time: std::time::Duration,
+    solve_time: std::time::Duration,
+}
 
-    // The prior and the standard parameters with the identified base parameters.
-    let mut prior = standard_parameters(robot);
-    prior.resize(opts.columns(n), 0.0);
-    let prior_base = id.base().base_from_standard(&prior).map_err(dyn_err)?;
-    let mut pi = id.standard(&fit.beta, &prior).map_err(dyn_err)?;
+/// Phase 1: read the samples into the streaming least squares and solve it.
+fn fit(robot: &rpr_dh::Robot, a: &IdentifyArgs, opts: RegressorOptions, file: &str) -> Result<Fitted> {
+    let start = Instant::now();
+    let mut id = Identifier::new(robot, opts).map_err(dyn_err)?;
+    let (samples, skipped) = feed(&mut id, a, robot.dof())?;
+    let read_time = start.elapsed();
+    let result = id.finish().map_err(|e| id_err(e, file))?;
+    let solve_time = start.elapsed() - read_time;
+    Ok(Fitted { id, result, samples, skipped, read_time, solve_time })
+}
+
+/// The standard parameters (links and the identified joint terms) with the identified base
+/// parameters, and the prior's.
+struct Estimate {
+    /// The `--robot` file's parameters and their base parameters.
+    prior: Vec<f64>,
+    prior_base: Vec<f64>,
+    /// The estimate (after `--physical`, when given).
+    pi: Vec<f64>,
+    /// What `--physical` did (null without it).
+    physical: Value,
+}
+
+/// Phase 2: back from base to standard parameters, keeping the prior where the data say
+/// nothing, and the optional projection onto physically consistent ones.
+fn estimate(robot: &rpr_dh::Robot, f: &Fitted, opts: RegressorOptions, physical: bool) -> Result<Estimate> {
+    let n = robot.dof();
+    let fit = &f.result.fit;
+    let prior = parameters(robot, opts);
+    let prior_base = f.id.base().base_from_standard(&prior).map_err(dyn_err)?;
+    let mut pi = f.id.standard(&fit.beta, &prior).map_err(dyn_err)?;
     let mut physical_json = Value::Null;
-    if a.physical {
-        let p = physical::project(&pi, n, id.base().combination(), &fit.beta);
+    if physical {
+        let p = physical::project(&pi, n, f.id.base().combination(), &fit.beta);
         let worst = p
             .base_change
             .iter()
@@ -197,32 +221,33 @@ pub fn run(ctx: &mut Ctx<'_>, a: &IdentifyArgs) -> Result<()> {
         });
         pi = p.pi;
     }
-    let identified = set_standard_parameters(robot, &pi[..10 * n]).map_err(|e| {
-        CliError::BadArgument(format!(
-            "{file}: the identified parameters are not a physical robot ({e}); add --physical to project them onto consistent ones"
-        ))
-    });
+    Ok(Estimate { prior, prior_base, pi, physical: physical_json })
+}
 
-    let names = &result.names;
+/// Phase 3: the JSON document of the result (the table and CSV are rendered from it).
+fn report(a: &IdentifyArgs, f: &Fitted, e: &Estimate, opts: RegressorOptions, n: usize) -> Value {
+    let (fit, names) = (&f.result.fit, &f.result.names);
     let base: Vec<Value> = (0..names.len())
         .map(|i| {
             json!({
                 "name": names[i],
                 "value": num(fit.beta[i]),
                 "std": num(fit.std[i]),
-                "prior": num(prior_base[i]),
+                "prior": num(e.prior_base[i]),
             })
         })
         .collect();
     let joint_terms: Vec<Value> = opts
         .terms()
         .flat_map(|term| (0..n).filter_map(move |j| opts.column(n, term, j).map(|c| (term, j, c))))
-        .map(|(term, j, c)| json!({ "name": format!("{}{}", term.prefix(), j + 1), "value": num(pi[c]) }))
+        .map(|(term, j, c)| {
+            json!({ "name": format!("{}{}", term.prefix(), j + 1), "value": num(e.pi[c]), "prior": num(e.prior[c]) })
+        })
         .collect();
     let mut v = json!({
         "data": a.data.display().to_string(),
-        "samples": samples,
-        "skipped": skipped,
+        "samples": f.samples,
+        "skipped": f.skipped,
         "base_parameters": base,
         "condition": num(fit.condition),
         "condition_unweighted": num(fit.condition_unweighted),
@@ -235,40 +260,76 @@ pub fn run(ctx: &mut Ctx<'_>, a: &IdentifyArgs) -> Result<()> {
         v["joint_terms"] = Value::Array(joint_terms);
     }
     if a.physical {
-        v["physical"] = physical_json;
+        v["physical"] = e.physical.clone();
     }
+    v
+}
+
+/// Phase 4: the robot file with the estimate, written atomically to `--out` (or, without
+/// `--out`, a warning when the estimate is not a physical robot).
+fn write_robot(
+    ctx: &mut Ctx<'_>,
+    a: &IdentifyArgs,
+    f: &Fitted,
+    e: &Estimate,
+    opts: RegressorOptions,
+) -> Result<Option<String>> {
+    let file = escape(&a.data.display().to_string());
+    let identified = set_parameters(&ctx.robot, opts, &e.pi).map_err(|err| {
+        CliError::BadArgument(format!(
+            "{file}: the identified parameters are not a physical robot ({err}); add --physical to project them onto consistent ones"
+        ))
+    });
+    let Some(out) = &a.out else {
+        if let Err(err) = identified {
+            // Nothing to write; say so without failing.
+            let _ = writeln!(ctx.err, "rpr identify: warning: {err}");
+        }
+        return Ok(None);
+    };
+    let robot_out = identified?;
+    let text = format!(
+        "# Identified by `rpr identify` from {file} ({} samples, condition number {:.4e}{}).\n# Standard parameters the data cannot see keep the prior's values.\n{}",
+        f.samples,
+        f.result.fit.condition,
+        if a.physical { ", projected onto physically consistent parameters" } else { "" },
+        robot_out.to_toml_string()
+    );
+    crate::atomic::write_atomic(out, text.as_bytes())?;
+    Ok(Some(out.display().to_string()))
+}
+
+/// Runs `rpr identify`: fit, estimate, report, write (the phases above), then print.
+pub fn run(ctx: &mut Ctx<'_>, a: &IdentifyArgs) -> Result<()> {
+    let start = Instant::now();
+    let n = ctx.robot.dof();
+    let file = escape(&a.data.display().to_string());
+    let opts = RegressorOptions { viscous: a.friction, coulomb: a.friction, armature: a.armature };
+    let f = fit(&ctx.robot, a, opts, &file)?;
+    let e = estimate(&ctx.robot, &f, opts, a.physical)?;
+    let mut v = report(a, &f, &e, opts, n);
     gate(&v, "rpr identify")?;
     let write_start = Instant::now();
-    if let Some(out) = &a.out {
-        let robot_out = identified?;
-        let text = format!(
-            "# Identified by `rpr identify` from {} ({samples} samples, condition number {:.4e}{}).\n# Standard parameters the data cannot see keep the prior's values.\n{}",
-            escape(&a.data.display().to_string()),
-            fit.condition,
-            if a.physical { ", projected onto physically consistent parameters" } else { "" },
-            robot_out.to_toml_string()
-        );
-        crate::atomic::write_atomic(out, text.as_bytes())?;
-        v["out"] = Value::String(out.display().to_string());
-    } else if let Err(e) = identified {
-        // Nothing to write; say so without failing.
-        let _ = writeln!(ctx.err, "rpr identify: warning: {e}");
+    if let Some(out) = write_robot(ctx, a, &f, &e, opts)? {
+        v["out"] = Value::String(out);
     }
     let write_time = write_start.elapsed();
+    let (fit, names) = (&f.result.fit, &f.result.names);
     let text = match ctx.format {
         Format::Json => format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default()),
         Format::Csv => crate::output::render(&v, Format::Csv, &[]),
-        Format::Table => table(&v, robot, fit, names, &prior_base),
+        Format::Table => table(&v, &ctx.robot, fit, names, &e.prior_base),
     };
     ctx.out.write_all(text.as_bytes()).map_err(CliError::output)?;
     ctx.out.flush().map_err(CliError::output)?;
     if a.stats {
         let _ = writeln!(
             ctx.err,
-            "rpr identify: {samples} samples of {n} joints, {} base parameters; reading, regressor and streaming QR {:.3} s, final reweighted SVD solves {:.3} s, QR and SVD in all {:.3} s, writing {:.3} s, total {:.3} s",
+            "rpr identify: {} samples of {n} joints, {} base parameters; reading, regressor and streaming QR {:.3} s, final reweighted SVD solves {:.3} s, QR and SVD in all {:.3} s, writing {:.3} s, total {:.3} s",
+            f.samples,
             names.len(),
-            read_time.as_secs_f64(),
-            solve_time.as_secs_f64(),
+            f.read_time.as_secs_f64(),
+            f.solve_time.as_secs_f64(),
             fit.qr_time.as_secs_f64(),
             write_time.as_secs_f64(),
             start.elapsed().as_secs_f64()
@@ -331,9 +392,15 @@ fn table(
         );
     }
     if let Some(terms) = v.get("joint_terms").and_then(Value::as_array) {
-        let _ = writeln!(s, "\njoint terms (not in the robot file):");
+        let _ = writeln!(s, "\njoint terms (armature, friction):");
         for t in terms {
-            let _ = writeln!(s, "  {:<6} {}", t["name"].as_str().unwrap_or(""), t["value"]);
+            let _ = writeln!(
+                s,
+                "  {:<6} {}  (prior {})",
+                t["name"].as_str().unwrap_or(""),
+                t["value"],
+                t["prior"]
+            );
         }
     }
     if let Some(p) = v.get("physical") {

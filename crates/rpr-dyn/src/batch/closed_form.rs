@@ -15,7 +15,7 @@ use rpr_dh::trig::SINCOS_LIMIT;
 use rpr_dh::trig::kernel::sin_cos_kernel;
 use rpr_dh::{Robot, check_len};
 
-use crate::closed_form::{Constants, body};
+use crate::closed_form::{Constants, body, drive_terms};
 use crate::{DynError, RprClosedForm};
 
 /// States per rayon task in [`RprBatch::tau_par`]: large enough that the split costs
@@ -116,17 +116,12 @@ impl RprBatch {
         o3: &mut [f64],
     ) {
         let c = &self.c;
-        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-        let all_in_range = if let Some(simd) = pulp::x86::V3::try_new() {
-            simd.vectorize(
-                #[inline(always)]
-                || kernel::<true>(c, q, qd, qdd, o1, o2, o3),
-            )
+        // The joints' armature and friction: a kernel with them only for a robot that has them.
+        let all_in_range = if c.drive {
+            dispatch::<true>(c, [q, qd, qdd], [&mut *o1, &mut *o2, &mut *o3])
         } else {
-            kernel::<false>(c, q, qd, qdd, o1, o2, o3)
+            dispatch::<false>(c, [q, qd, qdd], [&mut *o1, &mut *o2, &mut *o3])
         };
-        #[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
-        let all_in_range = kernel::<false>(c, q, qd, qdd, o1, o2, o3);
         if all_in_range {
             return;
         }
@@ -137,7 +132,10 @@ impl RprBatch {
                 let (s1, c1) = x1.sin_cos();
                 let (s3, c3) = x3.sin_cos();
                 let state = |s: [&[f64]; 3]| [s[0][i], s[1][i], s[2][i]];
-                let t = body::<false>(c, [s1, c1, s3, c3], state(q), state(qd), state(qdd));
+                let mut t = body::<false>(c, [s1, c1, s3, c3], state(q), state(qd), state(qdd));
+                if c.drive {
+                    t = drive_terms::<false>(c, state(qd), state(qdd), t);
+                }
                 (o1[i], o2[i], o3[i]) = (t[0], t[1], t[2]);
             }
         }
@@ -175,20 +173,33 @@ fn check_lengths(
     Ok(())
 }
 
-/// The loop over states; lengths are checked by the caller. Re-slicing every input to
+/// [`kernel`] compiled for AVX2 + FMA where the CPU has them, else as built.
+#[inline(always)]
+fn dispatch<const DRIVE: bool>(c: &Constants, s: States<'_>, o: [&mut [f64]; 3]) -> bool {
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        return simd.vectorize(
+            #[inline(always)]
+            || kernel::<true, DRIVE>(c, s, o),
+        );
+    }
+    kernel::<false, DRIVE>(c, s, o)
+}
+
+/// q, qd, qdd of a batch, three slices each.
+type States<'a> = [[&'a [f64]; 3]; 3];
+
+/// The loop over states (with the joints' terms when `DRIVE`); lengths are checked by the caller. Re-slicing every input to
 /// the output's length lets the compiler drop the bounds checks and vectorise. Returns
 /// whether every angle was within the vectorised sine's range (else the caller redoes
 /// the states that were not).
 #[inline(always)]
-fn kernel<const FMA: bool>(
+fn kernel<const FMA: bool, const DRIVE: bool>(
     c: &Constants,
-    q: [&[f64]; 3],
-    qd: [&[f64]; 3],
-    qdd: [&[f64]; 3],
-    o1: &mut [f64],
-    o2: &mut [f64],
-    o3: &mut [f64],
+    [q, qd, qdd]: States<'_>,
+    o: [&mut [f64]; 3],
 ) -> bool {
+    let [o1, o2, o3] = o;
     let n = o1.len();
     let (o2, o3) = (&mut o2[..n], &mut o3[..n]);
     let (t1, d2, t3) = (&q[0][..n], &q[1][..n], &q[2][..n]);
@@ -200,13 +211,11 @@ fn kernel<const FMA: bool>(
         all_in_range &= (x1.abs() <= SINCOS_LIMIT) & (x3.abs() <= SINCOS_LIMIT);
         let (s1, c1) = sin_cos_kernel::<FMA>(x1);
         let (s3, c3) = sin_cos_kernel::<FMA>(x3);
-        let t = body::<FMA>(
-            c,
-            [s1, c1, s3, c3],
-            [t1[i], d2[i], t3[i]],
-            [w1[i], v2[i], w3[i]],
-            [a1[i], a2[i], a3[i]],
-        );
+        let (v, acc) = ([w1[i], v2[i], w3[i]], [a1[i], a2[i], a3[i]]);
+        let mut t = body::<FMA>(c, [s1, c1, s3, c3], [t1[i], d2[i], t3[i]], v, acc);
+        if DRIVE {
+            t = drive_terms::<FMA>(c, v, acc, t);
+        }
         o1[i] = t[0];
         o2[i] = t[1];
         o3[i] = t[2];

@@ -8,8 +8,10 @@
 //! the joint transform `R = Rc Rz(q)`, `p = pc` (revolute; the sine and cosine from the
 //! vectorisable [`rpr_dh::trig::sin_cos`]) or `R = Rc`, `p = pc + Rc e_z q` (prismatic); the outward
 //! pass for `w`, `wd`, `a` and the body's net force and moment; the inward pass for the
-//! joint forces. The body constants are computed here from the robot as in
-//! [`crate::DynData::new`], so the two implementations share no code.
+//! joint forces, to which the joints' armature and friction ([`crate::drive`]) are added
+//! when the robot has any (a second copy of the kernel, chosen once per call). The body
+//! constants are computed here from the robot as in [`crate::DynData::new`], so the two
+//! implementations share no code.
 
 use std::array::from_fn;
 
@@ -38,6 +40,10 @@ struct Body {
     h: [f64; 3],
     /// Inertia about the origin of `J_i`, kg m^2.
     io: [[f64; 3]; 3],
+    /// The joint's armature, viscous and Coulomb coefficients.
+    ia: f64,
+    fv: f64,
+    fc: f64,
 }
 
 /// Per-call state of body i over the lanes.
@@ -57,6 +63,8 @@ const NODE: Node = Node { r: [[ZERO; 3]; 3], p: [ZERO; 3], f: [ZERO; 3], n: [ZER
 pub(crate) struct LaneRnea {
     bodies: Vec<Body>,
     nodes: Vec<Node>,
+    /// Some joint has armature or friction.
+    drive: bool,
     /// The last, partial group of a batch, padded: q, qd, qdd, tau (dof x LANES each).
     pad: Vec<f64>,
 }
@@ -91,11 +99,19 @@ impl LaneRnea {
                     mass: link.mass,
                     h: arr(&(c * link.mass)),
                     io: rows(&((io + io.transpose()) * 0.5)),
+                    ia: joint.armature,
+                    fv: joint.friction.viscous,
+                    fc: joint.friction.coulomb,
                 }
             })
             .collect();
         let n = robot.dof();
-        LaneRnea { bodies, nodes: vec![NODE; n], pad: vec![0.0; 4 * n * LANES] }
+        LaneRnea {
+            bodies,
+            nodes: vec![NODE; n],
+            drive: robot.has_drive_terms(),
+            pad: vec![0.0; 4 * n * LANES],
+        }
     }
 
     pub(crate) fn dof(&self) -> usize {
@@ -116,25 +132,32 @@ impl LaneRnea {
         n_out: usize,
         out_from: usize,
     ) {
+        // The joints' armature and friction: a kernel with them only for a robot that has them.
+        let drive = self.drive;
+        let args = ((q, qd, qdd), n, (from, to));
         #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
         if let Some(simd) = pulp::x86::V3::try_new() {
             simd.vectorize(
                 #[inline(always)]
-                || self.run_with::<true>(gravity, (q, qd, qdd), n, (from, to), tau, n_out, out_from),
+                || match drive {
+                    true => self.run_with::<true, true>(gravity, args, tau, n_out, out_from),
+                    false => self.run_with::<true, false>(gravity, args, tau, n_out, out_from),
+                },
             );
             return;
         }
-        self.run_with::<false>(gravity, (q, qd, qdd), n, (from, to), tau, n_out, out_from);
+        match drive {
+            true => self.run_with::<false, true>(gravity, args, tau, n_out, out_from),
+            false => self.run_with::<false, false>(gravity, args, tau, n_out, out_from),
+        }
     }
 
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn run_with<const F: bool>(
+    fn run_with<const F: bool, const D: bool>(
         &mut self,
         gravity: Vector3<f64>,
-        (q, qd, qdd): (&[f64], &[f64], &[f64]),
-        n: usize,
-        (from, to): (usize, usize),
+        ((q, qd, qdd), n, (from, to)): Inputs<'_>,
         tau: &mut [f64],
         n_out: usize,
         out_from: usize,
@@ -144,7 +167,7 @@ impl LaneRnea {
         let mut i = from;
         while i < full {
             let at = Strides { n_in: n, i_in: i, n_out, i_out: out_from + (i - from) };
-            group::<F>(&self.bodies, &mut self.nodes, a0, (q, qd, qdd), at, tau);
+            group::<F, D>(&self.bodies, &mut self.nodes, a0, (q, qd, qdd), at, tau);
             i += LANES;
         }
         if full < to {
@@ -162,7 +185,7 @@ impl LaneRnea {
                 }
             }
             let at = Strides { n_in: LANES, i_in: 0, n_out: LANES, i_out: 0 };
-            group::<F>(&self.bodies, &mut self.nodes, a0, (pq, pqd, pqdd), at, ptau);
+            group::<F, D>(&self.bodies, &mut self.nodes, a0, (pq, pqd, pqdd), at, ptau);
             let o = out_from + (full - from);
             for j in 0..dof {
                 tau[j * n_out + o..j * n_out + o + count]
@@ -171,6 +194,9 @@ impl LaneRnea {
         }
     }
 }
+
+/// A joint-major batch of `n` states and the range `from..to` of them to run.
+type Inputs<'a> = ((&'a [f64], &'a [f64], &'a [f64]), usize, (usize, usize));
 
 /// Where a lane group reads and writes: joint `j` of its first state is at
 /// `j * n_in + i_in` in the inputs and `j * n_out + i_out` in the output.
@@ -258,9 +284,16 @@ fn sin_cos_lanes<const F: bool>(x: Ln) -> (Ln, Ln) {
     (from_fn(|l| sc[l].0), from_fn(|l| sc[l].1))
 }
 
-/// RNEA for one group of LANES states of joint-major batches (see [`Strides`]).
+/// `sign(x)` per lane ([`rpr_dh::Friction::sign`]).
 #[inline(always)]
-fn group<const F: bool>(
+fn sign(x: Ln) -> Ln {
+    from_fn(|l| rpr_dh::Friction::sign(x[l]))
+}
+
+/// RNEA for one group of LANES states of joint-major batches (see [`Strides`]), with the
+/// joints' armature and friction when `D`.
+#[inline(always)]
+fn group<const F: bool, const D: bool>(
     bodies: &[Body],
     nodes: &mut [Node],
     a0: V3,
@@ -330,7 +363,12 @@ fn group<const F: bool>(
             f = vadd(f, rf);
             m = vadd(m, vadd(r_mul::<F>(&child.r, &nc), cross::<F>(&child.p, &rf)));
         }
-        let t = if bodies[j].revolute { m[2] } else { f[2] };
+        let mut t = if bodies[j].revolute { m[2] } else { f[2] };
+        if D {
+            let b = &bodies[j];
+            let (qdj, qddj) = (load(qd, j * n + i), load(qdd, j * n + i));
+            t = fma::<F>(sp(b.ia), qddj, fma::<F>(sp(b.fv), qdj, fma::<F>(sp(b.fc), sign(qdj), t)));
+        }
         let o = j * at.n_out + at.i_out;
         tau[o..o + LANES].copy_from_slice(&t);
         fc = f;

@@ -17,6 +17,11 @@
 //! 3. optionally makes them physically consistent ([`physical`]);
 //! 4. and derives qd, qdd from measured q when needed ([`smoothing`]).
 //!
+//! The joints' armature and friction ([`crate::drive`]) are identified when `opts` has
+//! their columns; those it does not have are held at the robot's values: their torque
+//! `Ia qdd + b qd + fc sign(qd)` is subtracted from each sample's measured torque before the
+//! fit (zero for a robot file without them).
+//!
 //! [`excite`] designs the motion to measure: a Fourier series per joint that keeps the
 //! base regressor well conditioned.
 //!
@@ -67,6 +72,10 @@ pub struct Identifier {
     y: Vec<f64>,
     yb: Vec<f64>,
     ls: Option<LeastSquares>,
+    /// The robot's joint terms that `opts` does not identify (per joint: armature, viscous,
+    /// Coulomb; 0 for the identified ones), and the measured torque less their part.
+    held: Vec<[f64; 3]>,
+    tau_fit: Vec<f64>,
 }
 
 /// The outcome of [`Identifier::finish`].
@@ -87,7 +96,21 @@ impl Identifier {
         let base = BaseParameters::of(robot, opts)?;
         let n = robot.dof();
         let b = base.count();
+        let held = robot
+            .joints()
+            .iter()
+            .map(|j| {
+                let keep = |on: bool, v: f64| if on { 0.0 } else { v };
+                [
+                    keep(opts.armature, j.armature),
+                    keep(opts.viscous, j.friction.viscous),
+                    keep(opts.coulomb, j.friction.coulomb),
+                ]
+            })
+            .collect();
         Ok(Identifier {
+            held,
+            tau_fit: vec![0.0; n],
             robot: robot.clone(),
             opts,
             ws: RegressorData::new(robot),
@@ -121,8 +144,11 @@ impl Identifier {
         }
         regressor(&self.robot, &mut self.ws, self.opts, q, qd, qdd, &mut self.y)?;
         self.base.base_regressor(&self.y, &mut self.yb)?;
+        for (j, [ia, b, fc]) in self.held.iter().enumerate() {
+            self.tau_fit[j] = tau[j] - (ia * qdd[j] + b * qd[j] + fc * rpr_dh::Friction::sign(qd[j]));
+        }
         if let Some(ls) = self.ls.as_mut() {
-            ls.push(&self.yb, tau);
+            ls.push(&self.yb, &self.tau_fit);
         }
         Ok(())
     }
