@@ -472,3 +472,26 @@ mod alloc_count {
         assert_eq!(n, 0, "{n} allocations in 10 001 evaluations");
     }
 }
+
+/// The slider with armature `Ia` and Coulomb friction `fc`: bang-bang with the accelerations
+/// `(F - fc) / (m + Ia)` forward and `(F + fc) / (m + Ia)` braking (friction helps to brake);
+/// viscous friction is refused, naming the joint.
+#[test]
+fn slider_with_armature_and_coulomb_friction_is_bang_bang() {
+    let (m, f, l, ia, fc) = (2.0, 5.0, 1.5, 0.5, 1.0);
+    let plain = slider(m, f, f64::INFINITY);
+    let joint = plain.joint(0).clone().with_armature(ia).with_friction(rpr_dh::Friction::new(0.0, fc));
+    let robot = plain.with_joints(vec![joint.clone()]).unwrap();
+    let path = GeometricPath::joint_polyline(&[vec![0.0], vec![l]], Spacing::Length).unwrap();
+    let r = retime(&robot, &path, &options(4000)).unwrap();
+    let (a1, a2) = ((f - fc) / (m + ia), (f + fc) / (m + ia));
+    let v = (2.0 * l * a1 * a2 / (a1 + a2)).sqrt();
+    let exact = v / a1 + v / a2;
+    assert!(rel(r.duration, exact) < 1e-3, "duration {} vs {exact}", r.duration);
+    for g in &r.grid {
+        assert!(g.tau[0].abs() <= f * (1.0 + 1e-6), "{}", g.tau[0]);
+    }
+    let viscous = plain.with_joints(vec![joint.with_friction(rpr_dh::Friction::new(0.2, fc))]).unwrap();
+    let err = retime(&viscous, &path, &options(100)).unwrap_err().to_string();
+    assert!(err.contains("viscous friction 0.2") && err.contains("slide"), "{err}");
+}

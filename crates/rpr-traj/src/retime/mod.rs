@@ -33,11 +33,15 @@
 //! ```text
 //! tau(s) = a(s) u + b(s) x + c(s),
 //! a = M(q) q'                       = RNEA(q, 0, q') − G(q)
-//! b = M(q) q'' + C(q, q') q'        = RNEA(q, q', q'') − G(q)
-//! c = G(q)                          = RNEA(q, 0, 0)
+//! b = M(q) q'' + C(q, q') q'        = RNEA(q, q', q'') − G(q) − F(q')
+//! c = G(q) + F(q')                  = G(q) + fc sign(q')
 //! ```
 //!
-//! (C is quadratic in the velocity, so `C(q, q' sd) q' sd = x C(q, q') q'`.) Three RNEA
+//! (C is quadratic in the velocity, so `C(q, q' sd) q' sd = x C(q, q') q'`.) With the
+//! joints' armature and friction (`rpr_dyn::drive`), `M` has the armature on its diagonal
+//! and the Coulomb friction `F = fc sign(q' sd) = fc sign(q')` (sd > 0) joins `c`; viscous
+//! friction `b q' sd` is linear in `sd`, not of this form, and a robot with it is refused
+//! ([`RetimeError::BadPath`]). Three RNEA
 //! passes per grid point (rpr-dyn), with `q'`, `q''` exact from the path
 //! ([`GeometricPath`]: `q' = J⁻¹ x'`, `q'' = J⁻¹ (x'' − Jdot(q, q') q')` for task paths),
 //! never finite differences. Velocity limits are `x <= min_i (v_i / |q'_i|)²`;

@@ -126,7 +126,18 @@ fn build_grid(robot: &Robot, path: &GeometricPath, options: &RetimeOptions) -> R
     let mut eval = PathEvaluator::new(robot, path)?;
     let mut ws = DynData::new(robot);
     let zeros = vec![0.0; n];
-    let mut c = vec![0.0; n];
+    let (mut c, mut f) = (vec![0.0; n], vec![0.0; n]);
+    if let Some((j, joint)) = robot.joints().iter().enumerate().find(|(_, j)| j.friction.viscous != 0.0) {
+        return Err(RetimeError::BadPath {
+            what: format!(
+                "joint {} ({:?}) has viscous friction {} (robot file `friction.viscous`)",
+                j + 1,
+                joint.name,
+                joint.friction.viscous
+            ),
+            rule: "the time-optimal retiming writes each torque as a sdd + b sd^2 + c along the path, which viscous friction (linear in sd) is not; retime with a robot file without it (armature and Coulomb friction are supported)",
+        });
+    }
     for (&(s0, s1), &count) in pieces.iter().zip(&counts) {
         let first = g.s.len();
         for m in 0..=count {
@@ -140,9 +151,12 @@ fn build_grid(robot: &Robot, path: &GeometricPath, options: &RetimeOptions) -> R
             g.data.extend_from_slice(&p.ddq);
             let a = rpr_dyn::rnea(robot, &mut ws, &p.q, &zeros, &p.dq).map_err(dyn_err)?;
             g.data.extend(a.iter().zip(&c).map(|(a, c)| a - c));
+            // The joints' Coulomb friction fc sign(q' sd) = fc sign(q') for sd > 0 does not scale
+            // with sd²: out of b, into c (viscous friction is refused above).
+            f.copy_from_slice(rpr_dyn::joint_friction(robot, &mut ws, &p.dq).map_err(dyn_err)?);
             let b = rpr_dyn::rnea(robot, &mut ws, &p.q, &p.dq, &p.ddq).map_err(dyn_err)?;
-            g.data.extend(b.iter().zip(&c).map(|(b, c)| b - c));
-            g.data.extend_from_slice(&c);
+            g.data.extend(b.iter().zip(&c).zip(&f).map(|((b, c), f)| b - c - f));
+            g.data.extend(c.iter().zip(&f).map(|(c, f)| c + f));
             // Velocity limits: x <= (v_i / |q'_i|)^2 for the joints that move.
             let big = p.dq.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             let (mut xv, mut jv) = (f64::INFINITY, usize::MAX);
