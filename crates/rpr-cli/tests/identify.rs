@@ -239,6 +239,14 @@ fn friction_and_armature_round_trip_into_the_robot_file() {
         let v: Value = serde_json::from_slice(&ok(&args, dir.path()).stdout).unwrap();
         v["tau"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
     };
+    // `rpr dynamics` shows the friction as F: tau = M qdd + V + G + F.
+    let args =
+        ["--robot", truth_s, "dynamics", "--q", "0.3,1.7,-0.4", "--qd", "0.2,-0.1,0", "--format", "json"];
+    let d: Value = serde_json::from_slice(&ok(&args, dir.path()).stdout).unwrap();
+    let f: Vec<f64> = d["F"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    for (got, want) in f.iter().zip([0.3 * 0.2 + 0.8, 1.5 * -0.1 - 2.0, 0.0]) {
+        assert!((got - want).abs() < 1e-12, "{f:?}");
+    }
     for qd in ["0.2,-0.1,0.5", "-1,0.5,0", "0,0,0"] {
         let (a, b) = (tau("id.toml", qd), tau(truth_s, qd));
         for (x, y) in a.iter().zip(&b) {

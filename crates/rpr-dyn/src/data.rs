@@ -416,7 +416,7 @@ impl DynData {
 
     /// True when some joint has armature or friction (the terms of [`crate::drive`]).
     pub fn has_drive_terms(&self) -> bool {
-        self.drives.armature || self.drives.friction
+        self.drives.any
     }
 
     /// A robot of another size is an error; in debug builds, a robot of the same size with

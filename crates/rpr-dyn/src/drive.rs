@@ -47,6 +47,8 @@ pub(crate) struct Drives {
     pub armature: bool,
     /// Some joint has friction.
     pub friction: bool,
+    /// Either (the one flag the hot paths test for a robot without any).
+    pub any: bool,
 }
 
 impl Drives {
@@ -54,7 +56,7 @@ impl Drives {
         let joints: Vec<(f64, Friction)> = robot.joints().iter().map(|j| (j.armature, j.friction)).collect();
         let armature = joints.iter().any(|(a, _)| *a != 0.0);
         let friction = joints.iter().any(|(_, f)| !f.is_zero());
-        Drives { joints, armature, friction }
+        Drives { joints, armature, friction, any: armature || friction }
     }
 
     /// `tau += F(qd)` (lengths equal).

@@ -1,8 +1,9 @@
 //! Mechanical energy and power.
 //!
-//! * kinetic `T = ½ qdᵀ (M(q) + Ia) qd = Σ_i ½ (m_i v_i·v_i + 2 v_i·(w_i × h_i) + w_i·I_i w_i)
-//!   + Σ_j ½ Ia_j qd_j²`, J, summed over the bodies' velocities (an O(n) outward pass; no mass
-//!   matrix), with the rotors' energy of the joints' armature;
+//! * kinetic `T = ½ qdᵀ (M(q) + Ia) qd`, J: the bodies'
+//!   `Σ_i ½ (m_i v_i·v_i + 2 v_i·(w_i × h_i) + w_i·I_i w_i)`, summed over their velocities
+//!   (an O(n) outward pass; no mass matrix), and the rotors' `Σ_j ½ Ia_j qd_j²` of the
+//!   joints' armature;
 //! * potential `U = −Σ_i m_i g·p_com_i`, J, with `g` = [`Robot::gravity`] and the COM in
 //!   the base frame (zero at the base origin);
 //! * total `E = T + U`, conserved when `tau = 0` and the joints have no friction;

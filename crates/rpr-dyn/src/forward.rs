@@ -55,10 +55,8 @@ pub fn forward_dynamics<'w>(
                 outward::<true, false>(bodies, nodes, &qd[..k], &qd[..k], a0);
                 inward(bodies, nodes, &mut b[..k]);
                 composite_in(bodies, nodes, &mut mass[..k * k]);
-                if drives.friction {
+                if drives.any {
                     drives.add_friction(&qd[..k], &mut b[..k]);
-                }
-                if drives.armature {
                     drives.add_armature_diagonal(&mut mass[..k * k]);
                 }
                 solve(&mass[..k * k], &mut chol[..k * k], &tau[..k], &b[..k], &mut qdd[..k])

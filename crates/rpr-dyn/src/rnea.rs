@@ -61,10 +61,8 @@ pub fn rnea<'w>(
         #[inline(always)]
         || pass::<true, true>(ws, q, qd, qdd, a0),
     );
-    if ws.drives.armature {
+    if ws.drives.any {
         ws.drives.add_armature(qdd, &mut ws.tau);
-    }
-    if ws.drives.friction {
         ws.drives.add_friction(qd, &mut ws.tau);
     }
     Ok(&ws.tau)

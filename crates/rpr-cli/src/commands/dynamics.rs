@@ -26,7 +26,8 @@ pub fn dyn_err(e: rpr_dyn::DynError) -> CliError {
     }
 }
 
-/// The JSON of `rpr dynamics`: `tau`, `M`, `C`, `V`, `G`.
+/// The JSON of `rpr dynamics`: `tau`, `M`, `C`, `V`, `G`, and for a robot with armature or
+/// friction `F`, the joint friction (`tau = M qdd + V + G + F`, M with the armature).
 pub(crate) fn dynamics_json(robot: &rpr_dh::Robot, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<Value> {
     let n = robot.dof();
     let mut ws = rpr_dyn::DynData::new(robot);
@@ -35,14 +36,19 @@ pub(crate) fn dynamics_json(robot: &rpr_dh::Robot, q: &[f64], qd: &[f64], qdd: &
     let c = rpr_dyn::coriolis_matrix(robot, &mut ws, q, qd).map_err(dyn_err)?.clone();
     let v = rpr_dyn::velocity_terms(robot, &mut ws, q, qd).map_err(dyn_err)?.to_vec();
     let g = rpr_dyn::gravity(robot, &mut ws, q).map_err(dyn_err)?.to_vec();
-    Ok(json!({
+    let f = rpr_dyn::joint_friction(robot, &mut ws, qd).map_err(dyn_err)?.to_vec();
+    let mut v = json!({
         "q": vec_json(q), "qd": vec_json(qd), "qdd": vec_json(qdd),
         "tau": vec_json(&tau),
         "M": mat_json(n, n, |i, j| m[(i, j)]),
         "C": mat_json(n, n, |i, j| c[(i, j)]),
         "V": vec_json(&v),
         "G": vec_json(&g),
-    }))
+    });
+    if robot.has_drive_terms() {
+        v["F"] = vec_json(&f);
+    }
+    Ok(v)
 }
 
 /// Runs `rpr dynamics`.
@@ -59,7 +65,8 @@ pub(crate) fn run_inverse(ctx: &mut Ctx<'_>, a: &DynamicsArgs) -> Result<()> {
         ("qdd", super::units_list(r, "qdd")),
         ("tau", tu.clone()),
         ("V", tu.clone()),
-        ("G", tu),
+        ("G", tu.clone()),
+        ("F", tu),
         ("M", "kg, kg m, kg m^2".to_string()),
     ];
     let units: Vec<(&str, &str)> = units.iter().map(|(k, u)| (*k, u.as_str())).collect();
