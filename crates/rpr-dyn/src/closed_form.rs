@@ -177,18 +177,11 @@ impl RprClosedForm {
         let g = chain.gravity;
         let offset = Vector3::new(rows[0].2, rows[1].3, rows[2].2);
         let (c0, mul1, a) = (j1 + j3 + mu * l1 * l1, mu * l1, m1 * r1 + mu * l1);
-        let drive = robot.has_drive_terms();
-        let (ia, fv, fc) = (
-            j.iter().map(|j| j.armature).collect::<Vec<_>>(),
-            j.iter().map(|j| j.friction.viscous).collect::<Vec<_>>(),
-            j.iter().map(|j| j.friction.coulomb).collect::<Vec<_>>(),
-        );
-        let three = |v: Vec<f64>| [v[0], v[1], v[2]];
         let folded = Constants {
-            drive,
-            ia: three(ia),
-            fv: three(fv),
-            fc: three(fc),
+            drive: robot.has_drive_terms(),
+            ia: std::array::from_fn(|i| j[i].armature),
+            fv: std::array::from_fn(|i| j[i].friction.viscous),
+            fc: std::array::from_fn(|i| j[i].friction.coulomb),
             o1: offset.x,
             o2: offset.y,
             o3: offset.z,
