@@ -14,7 +14,8 @@ link), this
        FK   the pose of TIP's frame (oMf, 4x4),
        J    getFrameJacobian(TIP, LOCAL_WORLD_ALIGNED): 6 x n, linear rows first, then
             angular, at the frame's origin, world axes (rpr's geometric Jacobian),
-       tau  rnea(q, qd, qdd), M crba(q) (symmetrised), G computeGeneralizedGravity(q),
+       tau  rnea(q, qd, qdd) + damping qd + friction sign(qd) (the URDF's <dynamics>,
+            which rpr's tau includes and Pinocchio's rnea does not), M crba(q) (symmetrised), G computeGeneralizedGravity(q),
        Y    computeJointTorqueRegressor(q, qd, qdd) (n x 10 n), its parameters moved from
             Pinocchio's joint frames into rpr's link frames (the same frames for a robot
             file written from the reduced model; for a DH table found by the importer,
@@ -227,7 +228,12 @@ class Reduced:
         M = pin.crba(m, d, q).copy()
         M = np.triu(M) + np.triu(M, 1).T
         G = pin.computeGeneralizedGravity(m, d, q).copy()
-        tau = pin.rnea(m, d, q, self.vel(s["qd"]), self.vel(s["qdd"])).copy()
+        # rpr's tau includes the joints' friction read from the URDF's <dynamics damping
+        # friction> (viscous b qd and Coulomb fc sign(qd), sign(0) = 0); Pinocchio's parser
+        # stores them in model.damping and model.friction, which its rnea leaves out.
+        v = self.vel(s["qd"])
+        tau = pin.rnea(m, d, q, v, self.vel(s["qdd"])).copy()
+        tau += np.asarray(m.damping) * v + np.asarray(m.friction) * np.sign(v)
         Y = pin.computeJointTorqueRegressor(m, d, q, self.vel(s["qd"]), self.vel(s["qdd"])).copy()
         # Pinocchio's parameters are in its joint frames, rpr's in its link frames (the
         # same for a robot file written from the reduced model; a DH table's frames when
