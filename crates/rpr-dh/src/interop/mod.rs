@@ -282,10 +282,32 @@ pub(crate) fn read_limit(x: f64) -> f64 {
 }
 
 /// The tensor `R I R^T`: an inertia given in axes turned by `R`, in the unturned axes.
+/// Entries within rounding error of zero are made exactly zero ([`snap_rounding`], with the
+/// largest entry of `I` as the scale).
 pub(crate) fn rotate_inertia(rot: &UnitQuaternion<f64>, inertia: &Matrix3<f64>) -> Matrix3<f64> {
     let r = rot.to_rotation_matrix();
     let m = r.matrix() * inertia * r.matrix().transpose();
-    (m + m.transpose()) * 0.5
+    snap_rounding((m + m.transpose()) * 0.5, inertia.amax())
+}
+
+/// The relative size of the rounding error a frame change leaves, `16 ε` (3.6e-15).
+const ROUNDING: f64 = 16.0 * f64::EPSILON;
+
+/// `v` with every entry of magnitude at most `16 ε · scale` set to exactly zero.
+///
+/// A frame change computed in floating point leaves residue of a few ε times the size of
+/// what it moves where the exact result is zero: turning a 0.28 m centre of mass by a
+/// quarter turn gives 5.6e-17 m across it (the UR5's URDF). Kept, such residue makes
+/// structurally zero parameters nonzero, so `rpr derive` prints terms in them and its
+/// generated code computes them. No physical quantity is known to 15 digits relative to the
+/// rest of its vector or tensor, so nothing measurable is lost.
+pub(crate) fn snap_rounding<const R: usize, const C: usize>(
+    mut v: nalgebra::SMatrix<f64, R, C>,
+    scale: f64,
+) -> nalgebra::SMatrix<f64, R, C> {
+    let tol = ROUNDING * scale;
+    v.iter_mut().filter(|x| x.abs() <= tol).for_each(|x| *x = 0.0);
+    v
 }
 
 /// A rotation taking z onto the unit vector `axis`.

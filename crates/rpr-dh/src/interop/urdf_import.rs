@@ -597,11 +597,15 @@ fn merge(a: &Link, b: &Link) -> Link {
     Link { mass: m, com, inertia: shift(a) + shift(b) }
 }
 
-/// A link given in frame B, expressed in frame A, where `frame` is B's pose in A.
+/// A link given in frame B, expressed in frame A, where `frame` is B's pose in A. The
+/// rounding residue of the change is cleared ([`super::snap_rounding`]: for the centre of
+/// mass `R c + t`, the scale is `|c| + |t|`).
 fn moved(link: &Link, frame: &Isometry3<f64>) -> Link {
+    let com = (frame * Point3::from(link.com)).coords;
+    let scale = link.com.norm() + frame.translation.vector.norm();
     Link {
         mass: link.mass,
-        com: (frame * Point3::from(link.com)).coords,
+        com: super::snap_rounding(com, scale),
         inertia: super::rotate_inertia(&frame.rotation, &link.inertia),
     }
 }
@@ -1246,6 +1250,31 @@ mod tests {
                 * s.row.transform(Convention::Modified);
             assert!(mismatch(&x, &rebuilt) < 1e-12);
         }
+    }
+
+    #[test]
+    fn quarter_turns_leave_exact_zeros() {
+        // The UR5's link 2 in its URDF frame, turned as the importer turns it: in floating
+        // point the quarter turn leaves 5.6e-17 m across the COM and 4.7e-17 kg m^2 off the
+        // diagonal, which must come out as exact zeros; entries above rounding stay.
+        let link = Link {
+            mass: 8.393,
+            com: Vector3::new(0.0, 0.0, 0.28),
+            inertia: Matrix3::from_diagonal(&Vector3::new(0.22689067591, 0.22689067591, 0.0151074)),
+        };
+        let turn = UnitQuaternion::from_euler_angles(0.0, std::f64::consts::FRAC_PI_2, 0.0);
+        let raw = turn * link.com;
+        assert!(raw.iter().any(|&x| x != 0.0 && x.abs() < 1e-15), "{raw:?}: no residue to clear");
+        let m = moved(&link, &Isometry3::from_parts(Translation3::identity(), turn));
+        assert_eq!(m.com, Vector3::new(raw.x, 0.0, 0.0));
+        assert!((m.com.x - 0.28).abs() < 1e-15);
+        for (r, c) in [(0, 1), (0, 2), (1, 2), (1, 0), (2, 0), (2, 1)] {
+            assert_eq!(m.inertia[(r, c)], 0.0, "I[{r}{c}]");
+        }
+        // A small but real offset (1 um on a 0.28 m COM) is kept.
+        let offset = Link { com: Vector3::new(1e-6, 0.0, 0.28), ..link };
+        let m = moved(&offset, &Isometry3::from_parts(Translation3::identity(), turn));
+        assert!((m.com.y.abs() + m.com.z.abs() - 1e-6).abs() < 1e-15, "{:?}", m.com);
     }
 
     #[test]
