@@ -5,7 +5,10 @@
 # report's arm (rpr: configs/rpr.toml's DH table, by robot_model.py): rnea, crba, aba,
 # computeJointTorqueRegressor, forwardKinematics and neighbours over 100,000 random states
 # within the joint limits, medians in ns per call. First checks that rpr and that very model compute the same tau, M,
-# forward dynamics and tip pose on random states (urdf_check.py, 1e-9 relative).
+# forward dynamics and tip pose on random states (urdf_check.py, 1e-9 relative; the URDFs' joint
+# friction, Pinocchio's model.damping and model.friction, added to Pinocchio's tau and taken off
+# aba's torque, since rpr's torque includes it). The timings are Pinocchio's own algorithms, which
+# leave that friction out (rpr's rnea adds b qd + fc sign(qd): the Panda's URDF has damping 0.003).
 #
 #   scripts/peers/pinocchio-urdf-bench.sh [--repeats R] [--json-dir DIR] [--rpr BIN]
 #                                         [--no-check] [--check-only] [ARM...]

@@ -59,6 +59,7 @@ using Eigen::VectorXd;
 
 // ---- the model as text: one line per joint, then the tip frame
 //   joint NAME PARENT TYPE AX AY AZ  R(9, row-major) P(3)  MASS C(3) I(9)  LOWER UPPER VELOCITY EFFORT
+//         DAMPING FRICTION   (the URDF's <dynamics damping friction>: model.damping, model.friction)
 //   tip NAME PARENT_JOINT R(9) P(3)
 //   locked NAME...
 static void put(std::ostream& o, double x) {
@@ -119,6 +120,8 @@ int main(int argc, char** argv) {
     put(o, model.upperPositionLimit[iq]);
     put(o, model.upperVelocityLimit[jm.idx_v()]);
     put(o, model.upperEffortLimit[jm.idx_v()]);
+    put(o, model.damping[jm.idx_v()]);
+    put(o, model.friction[jm.idx_v()]);
     o << '\n';
   }
   const pin::Frame& tf = model.frames[model.getFrameId(tip)];
@@ -152,13 +155,13 @@ static pin::Model read_model(const std::string& file, std::string& tip, pin::Fra
       Vector3d axis;
       l >> name >> parent >> type >> axis[0] >> axis[1] >> axis[2];
       const pin::SE3 placement = get_se3(l);
-      double mass, lo, hi, vel, eff;
+      double mass, lo, hi, vel, eff, damping, friction;
       Vector3d c;
       Matrix3d I;
       l >> mass >> c[0] >> c[1] >> c[2];
       for (int r = 0; r < 3; ++r)
         for (int k = 0; k < 3; ++k) l >> I(r, k);
-      l >> lo >> hi >> vel >> eff;
+      l >> lo >> hi >> vel >> eff >> damping >> friction;
       if (!l) die("bad joint line in " + file + ": " + line);
       pin::JointModel jm;
       if (type == "JointModelRX") jm = pin::JointModelRX();
@@ -178,6 +181,8 @@ static pin::Model read_model(const std::string& file, std::string& tip, pin::Fra
       model.upperVelocityLimit[iv] = vel;
       model.lowerEffortLimit[iv] = -eff;
       model.upperEffortLimit[iv] = eff;
+      model.damping[iv] = damping;
+      model.friction[iv] = friction;
       model.inertias[j] = pin::Inertia(mass, c, I);
     } else if (what == "tip") {
       pin::JointIndex parent;
@@ -302,11 +307,17 @@ int main(int argc, char** argv) {
     std::fprintf(f, "], \"states\": [\n");
     for (int i = 0; i < check_k; ++i) {
       const VectorXd q = s.q.col(i), v = s.v.col(i), a = s.a.col(i), tau_in = s.tau.col(i);
-      const VectorXd tau = pin::rnea(model, data, q, v, a);
+      // The joints' viscous and Coulomb friction (model.damping, model.friction: the URDF's
+      // <dynamics>), which rpr's torque includes and Pinocchio's rnea and aba leave out:
+      // F = damping qd + friction sign(qd), sign(0) = 0.
+      const VectorXd sign = v.unaryExpr([](double x) { return double((x > 0) - (x < 0)); });
+      const VectorXd F = model.damping.cwiseProduct(v) + model.friction.cwiseProduct(sign);
+      const VectorXd tau = pin::rnea(model, data, q, v, a) + F;
       pin::crba(model, data, q);
       MatrixXd M = data.M;
       M.triangularView<Eigen::StrictlyLower>() = M.transpose().triangularView<Eigen::StrictlyLower>();
-      const VectorXd ddq = pin::aba(model, data, q, v, tau_in);
+      const VectorXd tau_rigid = tau_in - F;
+      const VectorXd ddq = pin::aba(model, data, q, v, tau_rigid);
       pin::framesForwardKinematics(model, data, q);
       const MatrixXd T = data.oMf[tip_frame].toHomogeneousMatrix();
       const char* keys[] = {"q", "qd", "qdd", "tau_in", "tau", "ddq"};

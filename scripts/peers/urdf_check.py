@@ -4,8 +4,9 @@
     urdf_check.py RPR ROBOT.toml PINOCCHIO_CHECK.json [--tol 1e-9]
 
 PINOCCHIO_CHECK.json is `pinocchio_urdf_bench MODEL --check-out FILE K`: K random states
-(within the limits) with Pinocchio's rnea tau, crba M (both triangles), aba ddq (for random
-torques) and the tip frame's pose. For each state this runs `rpr --robot ROBOT.toml --format
+(within the limits) with Pinocchio's tau (rnea plus the URDF's joint friction, model.damping qd
++ model.friction sign(qd), which rpr's torque includes), crba M (both triangles), aba ddq (for
+random torques, less that friction) and the tip frame's pose. For each state this runs `rpr --robot ROBOT.toml --format
 json` dynamics, forward and fk and compares, per quantity, max |rpr - pinocchio| /
 max(1, max |pinocchio|) with the tolerance. Exits 1 on any mismatch (the timing comparison is
 meaningless then), 0 otherwise. Standard library only.
