@@ -24,13 +24,16 @@ def test_against_pinocchio(file, rpr_bin, tmp_path):
     data = model.createData()
     assert model.nq == robot.dof
     q, qd, qdd = random_states(robot, 50, seed=7)
+    # rpr's torque includes the joints' friction, which the exported URDF carries as
+    # <dynamics damping friction> and Pinocchio's rnea leaves out (model.damping, model.friction).
+    friction = lambda v: np.asarray(model.damping) * v + np.asarray(model.friction) * np.sign(v)
     for k in range(len(q)):
-        tau = pin.rnea(model, data, q[k], qd[k], qdd[k])
+        tau = pin.rnea(model, data, q[k], qd[k], qdd[k]) + friction(qd[k])
         np.testing.assert_allclose(robot.rnea(q[k], qd[k], qdd[k]), tau, rtol=1e-9, atol=1e-9)
         m = pin.crba(model, data, q[k])
         m = np.triu(m) + np.triu(m, 1).T
         np.testing.assert_allclose(robot.crba(q[k]), m, rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(robot.gravity(q[k]), pin.computeGeneralizedGravity(model, data, q[k]),
                                    rtol=1e-9, atol=1e-9)
-    tau = np.array([pin.rnea(model, data, q[k], qd[k], qdd[k]) for k in range(len(q))])
+    tau = np.array([pin.rnea(model, data, q[k], qd[k], qdd[k]) + friction(qd[k]) for k in range(len(q))])
     np.testing.assert_allclose(robot.rnea_batch(q, qd, qdd), tau, rtol=1e-9, atol=1e-9)
