@@ -54,7 +54,15 @@ class IkSolution:
         """"closed-form" or "numeric"."""
 
 class Robot:
-    """A serial robot arm of revolute and prismatic joints."""
+    """A serial robot arm of revolute and prismatic joints.
+
+    Each joint may have a drive (the robot file's `armature` and `friction = { viscous,
+    coulomb }`, 0 by default): armature Ia (kg m^2 or kg), viscous friction b (N m s/rad or
+    N s/m), Coulomb friction fc (N m or N). With M, C, G the rigid links':
+    rnea = (M + diag(Ia)) qdd + C qd + G + b qd + fc sign(qd), sign(0) = 0;
+    crba = M + diag(Ia); forward_dynamics inverts rnea; coriolis and gravity are C and G only;
+    joint_friction = b qd + fc sign(qd).
+    """
 
     @staticmethod
     def from_toml(path: Path) -> Robot:
@@ -85,6 +93,15 @@ class Robot:
     def effort_limits(self) -> npt.NDArray[np.float64]:
         """Shape (n,): N m or N."""
     @property
+    def armature(self) -> npt.NDArray[np.float64]:
+        """Ia, shape (n,): rotor inertia reflected to each joint, kg m^2 or kg (0 when absent)."""
+    @property
+    def viscous_friction(self) -> npt.NDArray[np.float64]:
+        """b, shape (n,): N m s/rad or N s/m (0 when absent)."""
+    @property
+    def coulomb_friction(self) -> npt.NDArray[np.float64]:
+        """fc, shape (n,): N m or N (0 when absent)."""
+    @property
     def gravity_vector(self) -> npt.NDArray[np.float64]:
         """Gravity acceleration in the world frame, shape (3,), m/s^2."""
     @property
@@ -105,25 +122,29 @@ class Robot:
     ) -> list[IkSolution]:
         """Inverse kinematics of (x, y, phi), (x, y, z, roll, pitch, yaw) or a 4x4 pose."""
     def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> npt.NDArray[np.float64]:
-        """tau = M(q) qdd + C(q, qd) qd + G(q), shape (n,), N m or N (RNEA)."""
+        """tau = M(q) qdd + C(q, qd) qd + G(q) + Ia qdd + b qd + fc sign(qd), shape (n,), N m or N (RNEA)."""
     def crba(self, q: ArrayLike) -> npt.NDArray[np.float64]:
-        """Mass matrix M(q), shape (n, n) (CRBA); kinetic energy qd^T M qd / 2."""
+        """Mass matrix with the armature, M(q) + diag(Ia), shape (n, n) (CRBA);
+        kinetic energy qd^T (M + diag(Ia)) qd / 2."""
     def coriolis(self, q: ArrayLike, qd: ArrayLike) -> npt.NDArray[np.float64]:
-        """Coriolis matrix C(q, qd), shape (n, n), Christoffel-consistent (Mdot - 2C skew)."""
+        """Coriolis matrix C(q, qd) of the rigid links (no drive terms), shape (n, n),
+        Christoffel-consistent (Mdot - 2C skew)."""
     def gravity(self, q: ArrayLike) -> npt.NDArray[np.float64]:
-        """G(q) = RNEA(q, 0, 0), shape (n,), N m or N."""
+        """G(q) = RNEA(q, 0, 0) of the rigid links (the drive terms vanish at rest), shape (n,), N m or N."""
+    def joint_friction(self, qd: ArrayLike) -> npt.NDArray[np.float64]:
+        """F(qd) = b qd + fc sign(qd) (sign(0) = 0), shape (n,), N m or N."""
     def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> npt.NDArray[np.float64]:
-        """qdd = M(q)^-1 (tau - C qd - G), shape (n,), rad/s^2 or m/s^2."""
+        """qdd = (M(q) + diag(Ia))^-1 (tau - C qd - G - b qd - fc sign(qd)), shape (n,), rad/s^2 or m/s^2."""
     def rnea_batch(self, q: BatchLike, qd: BatchLike, qdd: BatchLike) -> npt.NDArray[np.float64]:
-        """rnea for N states: (N, n) arrays in, (N, n) out; GIL released, every core."""
+        """rnea (drive terms included) for N states: (N, n) arrays in, (N, n) out; GIL released, every core."""
     def crba_batch(self, q: BatchLike) -> npt.NDArray[np.float64]:
-        """crba for N states: (N, n) in, (N, n, n) out."""
+        """crba (M + diag(Ia)) for N states: (N, n) in, (N, n, n) out."""
     def coriolis_batch(self, q: BatchLike, qd: BatchLike) -> npt.NDArray[np.float64]:
-        """coriolis for N states: (N, n) in, (N, n, n) out."""
+        """coriolis (rigid links only) for N states: (N, n) in, (N, n, n) out."""
     def gravity_batch(self, q: BatchLike) -> npt.NDArray[np.float64]:
-        """gravity for N states: (N, n) in, (N, n) out."""
+        """gravity (rigid links only) for N states: (N, n) in, (N, n) out."""
     def forward_dynamics_batch(self, q: BatchLike, qd: BatchLike, tau: BatchLike) -> npt.NDArray[np.float64]:
-        """forward_dynamics for N states: (N, n) in, (N, n) out."""
+        """forward_dynamics (drive terms included) for N states: (N, n) in, (N, n) out."""
 
 class ActiveRun(TypedDict):
     s: tuple[float, float]
@@ -146,7 +167,8 @@ class Scenario:
     def duration(self) -> float:
         """The motion's duration, s."""
     def traj(self, dt: Optional[float] = None) -> dict[str, npt.NDArray[np.float64]]:
-        """Samples: t (N,), x, y, phi (N,), q, qd, qdd, tau (N, n)."""
+        """Samples: t (N,), x, y, phi (N,), q, qd, qdd, tau (N, n); tau is Robot.rnea of
+        each state (drive terms included)."""
     def retime(self, stages: int = 400, max_stages: int = 100000) -> dict[str, Any]:
         """The time-optimal motion (TOPP-RA): traj()'s arrays plus duration, original_duration,
         uniform_duration (float or None) and active (list of ActiveRun)."""

@@ -4,12 +4,14 @@
 //! maturin: `pip install ./crates/rpr-py`) over rpr-dh, rpr-kin, rpr-dyn and rpr-traj:
 //!
 //! - `rpr.Robot.from_toml(path)`, `rpr.Robot.from_urdf(path, tip=None)`,
-//!   `rpr.Robot.report_arm()`; `dof`, `joint_names`, limits, gravity;
+//!   `rpr.Robot.report_arm()`; `dof`, `joint_names`, limits, gravity, the joints' drive
+//!   terms (`armature`, `viscous_friction`, `coulomb_friction`);
 //! - `fk(q)` (4x4), `frames(q)` (n x 4 x 4), `jacobian(q)` and `jacobian_dot(q, qd)` (6 x n),
 //!   `ik(pose, all=False)` (solutions with branch and within-limits flags);
 //! - `rnea(q, qd, qdd)`, `crba(q)`, `coriolis(q, qd)`, `gravity(q)`,
-//!   `forward_dynamics(q, qd, tau)`, and their `*_batch` versions over (N, n) arrays,
-//!   which release the GIL and run on rayon's pool;
+//!   `forward_dynamics(q, qd, tau)` (with the armature and friction, as rpr-dyn's
+//!   `drive` module tabulates), `joint_friction(qd)`, and the `*_batch` versions over
+//!   (N, n) arrays, which release the GIL and run on rayon's pool;
 //! - `rpr.load_scenario(path)` with `Scenario.traj()` and `Scenario.retime()`, dicts of
 //!   numpy arrays;
 //! - exceptions `rpr.RprError` and its subclasses ([`errors`]), carrying the one-line

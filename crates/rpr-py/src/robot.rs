@@ -31,6 +31,15 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 /// Single calls accept numpy arrays, lists or tuples; float64 arrays are read in place
 /// and must be C-contiguous. Batch calls (``*_batch``) take (N, n) arrays, release the
 /// GIL and run on every core.
+///
+/// Besides the rigid links, each joint may have a drive (the robot file's ``armature`` and
+/// ``friction = { viscous, coulomb }``, 0 by default): the rotor inertia Ia reflected to
+/// the joint (kg m^2 or kg), viscous friction b (N m s/rad or N s/m) and Coulomb friction
+/// fc (N m or N). ``rnea``, ``forward_dynamics`` and their batches include all three,
+/// ``crba`` adds Ia to the diagonal, ``joint_friction`` is b qd + fc sign(qd) alone, and
+/// ``coriolis`` and ``gravity`` are the rigid links' only:
+///
+///     tau = (M(q) + diag(Ia)) qdd + C(q, qd) qd + G(q) + b qd + fc sign(qd),  sign(0) = 0
 #[pyclass(module = "rpr", frozen)]
 pub struct Robot {
     pub(crate) robot: rpr_dh::Robot,
@@ -59,6 +68,15 @@ impl Robot {
 
     fn n(&self) -> usize {
         self.robot.dof()
+    }
+
+    /// One value per joint, base first, as a new array of shape (n,).
+    fn per_joint<'py>(
+        &self,
+        py: Python<'py>,
+        value: impl Fn(&rpr_dh::Joint) -> f64,
+    ) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.robot.joints().iter().map(value))
     }
 }
 
@@ -140,15 +158,35 @@ impl Robot {
     /// The velocity limits, shape (n,): rad/s or m/s (inf when unbounded).
     #[getter]
     fn velocity_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let v: Vec<f64> = self.robot.joints().iter().map(|j| j.limits.velocity).collect();
-        PyArray1::from_vec(py, v)
+        self.per_joint(py, |j| j.limits.velocity)
     }
 
     /// The effort limits, shape (n,): N m or N (inf when unbounded).
     #[getter]
     fn effort_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let v: Vec<f64> = self.robot.joints().iter().map(|j| j.limits.effort).collect();
-        PyArray1::from_vec(py, v)
+        self.per_joint(py, |j| j.limits.effort)
+    }
+
+    /// The armature Ia, shape (n,): each drive's rotor inertia reflected to its joint,
+    /// kg m^2 (revolute) or kg (prismatic); the file's ``armature``, 0 when absent. It adds
+    /// Ia qdd to ``rnea`` and diag(Ia) to ``crba``.
+    #[getter]
+    fn armature<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.per_joint(py, |j| j.armature)
+    }
+
+    /// The viscous friction coefficients b, shape (n,): N m s/rad (revolute) or N s/m
+    /// (prismatic); the file's ``friction.viscous``, 0 when absent.
+    #[getter]
+    fn viscous_friction<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.per_joint(py, |j| j.friction.viscous)
+    }
+
+    /// The Coulomb friction levels fc, shape (n,): N m (revolute) or N (prismatic); the
+    /// file's ``friction.coulomb``, 0 when absent.
+    #[getter]
+    fn coulomb_friction<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.per_joint(py, |j| j.friction.coulomb)
     }
 
     /// The gravity acceleration in the world frame, shape (3,), m/s^2.
@@ -283,9 +321,15 @@ impl Robot {
             .collect()
     }
 
-    /// Inverse dynamics by the recursive Newton-Euler algorithm:
+    /// Inverse dynamics by the recursive Newton-Euler algorithm, the joints' drive terms
+    /// included:
     ///
-    ///     tau = M(q) qdd + C(q, qd) qd + G(q)
+    ///     tau = M(q) qdd + C(q, qd) qd + G(q) + Ia qdd + b qd + fc sign(qd)
+    ///
+    /// with M, C, G the rigid links' (``crba`` without the armature, ``coriolis``,
+    /// ``gravity``), Ia = ``armature`` (kg m^2 or kg), b = ``viscous_friction`` (N m s/rad
+    /// or N s/m), fc = ``coulomb_friction`` (N m or N), elementwise, and sign(0) = 0; so
+    /// rnea = crba(q) qdd + coriolis(q, qd) qd + gravity(q) + joint_friction(qd).
     ///
     /// q: shape (n,), rad or m; qd: shape (n,), rad/s or m/s; qdd: shape (n,), rad/s^2
     /// or m/s^2. Returns tau, shape (n,): joint torques in N m (revolute) and forces in N
@@ -306,11 +350,14 @@ impl Robot {
         Ok(vec_out(py, tau))
     }
 
-    /// The joint-space mass (inertia) matrix M(q) by the composite-rigid-body algorithm:
-    /// symmetric positive (semi-)definite, with kinetic energy T = qd^T M(q) qd / 2.
+    /// The joint-space mass (inertia) matrix with the armature, M(q) + diag(Ia), by the
+    /// composite-rigid-body algorithm (M the rigid links', Ia = ``armature``): symmetric
+    /// positive (semi-)definite, with kinetic energy T = qd^T (M(q) + diag(Ia)) qd / 2 (the
+    /// rotors' included). It is the matrix of qdd in ``rnea`` and the one
+    /// ``forward_dynamics`` inverts.
     ///
-    /// q: shape (n,), rad or m. Returns M, shape (n, n): kg m^2 between revolute joints,
-    /// kg between prismatic ones, kg m mixed.
+    /// q: shape (n,), rad or m. Returns an array of shape (n, n): kg m^2 between revolute
+    /// joints, kg between prismatic ones, kg m mixed.
     fn crba<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = vector(q, "q", self.n())?;
         let mut ws = lock(&self.dynamics);
@@ -318,11 +365,13 @@ impl Robot {
         Ok(mat_out(py, m))
     }
 
-    /// The Coriolis matrix C(q, qd) from the Christoffel symbols of M,
+    /// The Coriolis matrix C(q, qd) from the Christoffel symbols of the mass matrix M,
     ///
     ///     C_ij = sum_k c_ijk qd_k,  c_ijk = (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) / 2,
     ///
-    /// so that C qd is the velocity term of ``rnea`` and Mdot - 2C is skew-symmetric.
+    /// the rigid links' only: the armature is constant (its derivatives vanish) and friction
+    /// is not in C. So C qd = rnea(q, qd, 0) - gravity(q) - joint_friction(qd), and
+    /// Mdot - 2C is skew-symmetric.
     ///
     /// q: shape (n,), rad or m; qd: shape (n,), rad/s or m/s. Returns C, shape (n, n)
     /// (C qd in N m or N).
@@ -340,7 +389,8 @@ impl Robot {
     }
 
     /// The gravity torques G(q) = RNEA(q, 0, 0) = dU/dq (U the potential energy), the
-    /// torques that hold the arm still at q.
+    /// torques that hold the arm still at q: the rigid links' only, since the drive terms
+    /// vanish at rest (Ia 0 = 0, b 0 = 0 and sign(0) = 0; Coulomb friction has no stiction).
     ///
     /// q: shape (n,), rad or m. Returns G, shape (n,): N m or N.
     fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
@@ -350,14 +400,36 @@ impl Robot {
         Ok(vec_out(py, g))
     }
 
-    /// Forward dynamics, the joint accelerations the torques produce:
+    /// The joint friction alone, elementwise
     ///
-    ///     qdd = M(q)^-1 (tau - C(q, qd) qd - G(q))
+    ///     F(qd) = b qd + fc sign(qd),   sign(0) = 0
     ///
-    /// (M by CRBA, factorised by Cholesky). q: shape (n,), rad or m; qd: shape (n,), rad/s
-    /// or m/s; tau: shape (n,), N m or N. Returns qdd, shape (n,): rad/s^2 or m/s^2.
-    /// Raises ``rpr.ArgumentError`` when M(q) is singular (links without mass or inertia
-    /// along a joint's motion), naming the joint.
+    /// (b = ``viscous_friction``, N m s/rad or N s/m; fc = ``coulomb_friction``, N m or N):
+    /// the part of ``rnea`` that depends on qd but is not C(q, qd) qd. A joint at rest
+    /// (qd exactly 0) feels no Coulomb friction (no stiction).
+    ///
+    /// qd: shape (n,), rad/s or m/s. Returns F, shape (n,): N m or N.
+    fn joint_friction<'py>(
+        &self,
+        py: Python<'py>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let qd = vector(qd, "qd", self.n())?;
+        let mut ws = lock(&self.dynamics);
+        let f = rpr_dyn::joint_friction(&self.robot, &mut ws, qd.as_slice()).map_err(errors::dynamics)?;
+        Ok(vec_out(py, f))
+    }
+
+    /// Forward dynamics, the joint accelerations the torques produce, the drive terms
+    /// included (the inverse of ``rnea`` in qdd):
+    ///
+    ///     qdd = (M(q) + diag(Ia))^-1 (tau - C(q, qd) qd - G(q) - b qd - fc sign(qd))
+    ///
+    /// (M + diag(Ia) = ``crba(q)``, factorised by Cholesky; b qd + fc sign(qd) =
+    /// ``joint_friction(qd)``). q: shape (n,), rad or m; qd: shape (n,), rad/s or m/s; tau:
+    /// shape (n,), N m or N. Returns qdd, shape (n,): rad/s^2 or m/s^2. Raises
+    /// ``rpr.ArgumentError`` when M(q) + diag(Ia) is singular (links without mass or
+    /// inertia, and no armature, along a joint's motion), naming the joint.
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -374,8 +446,9 @@ impl Robot {
         Ok(vec_out(py, qdd))
     }
 
-    /// ``rnea`` for N states at once: tau[k] = M(q[k]) qdd[k] + C(q[k], qd[k]) qd[k] + G(q[k]).
-    /// Four states per SIMD instruction, split across every core, the GIL released.
+    /// ``rnea`` for N states at once, the drive terms included: tau[k] = M(q[k]) qdd[k] +
+    /// C(q[k], qd[k]) qd[k] + G(q[k]) + Ia qdd[k] + b qd[k] + fc sign(qd[k]). Four states
+    /// per SIMD instruction, split across every core, the GIL released.
     ///
     /// q, qd, qdd: C-contiguous float64 arrays of shape (N, n) (rad or m, rad/s or m/s,
     /// rad/s^2 or m/s^2). Returns tau, shape (N, n): N m or N. Equals ``rnea`` on each
@@ -390,8 +463,9 @@ impl Robot {
         batch::rnea(py, &self.robot, q, qd, qdd)
     }
 
-    /// ``crba`` for N states: M[k] = M(q[k]). q: shape (N, n), rad or m. Returns an array
-    /// of shape (N, n, n). Runs on every core, the GIL released.
+    /// ``crba`` for N states: M[k] = M(q[k]) + diag(Ia), the armature included. q: shape
+    /// (N, n), rad or m. Returns an array of shape (N, n, n), equal to ``crba`` on each
+    /// row. Runs on every core, the GIL released.
     fn crba_batch<'py>(
         &self,
         py: Python<'py>,
@@ -400,8 +474,9 @@ impl Robot {
         batch::crba(py, &self.robot, q)
     }
 
-    /// ``coriolis`` for N states: C[k] = C(q[k], qd[k]). q, qd: shape (N, n). Returns an
-    /// array of shape (N, n, n). Runs on every core, the GIL released.
+    /// ``coriolis`` for N states: C[k] = C(q[k], qd[k]), the rigid links' (no drive terms).
+    /// q, qd: shape (N, n). Returns an array of shape (N, n, n), equal to ``coriolis`` on
+    /// each row. Runs on every core, the GIL released.
     fn coriolis_batch<'py>(
         &self,
         py: Python<'py>,
@@ -411,8 +486,9 @@ impl Robot {
         batch::coriolis(py, &self.robot, q, qd)
     }
 
-    /// ``gravity`` for N states: G[k] = G(q[k]). q: shape (N, n), rad or m. Returns an
-    /// array of shape (N, n), N m or N. Runs on every core, the GIL released.
+    /// ``gravity`` for N states: G[k] = G(q[k]), the rigid links' (no drive terms). q:
+    /// shape (N, n), rad or m. Returns an array of shape (N, n), N m or N, equal to
+    /// ``gravity`` on each row. Runs on every core, the GIL released.
     fn gravity_batch<'py>(
         &self,
         py: Python<'py>,
@@ -421,9 +497,11 @@ impl Robot {
         batch::gravity(py, &self.robot, q)
     }
 
-    /// ``forward_dynamics`` for N states: qdd[k] = M(q[k])^-1 (tau[k] - C qd[k] - G).
-    /// q, qd, tau: shape (N, n). Returns an array of shape (N, n), rad/s^2 or m/s^2. Runs
-    /// on every core, the GIL released; a singular M names the state.
+    /// ``forward_dynamics`` for N states, the drive terms included: qdd[k] = (M + diag(Ia))^-1
+    /// (tau[k] - C qd[k] - G - b qd[k] - fc sign(qd[k])) at q[k], qd[k]. q, qd, tau: shape
+    /// (N, n). Returns an array of shape (N, n), rad/s^2 or m/s^2, equal to
+    /// ``forward_dynamics`` on each row. Runs on every core, the GIL released; a singular
+    /// M + diag(Ia) names the state.
     fn forward_dynamics_batch<'py>(
         &self,
         py: Python<'py>,

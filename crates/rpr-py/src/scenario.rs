@@ -121,8 +121,9 @@ impl Scenario {
 
     /// Samples the motion every dt seconds (default: the scenario's dt), as ``rpr traj``:
     /// exact inverse kinematics, qd = J^-1 xdot, qdd = J^-1 (xddot - Jdot qd) and the RNEA
-    /// torques tau = M qdd + C qd + G. At a via point where the acceleration jumps the time
-    /// appears twice (the values just before and just after).
+    /// torques tau = M qdd + C qd + G + Ia qdd + b qd + fc sign(qd) (``Robot.rnea``, the
+    /// joints' armature and friction included). At a via point where the acceleration
+    /// jumps the time appears twice (the values just before and just after).
     ///
     /// Returns a dict of numpy arrays: ``t`` (N,) s; ``x``, ``y`` (N,) m and ``phi`` (N,)
     /// rad, the planar tool pose; ``q``, ``qd``, ``qdd``, ``tau`` (N, n) in rad or m,

@@ -255,6 +255,10 @@ def test_from_urdf_matches_the_file(tmp_path, ur5, rpr_bin):
 
 def test_help_gives_equation_and_units():
     doc = rpr.Robot.rnea.__doc__
-    assert "tau = M(q) qdd + C(q, qd) qd + G(q)" in doc and "N m" in doc and "rad/s^2" in doc
-    assert "qdd = M(q)^-1" in rpr.Robot.forward_dynamics.__doc__
+    assert "tau = M(q) qdd + C(q, qd) qd + G(q) + Ia qdd + b qd + fc sign(qd)" in doc
+    assert "N m" in doc and "rad/s^2" in doc and "N m s/rad" in doc
+    assert "qdd = (M(q) + diag(Ia))^-1 (tau - C(q, qd) qd - G(q) - b qd - fc sign(qd))" in rpr.Robot.forward_dynamics.__doc__
+    assert "M(q) + diag(Ia)" in rpr.Robot.crba.__doc__
+    assert "b qd + fc sign(qd)" in rpr.Robot.joint_friction.__doc__
+    assert "kg m^2" in rpr.Robot.armature.__doc__ and "N s/m" in rpr.Robot.viscous_friction.__doc__
     assert "GIL" in rpr.Robot.rnea_batch.__doc__
