@@ -54,12 +54,13 @@ pub enum Command {
         after_help = "Example:\n  rpr jacobian --q 0,2,0 --format json\n\nJSON keys: J, J6, det, manipulability, singular."
     )]
     Jacobian(QArgs),
-    /// Inverse dynamics: tau = M(q) qdd + C(q, qd) qd + G(q), with M, C, V = C qd and G.
+    /// Inverse dynamics: tau = M(q) qdd + C(q, qd) qd + G(q) + F(qd), with M, C, V = C qd and G
+    /// (M with the joints' armature, F = b qd + fc sign(qd) their friction).
     #[command(
-        after_help = "Example:\n  rpr dynamics --q 1.815985,1.746425,-0.245189 --qd 0,0,0 --qdd 0.1,0,0\n\nJSON keys: tau, M, C, V, G. Units: N m (revolute), N (prismatic)."
+        after_help = "Example:\n  rpr dynamics --q 1.815985,1.746425,-0.245189 --qd 0,0,0 --qdd 0.1,0,0\n\nJSON keys: tau, M, C, V, G, and F for a robot with armature or friction. Units: N m (revolute), N (prismatic)."
     )]
     Dynamics(DynamicsArgs),
-    /// Forward dynamics: qdd = M(q)^-1 (tau - C(q, qd) qd - G(q)).
+    /// Forward dynamics: qdd = M(q)^-1 (tau - C(q, qd) qd - G(q) - F(qd)) (M with the armature).
     #[command(after_help = "Example:\n  rpr forward --q 0,2,0 --qd 0,0,0 --tau 0,0,0\n\nJSON keys: qdd.")]
     Forward(ForwardArgs),
     /// Samples a scenario's trajectory: pose, q, qd, qdd and torques per time step (streamed).

@@ -1,8 +1,9 @@
 //! `rpr dynamics` (inverse dynamics) and `rpr forward` (forward dynamics), from rpr-dyn.
 //!
-//! `tau = M(q) qdd + C(q, qd) qd + G(q)`: `tau` by RNEA, `M` by CRBA, `C` the
-//! Coriolis matrix (Christoffel-consistent, so Mdot - 2C is skew), `V = C qd`,
-//! `G = RNEA(q, 0, 0)`. Units: N m for revolute joints, N for prismatic ones.
+//! `tau = M(q) qdd + C(q, qd) qd + G(q) + F(qd)`: `tau` by RNEA, `M` by CRBA (with the
+//! joints' armature on its diagonal), `C` the Coriolis matrix (Christoffel-consistent, so
+//! Mdot - 2C is skew), `V = C qd`, `G = RNEA(q, 0, 0)`, `F = b qd + fc sign(qd)` the joints'
+//! friction (see `rpr_dyn::drive`). Units: N m for revolute joints, N for prismatic ones.
 
 use serde_json::{Value, json};
 

@@ -60,8 +60,9 @@ fn check(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Resu
     Ok(n)
 }
 
-/// Inverse dynamics `tau = M(q) qdd + C(q, qd) qd + G(q)` of many states of any chain, by
-/// RNEA on four states at a time (one per SIMD lane), into the caller's `tau`. Allocates
+/// Inverse dynamics `tau = M(q) qdd + C(q, qd) qd + G(q) + Ia qdd + b qd + fc sign(qd)` (the
+/// joints' drive terms as in [`crate::rnea`]; see [`crate::drive`]) of many states of any chain,
+/// by RNEA on four states at a time (one per SIMD lane), into the caller's `tau`. Allocates
 /// nothing. Agrees with [`crate::rnea`] to rounding (~1e-15 relative).
 ///
 /// Layout (joint-major structure of arrays, `n` states): `q[j * n + i]` is joint `j` of
