@@ -11,6 +11,23 @@ fn run(args: &[&str]) -> (u8, String, String) {
     (code, String::from_utf8(out).unwrap(), String::from_utf8(err).unwrap())
 }
 
+/// The values of a derive JSON's parameters (none with `--numeric`) and of the joint
+/// variables: `(prefix, values)` gives `prefix1 = values[0]`, ...
+fn json_vars(v: &serde_json::Value, joint: &[(&str, &[f64])]) -> std::collections::HashMap<String, f64> {
+    let mut vars = std::collections::HashMap::new();
+    if let Some(params) = v["parameters"].as_object() {
+        for (name, p) in params {
+            vars.insert(name.clone(), p["value"].as_f64().unwrap());
+        }
+    }
+    for (prefix, values) in joint {
+        for (i, x) in values.iter().enumerate() {
+            vars.insert(format!("{prefix}{}", i + 1), *x);
+        }
+    }
+    vars
+}
+
 #[test]
 fn markdown_is_the_default_and_uses_the_reports_notation() {
     let (code, out, err) = run(&["derive"]);
@@ -183,16 +200,7 @@ fn newton_euler_json_gives_the_coriolis_matrix() {
         assert!(v.get("note").is_none(), "C is given: {}", v["note"]);
         let q = [0.3, -0.7, 1.1, 0.4, -1.3, 0.9];
         let qd = [0.5, 1.2, -0.8, 2.0, -0.4, 1.5];
-        let mut vars = std::collections::HashMap::new();
-        if let Some(params) = v["parameters"].as_object() {
-            for (name, p) in params {
-                vars.insert(name.clone(), p["value"].as_f64().unwrap());
-            }
-        }
-        for i in 0..6 {
-            vars.insert(format!("q{}", i + 1), q[i]);
-            vars.insert(format!("qd{}", i + 1), qd[i]);
-        }
+        let mut vars = json_vars(&v, &[("q", &q), ("qd", &qd)]);
         let eval = |text: &str, vars: &std::collections::HashMap<String, f64>| {
             let ast = rpr_sym::parse(text).unwrap_or_else(|e| panic!("{text}: {e}"));
             rpr_sym::parse::eval(&ast, &|n| vars.get(n).copied()).unwrap()
@@ -215,4 +223,121 @@ fn newton_euler_json_gives_the_coriolis_matrix() {
             }
         }
     }
+}
+
+/// The report arm's file with drive terms: joint 1 armature, viscous and Coulomb friction
+/// (named `Jm1`, `b1` in its `[symbols]` table), joint 2 Coulomb only (default name `fc2`),
+/// joint 3 none.
+fn arm_with_friction(dir: &std::path::Path) -> std::path::PathBuf {
+    let limits1 = r#"limits = { lower = "-pi", upper = "pi", velocity = 3.0, effort = 150.0 }"#;
+    let limits2 = "limits = { lower = 0.0, upper = 6.0, velocity = 4.0, effort = 100.0 }";
+    let text = rpr_dh::REPORT_ARM_TOML
+        .replacen(
+            limits1,
+            &format!("{limits1}\narmature = 0.2\nfriction = {{ viscous = 0.5, coulomb = 1.5 }}"),
+            1,
+        )
+        .replacen(limits2, &format!("{limits2}\nfriction = {{ coulomb = 2.0 }}"), 1)
+        .replacen(
+            "[symbols.joint.theta1]\n",
+            "[symbols.joint.theta1]\narmature = \"Jm1\"\nfriction = { viscous = \"b1\" }\n",
+            1,
+        );
+    assert!(text.contains("armature = 0.2") && text.contains("coulomb = 2.0") && text.contains("Jm1"));
+    let path = dir.join("friction.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// `rpr derive` on a robot with armature and friction: the JSON tau has the drive terms
+/// (`sign( )` among them) and, read back by the grammar's reader, equals rpr-dyn's RNEA,
+/// also at rates exactly zero (sign(0) = 0), for both forms and with `--numeric`; M holds
+/// the armature (CRBA), G stays the rigid bodies'; no note says anything is left out.
+#[test]
+fn friction_and_armature_are_in_the_derived_torque() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = arm_with_friction(dir.path());
+    let p = path.to_str().unwrap();
+    let robot = rpr_dh::Robot::from_toml_file(&path).unwrap();
+    let q = [0.3, 1.7, -0.4];
+    let qdd = [0.1, 0.3, -0.7];
+    for form in ["expanded", "newton-euler"] {
+        for numeric in [false, true] {
+            let mut args =
+                vec!["--robot", p, "derive", "--form", form, "--what", "M,G,tau", "--format", "json"];
+            if numeric {
+                args.push("--numeric");
+            }
+            let (code, out, err) = run(&args);
+            assert_eq!(code, 0, "{err}");
+            assert!(err.is_empty(), "no note: {err}");
+            let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+            assert!(v["grammar"].as_str().unwrap().contains("sign( )"));
+            assert!(v["drive_terms"].as_str().unwrap().contains("rigid bodies' only"));
+            let tau: Vec<&str> = v["tau"].as_array().unwrap().iter().map(|e| e.as_str().unwrap()).collect();
+            assert!(tau[0].contains("sign(qd1)") && tau[1].contains("sign(qd2)"), "{tau:?}");
+            assert!(!tau[2].contains("sign"), "joint 3 has no friction: {}", tau[2]);
+            if !numeric {
+                let params = v["parameters"].as_object().unwrap();
+                for name in ["Jm1", "b1", "fc1", "fc2"] {
+                    assert!(params.contains_key(name), "{name}: {params:?}");
+                }
+                assert!(!params.contains_key("Ia1") && !params.contains_key("fv2"));
+                assert!(tau[0].contains("Jm1") && tau[0].contains("b1*qd1"), "{}", tau[0]);
+            }
+            for qd in [[0.5, -0.2, 1.1], [0.0, 0.0, 0.4], [-0.3, 0.0, 0.0]] {
+                let mut vars = json_vars(&v, &[("q", &q), ("qd", &qd), ("qdd", &qdd)]);
+                let eval = |text: &str, vars: &std::collections::HashMap<String, f64>| {
+                    let ast = rpr_sym::parse(text).unwrap_or_else(|e| panic!("{text}: {e}"));
+                    rpr_sym::parse::eval(&ast, &|n| vars.get(n).copied()).unwrap()
+                };
+                if let Some(seq) = v["intermediates"].as_array() {
+                    for item in seq {
+                        let x = eval(item["expr"].as_str().unwrap(), &vars);
+                        vars.insert(item["name"].as_str().unwrap().to_string(), x);
+                    }
+                }
+                let want = rpr_dyn::rnea_alloc(&robot, &q, &qd, &qdd).unwrap();
+                for i in 0..3 {
+                    let x = eval(tau[i], &vars);
+                    assert!(
+                        (x - want[i]).abs() <= 1e-10 * want[i].abs().max(1.0),
+                        "{form} tau{i} at {qd:?}: {x} vs {}",
+                        want[i]
+                    );
+                }
+                if form == "expanded" {
+                    let m = rpr_dyn::crba_alloc(&robot, &q).unwrap();
+                    let g = rpr_dyn::gravity_alloc(&robot, &q).unwrap();
+                    for i in 0..3 {
+                        let gi = eval(v["G"][i].as_str().unwrap(), &vars);
+                        assert!((gi - g[i]).abs() <= 1e-10 * g[i].abs().max(1.0), "G{i}");
+                        for j in 0..3 {
+                            let mij = eval(v["M"][i][j].as_str().unwrap(), &vars);
+                            assert!((mij - m[(i, j)]).abs() <= 1e-10 * m[(i, j)].abs().max(1.0), "M{i}{j}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+    // LaTeX prints the sign as an operator; the headings say what holds which term
+    let (code, out, err) = run(&["--robot", p, "derive", "--format", "latex", "--what", "M,V,tau"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.is_empty(), "{err}");
+    assert!(out.contains(r"f_{c1} \operatorname{sign}(\dot{\theta}_{1})"), "{out}");
+    assert!(out.contains("rigid bodies' only") && out.contains("armature Ia on the diagonal"), "{out}");
+    // --stats counts the sign calls
+    let (code, out, _) = run(&["--robot", p, "derive", "--stats"]);
+    assert_eq!(code, 0);
+    let tau_line = out.lines().find(|l| l.trim_start().starts_with("tau")).unwrap();
+    assert!(tau_line.ends_with("2 sign"), "{out}");
+    let (code, out, _) = run(&["--robot", p, "derive", "--stats", "--form", "newton-euler"]);
+    assert_eq!(code, 0);
+    assert!(out.lines().any(|l| l.trim_start().starts_with("tau") && l.contains("  2 sign")), "{out}");
+    // the arm without drive terms prints no sign column and no drive note
+    let (_, out, _) = run(&["derive", "--stats"]);
+    assert!(!out.contains("sign"), "{out}");
+    let (_, out, _) = run(&["derive", "--format", "json"]);
+    assert!(!out.contains("sign") && !out.contains("drive_terms"), "{out}");
 }

@@ -441,15 +441,17 @@ fn excite_is_deterministic_and_within_the_limits() {
     }
 }
 
-/// `rpr derive` derives the rigid bodies' equations only: on a robot with armature and
-/// friction it says so on stderr (and not on one without).
+/// `rpr derive` includes the joints' drive terms: on a robot with armature and friction
+/// its tau has them (no note on stderr), and the arm without has none.
 #[test]
-fn derive_notes_the_joint_terms_it_leaves_out() {
+fn derive_includes_the_joint_terms() {
     let dir = tempfile::tempdir().unwrap();
     let truth = arm_with_drives(dir.path());
-    let out = ok(&["--robot", truth.to_str().unwrap(), "derive", "--what", "g"], dir.path());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("armature and friction are not in the derived equations"), "{err}");
-    let plain = ok(&["derive", "--what", "g"], dir.path());
-    assert!(!String::from_utf8_lossy(&plain.stderr).contains("armature"));
+    let out =
+        ok(&["--robot", truth.to_str().unwrap(), "derive", "--what", "tau", "--format", "json"], dir.path());
+    assert!(String::from_utf8_lossy(&out.stderr).is_empty());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("*sign(qd1)") && text.contains("\"drive_terms\""), "{text}");
+    let plain = ok(&["derive", "--what", "tau", "--format", "json"], dir.path());
+    assert!(!String::from_utf8_lossy(&plain.stdout).contains("sign("));
 }

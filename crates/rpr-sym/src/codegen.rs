@@ -5,8 +5,13 @@
 //! pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF]
 //! pub fn gravity(q: &[f64; DOF]) -> [f64; DOF]
 //! pub fn velocity_terms(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF]       (C qd)
-//! pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF] (M qdd + C qd + G)
+//! pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF] (M qdd + C qd + G + F)
 //! ```
+//!
+//! The joints' drive terms as rpr-dyn includes them: the armature `Ia` on M's diagonal (and
+//! so in tau), the friction `F = fv qd + fc sign(qd)` in tau only, with a module-local
+//! `sign` that is 0 at 0 ([`sign_source`]; `f64::signum(0.0)` is 1). A robot without them
+//! gets the module it got before they existed, byte for byte.
 //!
 //! The parameters are `pub const`s with the file's values (upper-case symbol names). Each
 //! function computes `sin_cos` once per revolute joint it needs; cosines and sines of angle
@@ -205,6 +210,10 @@ pub fn rust_module(d: &Derivation) -> String {
     let mut all = m_out.clone();
     all.extend(v_out.clone());
     all.extend(g_out.clone());
+    // the friction of the joints that have it
+    let f_out: Vec<(String, Expr)> =
+        (0..n).filter(|&a| !dy.f[a].is_zero()).map(|a| (format!("of{}", a + 1), p.expr(&dy.f[a]))).collect();
+    all.extend(f_out.clone());
     s.push_str(&body(&p, &all));
     for a in 0..n {
         let mut terms: Vec<String> = (0..n)
@@ -215,11 +224,35 @@ pub fn rust_module(d: &Derivation) -> String {
             .collect();
         terms.push(format!("ov{}", a + 1));
         terms.push(format!("og{}", a + 1));
+        if !dy.f[a].is_zero() {
+            terms.push(format!("of{}", a + 1));
+        }
         let _ = writeln!(s, "    let ot{} = {};", a + 1, terms.join(" + "));
     }
     let _ = writeln!(s, "    {}\n}}", vec_value("ot", n));
     s.push_str(&sin_cos_source());
+    if !f_out.is_empty() {
+        s.push_str(sign_source());
+    }
     s
+}
+
+/// The `sign` of a generated module whose tau has Coulomb friction: `sign(0) = 0`, as
+/// `rpr_dh::Friction::sign` (and NaN for NaN), not `f64::signum` (which is 1 at +0).
+pub fn sign_source() -> &'static str {
+    "
+/// sign(x): 1, -1, or 0 at 0 (the Coulomb friction's convention; f64::signum(0.0) is 1).
+#[inline(always)]
+fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        x * 0.0
+    }
+}
+"
 }
 
 /// The module's doc lines, lint allowances, `DOF` and the parameter `const`s.
@@ -235,6 +268,14 @@ fn module_header(d: &Derivation) -> String {
         s,
         "//! tau = M(q) qdd + C(q, qd) qd + G(q); joint variables in rad (revolute) and m (prismatic)."
     );
+    if d.robot.has_drive_terms() {
+        let _ = writeln!(
+            s,
+            "//! With the joints' drive terms as rpr_dyn includes them: M (mass_matrix) holds the armature\n\
+             //! Ia on its diagonal, tau adds the friction F = fv qd + fc sign(qd) (sign(0) = 0); C, V and G\n\
+             //! are the rigid bodies' (rpr_dyn's coriolis_matrix, velocity_terms, gravity)."
+        );
+    }
     let _ = writeln!(s, "//! Self-contained: no dependencies. Regenerate rather than edit.");
     // dead_code: not every parameter enters the equations (a Puma 560's base height d1 does
     // not), and a binary that includes the module as `mod eom;` would warn on its const.
@@ -337,6 +378,8 @@ pub struct OpCounts {
     pub add: usize,
     /// `sin_cos` calls (one per revolute joint used).
     pub trig: usize,
+    /// `sign` calls (one per joint with Coulomb friction, in `tau`).
+    pub sign: usize,
 }
 
 /// The operation counts of each function of a module made by [`rust_module`]: (name,
@@ -370,6 +413,7 @@ pub fn op_counts(module: &str) -> Vec<(String, OpCounts)> {
             let start = text[..i].rfind('(').unwrap_or(i);
             text.replace_range(start..end, "K");
         }
+        c.sign += text.matches("sign(").count();
         c.mul += text.matches('*').count();
         for part in text.split(".powi(").skip(1) {
             let k: usize = part.split(')').next().and_then(|x| x.parse().ok()).unwrap_or(1);

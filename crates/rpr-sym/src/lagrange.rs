@@ -4,8 +4,14 @@
 //! M(q)   = Σ_i m_i Jv_iᵀ Jv_i + Jw_iᵀ I_i Jw_i          (Jv_i at the COM, Jw_i in frame i)
 //! C_kj   = Σ_i Γ_kji qd_i,  Γ_kji = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k)   (Christoffel)
 //! G_j    = −Σ_i m_i gᵀ Jv_i,j                            (g: the gravity acceleration)
-//! V      = C qd,   tau = M qdd + V + G
+//! V      = C qd,   tau = M qdd + V + G + F
 //! ```
+//!
+//! with the joints' drive terms as rpr-dyn includes them (`rpr_dyn::drive`): the armature
+//! on M's diagonal, `M = M_rigid + diag(Ia)` (as `crba`; it is constant, so C is the rigid
+//! bodies' Christoffel matrix, as `coriolis_matrix`), and the friction
+//! `F_j = fv_j qd_j + fc_j sign(qd_j)` in tau only (V and G are the rigid bodies', as
+//! `velocity_terms` and `gravity`). A joint without them contributes exact zeros.
 //!
 //! Jacobian columns in the world frame: revolute `Jv = z_j × (p − o_j)`, `Jw = z_j`;
 //! prismatic `Jv = z_j`, `Jw = 0`, with `z_j` and `o_j` the axis and origin of joint j.
@@ -35,7 +41,8 @@ pub struct Kinematics {
 /// The equations of motion, expanded.
 #[derive(Debug, Clone)]
 pub struct Dynamics {
-    /// The mass matrix (symmetric; both halves filled).
+    /// The mass matrix (symmetric; both halves filled), with the joints' armature on the
+    /// diagonal.
     pub m: Vec<Vec<Poly>>,
     /// The Coriolis matrix of the Christoffel symbols.
     pub c: Vec<Vec<Poly>>,
@@ -43,7 +50,9 @@ pub struct Dynamics {
     pub v: Vec<Poly>,
     /// The gravity torques.
     pub g: Vec<Poly>,
-    /// `M qdd + V + G`.
+    /// The joint friction `F_j = fv_j qd_j + fc_j sign(qd_j)` (zero without friction).
+    pub f: Vec<Poly>,
+    /// `M qdd + V + G + F`.
     pub tau: Vec<Poly>,
 }
 
@@ -120,6 +129,7 @@ pub fn dynamics(robot: &SymRobot, kin: &Kinematics) -> Dynamics {
         for b in 0..a {
             m[a][b] = m[b][a].clone();
         }
+        m[a][a].add_assign(&robot.joints[a].armature);
     }
     // dM/dq_i
     let dm: Vec<Vec<Vec<Poly>>> = (0..n)
@@ -149,14 +159,25 @@ pub fn dynamics(robot: &SymRobot, kin: &Kinematics) -> Dynamics {
             s
         })
         .collect();
+    let f: Vec<Poly> = robot
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(k, j)| {
+            let mut s = j.viscous.mul(&Poly::var(Var::Vel(k as u32)));
+            s.add_assign(&j.coulomb.mul(&Poly::var(Var::Sign(k as u32))));
+            s
+        })
+        .collect();
     let tau = (0..n)
         .map(|k| {
             let mut s = v[k].add(&g[k]);
+            s.add_assign(&f[k]);
             for j in 0..n {
                 s.add_assign(&m[k][j].mul(&Poly::var(Var::Acc(j as u32))));
             }
             s
         })
         .collect();
-    Dynamics { m, c, v, g, tau }
+    Dynamics { m, c, v, g, f, tau }
 }

@@ -189,6 +189,24 @@ pub struct SymJoint {
     pub com: PVec,
     /// Link inertia about the COM in frame i.
     pub inertia: [[Poly; 3]; 3],
+    /// The joint's armature `Ia` (zero when the file has none).
+    pub armature: Poly,
+    /// The joint's viscous friction coefficient `fv` (zero when none).
+    pub viscous: Poly,
+    /// The joint's Coulomb friction `fc` (zero when none).
+    pub coulomb: Poly,
+}
+
+impl SymJoint {
+    /// True when the joint has armature or friction (some drive term is not an exact zero).
+    pub fn has_drive_terms(&self) -> bool {
+        !(self.armature.is_zero() && self.viscous.is_zero() && self.coulomb.is_zero())
+    }
+
+    /// True when the joint has viscous or Coulomb friction.
+    pub fn has_friction(&self) -> bool {
+        !(self.viscous.is_zero() && self.coulomb.is_zero())
+    }
 }
 
 /// The robot with symbolic parameters.
@@ -263,6 +281,11 @@ impl SymRobot {
         for (i, j) in robot.joints().iter().enumerate() {
             slots.extend(joint_slots(j, i, spec.joint.get(&j.name), conv, file)?);
         }
+        // the drive terms after every link's parameters (a robot without them adds none)
+        let drive_start = slots.len();
+        for (i, j) in robot.joints().iter().enumerate() {
+            slots.extend(drive_slots(j, i, spec.joint.get(&j.name)));
+        }
         let (params, polys) = resolve(&slots, file)?;
 
         let gravity: PVec = if single {
@@ -287,7 +310,8 @@ impl SymRobot {
             .enumerate()
             .map(|(i, j)| {
                 let s = &polys[joint_start + i * PER_JOINT..joint_start + (i + 1) * PER_JOINT];
-                sym_joint(robot, i, j, s)
+                let d = &polys[drive_start + i * DRIVE_PER_JOINT..drive_start + (i + 1) * DRIVE_PER_JOINT];
+                sym_joint(robot, i, j, s, d)
             })
             .collect();
         Ok(SymRobot {
@@ -304,10 +328,62 @@ impl SymRobot {
     pub fn dof(&self) -> usize {
         self.joints.len()
     }
+
+    /// True when some joint has armature or friction.
+    pub fn has_drive_terms(&self) -> bool {
+        self.joints.iter().any(SymJoint::has_drive_terms)
+    }
+
+    /// True when some joint has armature.
+    pub fn has_armature(&self) -> bool {
+        self.joints.iter().any(|j| !j.armature.is_zero())
+    }
+
+    /// True when some joint has viscous or Coulomb friction.
+    pub fn has_friction(&self) -> bool {
+        self.joints.iter().any(SymJoint::has_friction)
+    }
 }
 
 /// The parameter slots per joint: `a`, `d`, mass, COM (3), inertia (6).
 const PER_JOINT: usize = 2 + 1 + 3 + 6;
+
+/// The drive slots per joint: armature, viscous, Coulomb.
+const DRIVE_PER_JOINT: usize = 3;
+
+/// The [`DRIVE_PER_JOINT`] slots of joint `i`: `Ia{i}`, `fv{i}`, `fc{i}` by default (the
+/// names of rpr-dyn's regressor columns), zero (no symbol, no term) where the file has none.
+fn drive_slots<'a>(
+    j: &rpr_dh::Joint,
+    i: usize,
+    js: Option<&'a crate::symbols::JointSymbols>,
+) -> [Slot<'a>; 3] {
+    let at = |f: &str| format!("symbols.joint.{}.{f}", j.name);
+    let fr = js.and_then(|s| s.friction.as_ref());
+    [
+        Slot {
+            field: at("armature"),
+            default: format!("Ia{}", i + 1),
+            value: j.armature,
+            kind: ParamKind::Armature,
+            entry: js.and_then(|s| s.armature.as_deref()),
+        },
+        Slot {
+            field: at("friction.viscous"),
+            default: format!("fv{}", i + 1),
+            value: j.friction.viscous,
+            kind: ParamKind::Friction,
+            entry: fr.and_then(|f| f.viscous.as_deref()),
+        },
+        Slot {
+            field: at("friction.coulomb"),
+            default: format!("fc{}", i + 1),
+            value: j.friction.coulomb,
+            kind: ParamKind::Friction,
+            entry: fr.and_then(|f| f.coulomb.as_deref()),
+        },
+    ]
+}
 
 fn bad(file: &str, field: String, value: &str, reason: &str) -> SymbolError {
     SymbolError { file: file.to_string(), field, value: value.to_string(), reason: reason.to_string() }
@@ -400,8 +476,9 @@ fn joint_slots<'a>(
     Ok(slots)
 }
 
-/// Joint `i` of the model, from its [`PER_JOINT`] resolved slots `s`.
-fn sym_joint(robot: &Robot, i: usize, j: &rpr_dh::Joint, s: &[Poly]) -> SymJoint {
+/// Joint `i` of the model, from its [`PER_JOINT`] resolved slots `s` and its
+/// [`DRIVE_PER_JOINT`] drive slots `d`.
+fn sym_joint(robot: &Robot, i: usize, j: &rpr_dh::Joint, s: &[Poly], d: &[Poly]) -> SymJoint {
     let (pre, post) = match (&j.geometry, robot.convention()) {
         (Geometry::Dh(row), Convention::Modified) => {
             (modified_row(row.alpha, &s[0], row.theta, &s[1]), SymTransform::identity())
@@ -425,6 +502,9 @@ fn sym_joint(robot: &Robot, i: usize, j: &rpr_dh::Joint, s: &[Poly]) -> SymJoint
         mass: s[2].clone(),
         com: [s[3].clone(), s[4].clone(), s[5].clone()],
         inertia,
+        armature: d[0].clone(),
+        viscous: d[1].clone(),
+        coulomb: d[2].clone(),
     }
 }
 

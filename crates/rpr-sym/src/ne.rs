@@ -17,6 +17,7 @@
 //!           f_i   = F_i + fr_{i+1}
 //!           n_i   = N_i + R(i, i+1) n_{i+1} + p(i, i+1) × fr_{i+1} + MS_i × vd_i
 //!           tau_i = n_i,z (revolute) or f_i,z (prismatic)
+//!                   + Ia_i qdd_i + fv_i qd_i + fc_i sign(qd_i)   (the drive terms, Inputs::drive)
 //! ```
 //!
 //! with `vd_root = −g` (gravity enters as a base acceleration), `MS_i = m_i c_i` the first
@@ -196,11 +197,22 @@ pub struct Inputs {
     pub qdd: bool,
     /// Gravity.
     pub gravity: bool,
+    /// The joints' drive terms of the kept inputs: the armature `Ia_i qdd_i` (with `qdd`)
+    /// and the friction `fv_i qd_i + fc_i sign(qd_i)` (with `qd`), for the joints that have
+    /// them. rpr-dyn's `rnea` has both, `crba` the armature; `velocity_terms`,
+    /// `coriolis_matrix` and `gravity` neither.
+    pub drive: bool,
 }
 
 impl Inputs {
-    /// All inputs: `tau(q, qd, qdd)`.
-    pub const ALL: Inputs = Inputs { qd: true, qdd: true, gravity: true };
+    /// All inputs: `tau(q, qd, qdd)`, drive terms included (rpr-dyn's `rnea`).
+    pub const ALL: Inputs = Inputs { qd: true, qdd: true, gravity: true, drive: true };
+    /// `(M + Ia) qdd`: `qd = 0`, `g = 0` (column `j` of rpr-dyn's `crba` at `qdd = e_j`).
+    pub const INERTIAL: Inputs = Inputs { qd: false, qdd: true, gravity: false, drive: true };
+    /// `C(q, qd) qd`, the rigid bodies' (rpr-dyn's `velocity_terms`).
+    pub const VELOCITY: Inputs = Inputs { qd: true, qdd: false, gravity: false, drive: false };
+    /// `G(q)` (rpr-dyn's `gravity`).
+    pub const GRAVITY: Inputs = Inputs { qd: false, qdd: false, gravity: true, drive: false };
 }
 
 const AXES: [&str; 3] = ["x", "y", "z"];
@@ -705,6 +717,27 @@ impl Builder {
         }
         tau
     }
+
+    /// `tau_i += Ia_i qdd_i` (with `qdd`) `+ fv_i qd_i + fc_i sign(qd_i)` (with `qd`), the
+    /// joints' drive terms; exact zeros (a joint without them) fold away.
+    fn drive(&mut self, robot: &SymRobot, inputs: Inputs, tau: &mut [Lin]) {
+        for (i, j) in robot.joints.iter().enumerate() {
+            let v = |x: Var| Lin::sym(Sym::Var(x));
+            let mut terms: Vec<(&Poly, Lin)> = Vec::new();
+            if inputs.qdd {
+                terms.push((&j.armature, v(Var::Acc(i as u32))));
+            }
+            if inputs.qd {
+                terms.push((&j.viscous, v(Var::Vel(i as u32))));
+                terms.push((&j.coulomb, v(Var::Sign(i as u32))));
+            }
+            for (k, x) in terms {
+                let k = self.poly(k);
+                let t = self.mul(&k, &x);
+                tau[i] = tau[i].add(&t);
+            }
+        }
+    }
 }
 
 impl NeForm {
@@ -730,7 +763,10 @@ impl NeForm {
         }
         let (rots, ps) = b.joint_transforms(robot, &frames);
         let fwd = b.forward(robot, inputs, &rots, &ps, &links);
-        let tau = b.backward(robot, &rots, &ps, &links, &fwd);
+        let mut tau = b.backward(robot, &rots, &ps, &links, &fwd);
+        if inputs.drive {
+            b.drive(robot, inputs, &mut tau);
+        }
         let rust_params = (0..params.len()).map(|k| robot.params.rust_name(k)).collect();
         let mut form =
             NeForm { names: b.names, exprs: b.exprs, param_only: b.param_only, tau, params, rust_params };
@@ -749,7 +785,7 @@ impl NeForm {
     /// gets its derivative `∂x/∂qd_j`, named `xDj` (by the product rule on `x`'s terms;
     /// every derivative is a name, a constant or zero, so the terms stay products).
     pub fn coriolis(robot: &SymRobot, numeric: bool) -> NeForm {
-        let v = NeForm::new(robot, Inputs { qd: true, qdd: false, gravity: false }, numeric);
+        let v = NeForm::new(robot, Inputs::VELOCITY, numeric);
         let n = robot.dof();
         let mut out = v.clone();
         let mut taken: std::collections::HashSet<String> = v.params.iter().chain(&v.names).cloned().collect();
@@ -983,6 +1019,24 @@ impl NeForm {
         js
     }
 
+    /// The joints whose `sign(qd_j)` the form uses (the Coulomb friction; one `sign` each).
+    pub fn sign_joints(&self) -> Vec<u32> {
+        let mut js: Vec<u32> = Vec::new();
+        for l in self.exprs.iter().chain(&self.tau) {
+            for t in &l.terms {
+                for s in &t.factors {
+                    if let Sym::Var(Var::Sign(j)) = s {
+                        if !js.contains(j) {
+                            js.push(*j);
+                        }
+                    }
+                }
+            }
+        }
+        js.sort_unstable();
+        js
+    }
+
     /// One factor in `style`.
     fn sym_text(&self, s: Sym, style: NeStyle) -> String {
         match (s, style) {
@@ -996,6 +1050,14 @@ impl NeForm {
                             NeStyle::Rust => self.rust_params[k as usize].clone(),
                             NeStyle::Latex => crate::print::latex_name(p),
                             NeStyle::Infix => p.clone(),
+                        };
+                    }
+                    Var::Sign(i) => {
+                        let j = i + 1;
+                        return match st {
+                            NeStyle::Rust => format!("sign(qd[{i}])"),
+                            NeStyle::Latex => format!(r"\operatorname{{sign}}(\dot{{q}}_{{{j}}})"),
+                            NeStyle::Infix => format!("sign(qd{j})"),
                         };
                     }
                     Var::Pos(i) => ("q", i),
@@ -1144,39 +1206,52 @@ fn latex_tmp(name: &str) -> String {
 /// (`qd = qdd = 0`), `velocity_terms` (`C qd`: `qdd = 0`, `g = 0`), `mass_matrix`
 /// (column `j` is the form with `qd = 0`, `g = 0`, `qdd = e_j`, trig computed once) and
 /// `coriolis` (the Christoffel `C`, column `j` from `velocity_terms` by polarisation, see
-/// `WRAPPERS`). Parameter-only intermediates are `const`s (folded by the compiler); the
+/// `WRAPPERS`). The joints' drive terms as rpr-dyn includes them ([`Inputs::drive`]): `tau`
+/// has the armature and friction, `mass_matrix` the armature, the others neither. Parameter-only intermediates are `const`s (folded by the compiler); the
 /// module carries its own `sin_cos` ([`crate::codegen::sin_cos_source`]).
 pub fn rust_module(robot: &SymRobot) -> String {
     let mut s = module_header(robot);
     // Each function has its own module so that the names of its intermediates are private.
+    let drive = robot.has_drive_terms();
+    let (tau_doc, inertial_doc) = if drive {
+        (
+            "/// tau = (M(q) + Ia) qdd + C(q, qd) qd + G(q) + fv qd + fc sign(qd).",
+            "/// (M(q) + Ia) qdd: the form with qd = 0, g = 0 (sc: the (sin, cos) of each joint angle).",
+        )
+    } else {
+        (
+            "/// tau = M(q) qdd + C(q, qd) qd + G(q).",
+            "/// M(q) qdd: the form with qd = 0, g = 0 (sc: the (sin, cos) of each joint angle).",
+        )
+    };
     let forms = [
         (
             "tau",
             Inputs::ALL,
             "pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF]",
             false,
-            "/// tau = M(q) qdd + C(q, qd) qd + G(q).",
+            tau_doc,
         ),
         (
             "gravity",
-            Inputs { qd: false, qdd: false, gravity: true },
+            Inputs::GRAVITY,
             "pub fn gravity(q: &[f64; DOF]) -> [f64; DOF]",
             false,
             "/// G(q): the form with qd = qdd = 0.",
         ),
         (
             "velocity_terms",
-            Inputs { qd: true, qdd: false, gravity: false },
+            Inputs::VELOCITY,
             "pub fn velocity_terms(q: &[f64; DOF], sc: &[(f64, f64); DOF], qd: &[f64; DOF]) -> [f64; DOF]",
             true,
             "/// C(q, qd) qd: the form with qdd = 0, g = 0 (sc: the (sin, cos) of each joint angle).",
         ),
         (
             "inertial",
-            Inputs { qd: false, qdd: true, gravity: false },
+            Inputs::INERTIAL,
             "pub fn inertial(q: &[f64; DOF], sc: &[(f64, f64); DOF], qdd: &[f64; DOF]) -> [f64; DOF]",
             true,
-            "/// M(q) qdd: the form with qd = 0, g = 0 (sc: the (sin, cos) of each joint angle).",
+            inertial_doc,
         ),
     ];
     for (name, inputs, sig, trig_from_array, doc) in forms {
@@ -1204,8 +1279,25 @@ pub fn rust_module(robot: &SymRobot) -> String {
         let _ = writeln!(s, "        [{}]", outs.join(", "));
         let _ = writeln!(s, "    }}\n}}");
     }
-    s.push_str(WRAPPERS);
+    if drive {
+        s.push_str(
+            &WRAPPERS
+                .replace(
+                    "/// tau = M(q) qdd + C(q, qd) qd + G(q), by the Newton–Euler form.",
+                    "/// tau = (M(q) + Ia) qdd + C(q, qd) qd + G(q) + fv qd + fc sign(qd), by the Newton–Euler form.",
+                )
+                .replace(
+                    "/// M(q), column j = the form with qd = 0, g = 0, qdd = e_j (one sin_cos per joint).",
+                    "/// M(q) + Ia (the armature on the diagonal, as rpr_dyn's crba), column j = the form with\n/// qd = 0, g = 0, qdd = e_j (one sin_cos per joint).",
+                ),
+        );
+    } else {
+        s.push_str(WRAPPERS);
+    }
     s.push_str(&crate::codegen::sin_cos_source());
+    if robot.has_friction() {
+        s.push_str(crate::codegen::sign_source());
+    }
     s
 }
 

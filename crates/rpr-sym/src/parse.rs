@@ -6,12 +6,14 @@
 //! unary   := ("-" | "+") unary | power
 //! power   := atom ("^" unary)?                  right-associative, binds tighter than unary minus
 //! atom    := number | name | func "(" expr ")" | "(" expr ")"
-//! func    := "sin" | "cos" | "sqrt"
+//! func    := "sin" | "cos" | "sqrt" | "sign"     sign(x) = 1, -1, or 0 at x = 0
 //! number  := digits ["." digits]                no exponent: 0.00001, not 1e-5
 //! name    := letter (letter | digit)*           ASCII; no underscore
 //! ```
 //!
-//! Joint variables are `q1 … qn` (rad or m), rates `qd1 …`, accelerations `qdd1 …`.
+//! Joint variables are `q1 … qn` (rad or m), rates `qd1 …`, accelerations `qdd1 …`;
+//! `sign( )` appears only as `sign(qd<i>)`, in the Coulomb friction term `fc<i>*sign(qd<i>)`
+//! (SymPy's `sign` and Mathematica's `Sign` are 0 at 0 too).
 //! `-x^2` is `-(x^2)`; `^` is the power (SymPy's `sympify` reads it so by default). The
 //! same text is read unchanged by SymPy (`sympify(s)`; `scripts/check-derive-sympy.py`)
 //! and is meant for Mathematica's `ToExpression[s, TraditionalForm]` (not checked: no
@@ -47,6 +49,8 @@ pub enum Ast {
     Cos(Box<Ast>),
     /// `sqrt(a)`.
     Sqrt(Box<Ast>),
+    /// `sign(a)`: 1, −1, or 0 at 0.
+    Sign(Box<Ast>),
 }
 
 /// Why a text is not an expression of the grammar, or not a polynomial.
@@ -159,9 +163,10 @@ impl Parser<'_> {
                         "sin" => Ok(Ast::Sin(arg)),
                         "cos" => Ok(Ast::Cos(arg)),
                         "sqrt" => Ok(Ast::Sqrt(arg)),
+                        "sign" => Ok(Ast::Sign(arg)),
                         _ => Err(ParseError {
                             at: start,
-                            reason: format!("`{name}` is not a function (sin, cos, sqrt)"),
+                            reason: format!("`{name}` is not a function (sin, cos, sqrt, sign)"),
                         }),
                     };
                 }
@@ -217,6 +222,7 @@ pub fn eval(e: &Ast, vars: &dyn Fn(&str) -> Option<f64>) -> Result<f64, String> 
         Ast::Sin(a) => r(a)?.sin(),
         Ast::Cos(a) => r(a)?.cos(),
         Ast::Sqrt(a) => r(a)?.sqrt(),
+        Ast::Sign(a) => rpr_dh::Friction::sign(r(a)?),
     })
 }
 
@@ -231,7 +237,8 @@ pub enum Meaning {
 
 /// Turns an expression into a canonical polynomial: `sin` and `cos` of integer
 /// combinations of joint angles (plus a constant) are expanded by the angle-sum formulas;
-/// division only by numbers, powers only by non-negative integers, no `sqrt`.
+/// `sign( )` only of a joint rate (`sign(qd2)` is [`Var::Sign`]); division only by
+/// numbers, powers only by non-negative integers, no `sqrt`.
 pub fn to_poly(e: &Ast, names: &HashMap<String, Meaning>) -> Result<Poly, String> {
     let r = |a: &Ast| to_poly(a, names);
     Ok(match e {
@@ -265,6 +272,20 @@ pub fn to_poly(e: &Ast, names: &HashMap<String, Meaning>) -> Result<Poly, String
             if matches!(e, Ast::Sin(_)) { sp } else { cp }
         }
         Ast::Sqrt(_) => return Err("sqrt( ) is not a polynomial".into()),
+        Ast::Sign(a) => {
+            let p = r(a)?;
+            let rate = match p.terms().collect::<Vec<_>>().as_slice() {
+                [(m, c)] if c.is_one() => match m.as_slice() {
+                    [(Var::Vel(i), 1)] => Some(*i),
+                    _ => None,
+                },
+                _ => None,
+            };
+            match rate {
+                Some(i) => Poly::var(Var::Sign(i)),
+                None => return Err("sign( ) takes a joint rate (sign(qd1))".into()),
+            }
+        }
     })
 }
 
@@ -360,6 +381,9 @@ mod tests {
         assert_eq!(eval(&parse("1 - 2 - 3").unwrap(), &v).unwrap(), -4.0);
         assert_eq!(eval(&parse("12/2/3").unwrap(), &v).unwrap(), 2.0);
         assert_eq!(eval(&parse("x*-1").unwrap(), &v).unwrap(), -3.0);
+        assert_eq!(eval(&parse("2*sign(x - 5)").unwrap(), &v).unwrap(), -2.0);
+        assert_eq!(eval(&parse("sign(x - 3)").unwrap(), &v).unwrap(), 0.0);
+        assert_eq!(eval(&parse("sign(x)").unwrap(), &v).unwrap(), 1.0);
         assert!(parse("x +").is_err());
         assert!(parse("foo(x)").is_err());
         assert!(parse("x_1").is_err());
@@ -378,5 +402,20 @@ mod tests {
         let shifted =
             to_poly(&parse("cos(q1 + 3.14159265358979323846/2) + sin(q1)").unwrap(), &names).unwrap();
         assert!(shifted.is_zero(), "{shifted:?}");
+    }
+
+    #[test]
+    fn sign_of_a_rate_is_its_variable() {
+        let names = HashMap::from([
+            ("qd2".to_string(), Meaning::Var(Var::Vel(1))),
+            ("fc2".to_string(), Meaning::Var(Var::Param(0))),
+            ("q1".to_string(), Meaning::Angle(0)),
+        ]);
+        let p = to_poly(&parse("fc2*sign(qd2)").unwrap(), &names).unwrap();
+        assert_eq!(p, Poly::var(Var::Param(0)).mul(&Poly::var(Var::Sign(1))));
+        for bad in ["sign(q1)", "sign(2*qd2)", "sign(fc2)", "sign(qd2 + 1)"] {
+            assert!(to_poly(&parse(bad).unwrap(), &names).is_err(), "{bad}");
+        }
+        assert!(parse("signum(qd2)").is_err());
     }
 }

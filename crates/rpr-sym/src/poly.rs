@@ -1,6 +1,6 @@
 //! Polynomials over exact or float coefficients in the variables of a serial chain:
 //! parameters, `cos q_i` and `sin q_i` of revolute joints, prismatic positions `q_i`,
-//! rates `qd_i` and accelerations `qdd_i`.
+//! rates `qd_i`, accelerations `qdd_i` and the signs `sign(qd_i)` of the Coulomb friction.
 //!
 //! Every polynomial is kept in the canonical form of the ring
 //! `R[c_i, s_i]/(s_i² + c_i² − 1)`: no `s_i` appears with an exponent above one
@@ -27,6 +27,10 @@ pub enum Var {
     Vel(u32),
     /// The acceleration `qdd_i`.
     Acc(u32),
+    /// `sign(qd_i)` (1, −1, or 0 at `qd_i = 0`), the factor of joint `i`'s Coulomb
+    /// friction. An independent variable of the algebra: it only ever multiplies a
+    /// parameter (`fc_i sign(qd_i)`), and it is not a function of `q` (`diff_q` leaves it).
+    Sign(u32),
 }
 
 /// A product of variables with positive exponents, sorted by variable.

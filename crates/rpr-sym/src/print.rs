@@ -48,6 +48,8 @@ pub enum Atom {
     Vel(u32),
     /// Acceleration.
     Acc(u32),
+    /// `sign(qd_i)` (Coulomb friction): grouped with the rates.
+    Sign(u32),
 }
 
 impl Atom {
@@ -55,7 +57,7 @@ impl Atom {
         matches!(self, Atom::Dyn(_))
     }
     fn is_rate(&self) -> bool {
-        matches!(self, Atom::Vel(_) | Atom::Acc(_))
+        matches!(self, Atom::Vel(_) | Atom::Acc(_) | Atom::Sign(_))
     }
     fn is_joint(&self) -> bool {
         matches!(self, Atom::Pos(_) | Atom::Cos(_) | Atom::Sin(_))
@@ -537,7 +539,10 @@ impl<'a> Printer<'a> {
                 .map(|&(v, e)| {
                     let a = match v {
                         Var::Param(k) => match params.list[k as usize].kind {
-                            ParamKind::Mass | ParamKind::Inertia => Atom::Dyn(k),
+                            ParamKind::Mass
+                            | ParamKind::Inertia
+                            | ParamKind::Armature
+                            | ParamKind::Friction => Atom::Dyn(k),
                             ParamKind::Gravity => Atom::Grav(k),
                             ParamKind::Length => Atom::Len(k),
                         },
@@ -546,6 +551,7 @@ impl<'a> Printer<'a> {
                         Var::Cos(i) => Atom::Cos(vec![(i, 1)]),
                         Var::Vel(i) => Atom::Vel(i),
                         Var::Acc(i) => Atom::Acc(i),
+                        Var::Sign(i) => Atom::Sign(i),
                     };
                     (a, e)
                 })
@@ -616,6 +622,15 @@ impl<'a> Printer<'a> {
             (Atom::Acc(i), Style::Latex) => var_latex(*i, r"\ddot"),
             (Atom::Acc(i), Style::Infix) => format!("qdd{}", i + 1),
             (Atom::Acc(i), Style::Rust) => format!("qdd[{i}]"),
+            (Atom::Sign(i), Style::Latex) => format!(r"\operatorname{{sign}}({})", var_latex(*i, r"\dot")),
+            (Atom::Sign(i), Style::Infix) => format!("sign(qd{})", i + 1),
+            (Atom::Sign(i), Style::Rust) => format!("sign(qd[{i}])"),
+            (Atom::Sign(i), Style::MathMl) => {
+                format!(
+                    "<mi>sign</mi><mo>&#x2061;</mo><mrow><mo>(</mo>{}<mo>)</mo></mrow>",
+                    mathml_var(*i, 1)
+                )
+            }
             (Atom::Cos(ang) | Atom::Sin(ang), _) => {
                 let cos = matches!(a, Atom::Cos(_));
                 match style {
@@ -859,6 +874,10 @@ pub fn rust_trig_name(cos: bool, ang: &Angle) -> String {
     s
 }
 
+/// The letters of the drive terms' default names (`Ia1` → `I_{a1}`, `fv1` → `f_{v1}`,
+/// `fc1` → `f_{c1}`), subscripted as the inertia elements are.
+const DRIVE_NAMES: [&str; 3] = ["Ia", "fv", "fc"];
+
 /// A symbol's MathML: `m1` → `<msub><mi>m</mi><mn>1</mn></msub>`, `Ixx2` → I with
 /// subscript `xx2`.
 pub fn mathml_name(name: &str) -> String {
@@ -877,7 +896,7 @@ pub fn mathml_name(name: &str) -> String {
         } else {
             format!("<msub><mi>{first}</mi>{sub}</msub>")
         }
-    } else if rest.len() <= 2 && rest.chars().all(|c| "xyz".contains(c)) {
+    } else if (rest.len() <= 2 && rest.chars().all(|c| "xyz".contains(c))) || DRIVE_NAMES.contains(&letters) {
         format!("<msub><mi>{first}</mi><mrow><mi>{rest}</mi>{sub}</mrow></msub>")
     } else if digits.is_empty() {
         format!("<mi>{letters}</mi>")
@@ -886,7 +905,8 @@ pub fn mathml_name(name: &str) -> String {
     }
 }
 
-/// A symbol's LaTeX: `m1` → `m_{1}`, `Ixx2` → `I_{xx2}`, `cx1` → `c_{x1}`, `alpha1` → `\alpha_{1}`.
+/// A symbol's LaTeX: `m1` → `m_{1}`, `Ixx2` → `I_{xx2}`, `cx1` → `c_{x1}`, `fv1` → `f_{v1}`,
+/// `alpha1` → `\alpha_{1}`.
 pub fn latex_name(name: &str) -> String {
     const GREEK: [&str; 12] =
         ["alpha", "beta", "gamma", "delta", "theta", "lambda", "mu", "rho", "sigma", "tau", "phi", "omega"];
@@ -904,7 +924,7 @@ pub fn latex_name(name: &str) -> String {
     let rest: String = chars.collect();
     if rest.is_empty() {
         format!("{first}{}", sub(digits))
-    } else if rest.len() <= 2 && rest.chars().all(|c| "xyz".contains(c)) {
+    } else if (rest.len() <= 2 && rest.chars().all(|c| "xyz".contains(c))) || DRIVE_NAMES.contains(&letters) {
         format!("{first}_{{{rest}{digits}}}")
     } else {
         format!(r"\mathit{{{letters}}}{}", sub(digits))

@@ -16,6 +16,8 @@
 //! mass = "m1"
 //! com = ["l1/2", "0", "0"]            # an expression in the file's symbols
 //! inertia = { iyy = "m1*l1^2/12", izz = "m1*l1^2/12" }
+//! armature = "Jm1"                    # the joint's drive terms (robot file: armature, friction)
+//! friction = { viscous = "b1", coulomb = "tc1" }
 //! ```
 //!
 //! Each value is either a **name** (a new parameter whose value is the file's number there;
@@ -23,7 +25,7 @@
 //! names of this table, in the grammar of [`crate::parse`](mod@crate::parse), that must equal the file's
 //! number to 1e-9 relative. A name is an ASCII letter followed by letters and digits
 //! (no underscore: Mathematica reads `x_1` as a pattern), at most 24 characters, and not
-//! one of the reserved words `sin cos sqrt pi e E I S N O Q oo beta gamma zeta lambda`
+//! one of the reserved words `sin cos sqrt sign pi e E I S N O Q oo beta gamma zeta lambda`
 //! nor of the forms `q<n>`, `qd<n>`, `qdd<n>`, `c<n>`, `s<n>` (the joint variables and
 //! the short names of cosines and sines).
 //!
@@ -40,6 +42,14 @@
 //! | COM x, y, z | `cx{i}`, `cy{i}`, `cz{i}` |
 //! | inertia about the COM | `Ixx{i}`, `Iyy{i}`, `Izz{i}`, `Ixy{i}`, `Ixz{i}`, `Iyz{i}` |
 //! | gravity | `g` when it lies along one base axis, else `gx`, `gy`, `gz` |
+//! | joint armature (`armature`) | `Ia{i}` |
+//! | viscous friction (`friction.viscous`) | `fv{i}` |
+//! | Coulomb friction (`friction.coulomb`) | `fc{i}` |
+//!
+//! (the armature and friction names are those of rpr-dyn's regressor columns). A joint
+//! without armature or friction (the robot file's default, 0) has no symbol for it, and
+//! the derived equations have no term: a robot without drive terms derives exactly as
+//! before they existed.
 //!
 //! Angles (alpha, theta offsets) and origin/axis placements stay numbers; multiples of
 //! pi/2 are exact (cos = 0, ±1).
@@ -64,6 +74,10 @@ pub enum ParamKind {
     Inertia,
     /// A gravity acceleration, m/s^2.
     Gravity,
+    /// A joint's armature (reflected rotor inertia), kg m^2 (revolute) or kg (prismatic).
+    Armature,
+    /// A joint's friction coefficient: viscous (N m s/rad, N s/m) or Coulomb (N m, N).
+    Friction,
 }
 
 /// One named parameter and its value from the file.
@@ -154,6 +168,20 @@ pub struct JointSymbols {
     pub com: Option<[String; 3]>,
     /// The link's inertia elements.
     pub inertia: Option<InertiaSymbols>,
+    /// The joint's armature.
+    pub armature: Option<String>,
+    /// The joint's friction coefficients.
+    pub friction: Option<FrictionSymbols>,
+}
+
+/// Names of a joint's friction coefficients.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionSymbols {
+    /// The viscous coefficient `b` (`friction.viscous`).
+    pub viscous: Option<String>,
+    /// The Coulomb coefficient `fc` (`friction.coulomb`).
+    pub coulomb: Option<String>,
 }
 
 /// Names of the inertia elements.
@@ -205,8 +233,8 @@ impl SymbolSpec {
 
 /// Why `name` cannot be a parameter symbol, if it cannot.
 pub fn bad_name(name: &str) -> Option<String> {
-    const RESERVED: [&str; 16] = [
-        "sin", "cos", "sqrt", "pi", "e", "E", "I", "S", "N", "O", "Q", "oo", "beta", "gamma", "zeta",
+    const RESERVED: [&str; 17] = [
+        "sin", "cos", "sqrt", "sign", "pi", "e", "E", "I", "S", "N", "O", "Q", "oo", "beta", "gamma", "zeta",
         "lambda",
     ];
     let b = name.as_bytes();
@@ -217,7 +245,9 @@ pub fn bad_name(name: &str) -> Option<String> {
         return Some("is not a name: an ASCII letter followed by letters and digits (no underscore)".into());
     }
     if RESERVED.contains(&name) {
-        return Some("is a reserved word (sin cos sqrt pi e E I S N O Q oo beta gamma zeta lambda)".into());
+        return Some(
+            "is a reserved word (sin cos sqrt sign pi e E I S N O Q oo beta gamma zeta lambda)".into(),
+        );
     }
     for prefix in ["qdd", "qd", "q", "c", "s"] {
         if let Some(rest) = name.strip_prefix(prefix) {

@@ -7,12 +7,17 @@ use common::{array_literal, run_generated};
 use rpr_dh::Robot;
 
 fn states(n: usize) -> Vec<[Vec<f64>; 3]> {
-    // deterministic, varied states
+    // deterministic, varied states; the last with every other rate exactly zero (the
+    // Coulomb friction's sign(0) = 0)
     (0..5)
         .map(|k| {
             let f =
                 |o: f64| (0..n).map(|i| ((i as f64 + 1.0) * 0.7 + k as f64 * 1.3 + o).sin() * 1.5).collect();
-            [f(0.0), f(0.4), f(0.9)]
+            let mut qd: Vec<f64> = f(0.4);
+            if k == 4 {
+                qd.iter_mut().step_by(2).for_each(|x| *x = 0.0);
+            }
+            [f(0.0), qd, f(0.9)]
         })
         .collect()
 }
@@ -65,6 +70,37 @@ fn puma560_module_compiles_and_matches_rnea() {
     let text = std::fs::read_to_string(path).unwrap();
     let robot = Robot::from_toml_str_named(&text, path).unwrap();
     compile_and_check(&robot, &text, path, "puma");
+}
+
+/// The report arm with armature and friction (joint 3 with none): the module's M holds the
+/// armature (crba), its tau the friction (rnea), C, V, G stay the rigid bodies'; `--stats`
+/// counts one `sign` per joint with Coulomb friction.
+#[test]
+fn report_arm_with_drive_terms_compiles_and_matches_rnea() {
+    let robot = Robot::report_arm();
+    let mut joints = robot.joints().to_vec();
+    joints[0] = joints[0].clone().with_armature(0.3).with_friction(rpr_dh::Friction::new(0.5, 1.5));
+    joints[1] = joints[1].clone().with_friction(rpr_dh::Friction::new(0.0, 2.0));
+    let robot = robot.with_joints(joints).unwrap();
+    compile_and_check(&robot, rpr_dh::REPORT_ARM_TOML, "configs/rpr.toml", "rpr-drive");
+    let spec = rpr_sym::SymbolSpec::from_robot_toml(rpr_dh::REPORT_ARM_TOML, "rpr.toml").unwrap();
+    let d = rpr_sym::Derivation::new(&robot, spec.as_ref(), "rpr.toml").unwrap();
+    let module = rpr_sym::codegen::rust_module(&d);
+    assert!(module.contains("let om1_1 = ") && module.contains("IA1"), "the armature is in M");
+    let counts = rpr_sym::codegen::op_counts(&module);
+    let get = |n: &str| counts.iter().find(|(name, _)| name == n).unwrap().1;
+    assert_eq!(get("tau").sign, 2);
+    assert_eq!(get("velocity_terms").sign, 0);
+    let plain = rpr_sym::Derivation::new(&Robot::report_arm(), spec.as_ref(), "rpr.toml").unwrap();
+    let bare = rpr_sym::codegen::op_counts(&rpr_sym::codegen::rust_module(&plain));
+    let bare_tau = bare.iter().find(|(name, _)| name == "tau").unwrap().1;
+    // fv1 qd1 + fc1 sign(qd1) + fc2 sign(qd2) and the armature in M11: three to five more
+    // multiplications, four more additions
+    assert!(
+        get("tau").mul > bare_tau.mul && get("tau").add >= bare_tau.add + 4,
+        "{:?} vs {bare_tau:?}",
+        get("tau")
+    );
 }
 
 #[test]

@@ -41,7 +41,44 @@ fn values<'a>(m: &'a SymRobot, q: &'a [f64], qd: &'a [f64], qdd: &'a [f64]) -> i
         Var::Cos(i) => q[i as usize].cos(),
         Var::Vel(i) => qd[i as usize],
         Var::Acc(i) => qdd[i as usize],
+        Var::Sign(i) => rpr_dh::Friction::sign(qd[i as usize]),
     }
+}
+
+/// [`states`], and one more with every other rate exactly zero (`sign(0) = 0` in the
+/// Coulomb term).
+fn states_with_rests(n: usize) -> Vec<[Vec<f64>; 3]> {
+    let mut v = states(n, 3);
+    let [q, mut qd, qdd] = states(n, 4).pop().unwrap();
+    for (i, x) in qd.iter_mut().enumerate() {
+        if i % 2 == 0 {
+            *x = 0.0;
+        }
+    }
+    v.push([q, qd, qdd]);
+    v
+}
+
+/// `robot` with drive terms on its joints: armature, viscous and Coulomb friction on some,
+/// one term only on others, none on the last joint.
+fn with_some_drives(robot: &Robot) -> Robot {
+    let n = robot.dof();
+    let joints: Vec<rpr_dh::Joint> = robot
+        .joints()
+        .iter()
+        .enumerate()
+        .map(|(i, j)| {
+            let k = i as f64 + 1.0;
+            let (ia, b, fc) = match (i % 3, i + 1 == n) {
+                (_, true) => (0.0, 0.0, 0.0),
+                (0, _) => (0.05 * k, 0.4 * k, 0.9 * k),
+                (1, _) => (0.0, 0.0, 1.3),
+                _ => (0.2, 0.7, 0.0),
+            };
+            j.clone().with_armature(ia).with_friction(rpr_dh::Friction::new(b, fc))
+        })
+        .collect();
+    robot.with_joints(joints).unwrap()
 }
 
 /// The sequence evaluated in order, and its infix text read back, equal RNEA.
@@ -131,7 +168,7 @@ fn compile_and_check(robot: &Robot, model: &SymRobot, tag: &str) {
     let module = rpr_sym::ne::rust_module(model);
     let n = robot.dof();
     let mut body = String::new();
-    for [q, qd, qdd] in states(n, 3) {
+    for [q, qd, qdd] in states_with_rests(n) {
         body.push_str(&format!(
             "    {{ let q = {}; let qd = {}; let qdd = {};\n      println!(\"{{:?}}|{{:?}}|{{:?}}|{{:?}}|{{:?}}\", eom::tau(&q, &qd, &qdd), eom::gravity(&q), eom::velocity_terms(&q, &qd), eom::mass_matrix(&q), eom::coriolis(&q, &qd)); }}\n",
             array_literal(&q),
@@ -140,8 +177,8 @@ fn compile_and_check(robot: &Robot, model: &SymRobot, tag: &str) {
         ));
     }
     let lines = run_generated(&format!("ne-{tag}"), &module, &body);
-    assert_eq!(lines.len(), 3);
-    for (parts, [q, qd, qdd]) in lines.iter().zip(states(n, 3)) {
+    assert_eq!(lines.len(), 4);
+    for (parts, [q, qd, qdd]) in lines.iter().zip(states_with_rests(n)) {
         let t = rpr_dyn::rnea_alloc(robot, &q, &qd, &qdd).unwrap();
         let g = rpr_dyn::gravity_alloc(robot, &q).unwrap();
         let v = rpr_dyn::velocity_terms_alloc(robot, &q, &qd).unwrap();
@@ -212,15 +249,66 @@ fn generated_rust_compiles_and_matches_rnea() {
     }
 }
 
+/// The drive terms: the Puma 560 and the Panda with armature and friction on some joints
+/// (not all: a joint without keeps no term): the form's tau (armature and friction) and its
+/// M q̈ (armature), read back from the infix text too, and the compiled module's tau and
+/// mass matrix equal rpr-dyn's rnea and crba, its C, V and G the rigid bodies'; the module
+/// carries a `sign` that is 0 at 0.
+#[test]
+fn drive_terms_match_rnea_and_crba() {
+    for name in ["puma560.toml", "panda.toml"] {
+        let (plain, _) = config(name);
+        let robot = with_some_drives(&plain);
+        let model = SymRobot::new(&robot, None, name).unwrap();
+        assert!(model.params.find("Ia1").is_some() && model.params.find("fc2").is_some());
+        assert!(model.params.find("fv2").is_none(), "a zero is no symbol");
+        let n = robot.dof();
+        for [q, qd, qdd] in states_with_rests(n) {
+            check_eval(&robot, &model, &q, &qd, &qdd);
+            check_coriolis(&robot, &model, &q, &qd);
+            // column j of the form's M q̈ is crba's (armature on the diagonal)
+            let m = rpr_dyn::crba_alloc(&robot, &q).unwrap();
+            for numeric in [false, true] {
+                let form = NeForm::new(&model, Inputs::INERTIAL, numeric);
+                for j in 0..n {
+                    let mut e = vec![0.0; n];
+                    e[j] = 1.0;
+                    let col = form.eval(&values(&model, &q, &qd, &e));
+                    for i in 0..n {
+                        assert!(close(col[i], m[(i, j)], m.abs().max()), "{name} M{i}{j}");
+                    }
+                }
+            }
+        }
+        let tau = NeForm::new(&model, Inputs::ALL, false);
+        let text: Vec<String> = tau.tau.iter().map(|e| tau.text(e, NeStyle::Infix)).collect();
+        assert!(text[0].contains("Ia1*qdd1") && text[0].contains("fc1*sign(qd1)"), "{}", text[0]);
+        assert!(!text[n - 1].contains("sign"), "{}", text[n - 1]);
+        assert_eq!(
+            tau.sign_joints().len(),
+            robot.joints().iter().filter(|j| j.friction.coulomb > 0.0).count()
+        );
+        let module = rpr_sym::ne::rust_module(&model);
+        assert!(module.contains("fn sign(x: f64) -> f64") && !module.contains(".signum("));
+        compile_and_check(&robot, &model, &format!("drive-{}", name.trim_end_matches(".toml")));
+        // the module of the arm without them has none of it
+        let (_, bare) = config(name);
+        assert!(!rpr_sym::ne::rust_module(&bare).contains("fn sign("));
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(12))]
 
+    /// Random robots, with random armature and friction (each term zero on a third of the
+    /// joints), and rates exactly zero a quarter of the time.
     #[test]
     fn random_robots_match_rnea(
-        (robot, s) in rpr_dh::strategy::any_robots(2..=7).prop_flat_map(|r| {
+        (robot, s) in rpr_dh::strategy::any_robots_with_drives(2..=7).prop_flat_map(|r| {
             let n = r.dof();
             let v = || proptest::collection::vec(-2.0f64..2.0, n);
-            (Just(r), (v(), v(), v()))
+            let rate = prop_oneof![1 => Just(0.0), 3 => -2.0f64..2.0];
+            (Just(r), (v(), proptest::collection::vec(rate, n), v()))
         })
     ) {
         let model = SymRobot::new(&robot, None, "<random>").unwrap();

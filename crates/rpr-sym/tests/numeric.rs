@@ -1,5 +1,6 @@
 //! The derived, printed and re-read equations agree with rpr-dyn's RNEA, CRBA, Coriolis
-//! matrix and gravity on random states of random robots.
+//! matrix and gravity on random states of random robots, with and without the joints'
+//! armature and friction (and with rates exactly zero, where `sign(qd) = 0`).
 
 use std::collections::HashMap;
 
@@ -28,6 +29,7 @@ fn value<'a>(d: &'a Derivation, s: &'a State) -> impl Fn(Var) -> f64 + 'a {
         Var::Cos(i) => s.q[i as usize].cos(),
         Var::Vel(i) => s.qd[i as usize],
         Var::Acc(i) => s.qdd[i as usize],
+        Var::Sign(i) => rpr_dh::Friction::sign(s.qd[i as usize]),
     }
 }
 
@@ -55,6 +57,8 @@ fn check(robot: &Robot, s: &State) {
     let c = rpr_dyn::coriolis_matrix_alloc(robot, &s.q, &s.qd).unwrap();
     let g = rpr_dyn::gravity_alloc(robot, &s.q).unwrap();
     let tau = rpr_dyn::rnea_alloc(robot, &s.q, &s.qd, &s.qdd).unwrap();
+    let v = rpr_dyn::velocity_terms_alloc(robot, &s.q, &s.qd).unwrap();
+    let vscale = v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     let mscale = m.abs().max();
     let cscale = c.abs().max();
     for a in 0..n {
@@ -66,6 +70,8 @@ fn check(robot: &Robot, s: &State) {
         }
         let x = d.dynamics.g[a].eval(&f);
         assert!(close(x, g[a], 1.0), "G{a}: {x} vs {}", g[a]);
+        let x = d.dynamics.v[a].eval(&f);
+        assert!(close(x, v[a], vscale), "V{a}: {x} vs {}", v[a]);
         let x = d.dynamics.tau[a].eval(&f);
         let tscale = tau.iter().fold(0.0f64, |s, t| s.max(t.abs()));
         assert!(close(x, tau[a], tscale), "tau{a}: {x} vs {}", tau[a]);
@@ -91,17 +97,22 @@ fn check(robot: &Robot, s: &State) {
     }
 }
 
+/// A random state; a rate is exactly 0 with probability 1/4 (the Coulomb term's
+/// `sign(0) = 0`).
 fn state(n: usize) -> impl Strategy<Value = State> {
+    let rate = prop_oneof![1 => Just(0.0), 3 => -2.0f64..2.0];
     (
         proptest::collection::vec(-2.0f64..2.0, n),
-        proptest::collection::vec(-2.0f64..2.0, n),
+        proptest::collection::vec(rate, n),
         proptest::collection::vec(-2.0f64..2.0, n),
     )
         .prop_map(|(q, qd, qdd)| State { q, qd, qdd })
 }
 
+/// Random robots with random armature and friction (each term zero on a third of the
+/// joints, so robots without any are drawn too), and a random state.
 fn robot_and_state(dof: std::ops::RangeInclusive<usize>) -> impl Strategy<Value = (Robot, State)> {
-    rpr_dh::strategy::any_robots(dof).prop_flat_map(|r| {
+    rpr_dh::strategy::any_robots_with_drives(dof).prop_flat_map(|r| {
         let n = r.dof();
         (Just(r), state(n))
     })
@@ -140,6 +151,30 @@ fn report_arm_matches() {
     }
     assert!(robot.joints().iter().any(|j| j.kind == JointKind::Prismatic));
     check(&robot, &s);
+}
+
+/// The report arm with armature and friction on its joints: M holds the armature, tau the
+/// friction (also at rest, where the Coulomb term is 0), C and G stay the rigid bodies'.
+#[test]
+fn report_arm_with_drive_terms_matches() {
+    let robot = Robot::report_arm();
+    let terms = [(0.1, 0.3, 0.7), (0.2, 0.6, 1.4), (0.3, 0.9, 2.1)];
+    let joints = robot
+        .joints()
+        .iter()
+        .zip(terms)
+        .map(|(j, (ia, b, fc))| j.clone().with_armature(ia).with_friction(rpr_dh::Friction::new(b, fc)));
+    let joints: Vec<rpr_dh::Joint> = joints.collect();
+    let robot = robot.with_joints(joints).unwrap();
+    let spec = rpr_sym::SymbolSpec::from_robot_toml(rpr_dh::REPORT_ARM_TOML, "rpr.toml").unwrap();
+    let d = Derivation::new(&robot, spec.as_ref(), "rpr.toml").unwrap();
+    for name in ["Ia1", "fv2", "fc3"] {
+        assert!(d.robot.params.find(name).is_some(), "{name}");
+    }
+    assert_eq!(d.infix(&d.dynamics.f[1]), "fv2*qd2 + fc2*sign(qd2)");
+    for qd in [vec![0.5, -0.2, 1.1], vec![0.0, -0.2, 0.0], vec![0.0; 3]] {
+        check(&robot, &State { q: vec![0.3, 1.7, -0.4], qd, qdd: vec![0.1, 0.3, -0.7] });
+    }
 }
 
 #[test]

@@ -6,7 +6,8 @@
 //! `sympify` reads unchanged; meant for Mathematica's `ToExpression[s, TraditionalForm]`), `rust`
 //! (a self-contained module: `tau`, `mass_matrix`, `coriolis`, `velocity_terms`,
 //! `gravity`). The symmetric M prints each entry once (markdown, latex); JSON gives the
-//! full matrices.
+//! full matrices. The joints' armature and friction are included as rpr-dyn includes them
+//! (M with the armature, tau with both, C, V, G rigid; see rpr-sym's `lagrange` and `ne`).
 
 use std::collections::BTreeSet;
 use std::ffi::OsString;
@@ -32,8 +33,9 @@ Examples:
   rpr --robot configs/puma560.toml derive --format rust > puma.rs
 
 Formats (--format): markdown (default), latex, json, rust. --what: fk, J, M, C, V, G, tau.
-Parameter names come from the robot file's [symbols] table, else m1, a1, d1, cx1, Ixx1, ..., g (README).
-JSON grammar: numbers, names, + - * / ^, parentheses, sin( ), cos( ), sqrt( ); q1.. qd1.. qdd1.. are the joint variables.";
+Parameter names come from the robot file's [symbols] table, else m1, a1, d1, cx1, Ixx1, ..., g, and
+Ia1, fv1, fc1 for the joints' armature and friction, which M (armature) and tau (both) include (README).
+JSON grammar: numbers, names, + - * / ^, parentheses, sin( ), cos( ), sqrt( ), sign( ) (0 at 0); q1.. qd1.. qdd1.. are the joint variables.";
 
 /// The argument list with every `--format` after the `derive` subcommand renamed to the
 /// subcommand's own `--derive-format` (the global `--format` takes table, json or csv;
@@ -148,12 +150,6 @@ pub fn run(ctx: &mut Ctx<'_>, a: &DeriveArgs) -> Result<()> {
             robot.dof()
         )));
     }
-    if robot.has_drive_terms() {
-        let _ = writeln!(
-            ctx.err,
-            "rpr derive: note: the joints' armature and friction are not in the derived equations (rigid bodies only); the full torque adds Ia qdd + b qd + fc sign(qd) per joint"
-        );
-    }
     let (text, file) = match &a.robot_file {
         Some(p) => (
             std::fs::read_to_string(p)
@@ -178,11 +174,15 @@ pub fn run(ctx: &mut Ctx<'_>, a: &DeriveArgs) -> Result<()> {
             robot.name()
         );
         for (name, c) in rpr_sym::codegen::op_counts(&module) {
-            let _ = writeln!(
+            let _ = write!(
                 s,
                 "  {name:<15} {:>6} multiplications {:>6} additions {:>3} sin_cos",
                 c.mul, c.add, c.trig
             );
+            if d.robot.has_friction() {
+                let _ = write!(s, " {:>3} sign", c.sign);
+            }
+            s.push('\n');
         }
         ctx.out.write_all(s.as_bytes()).map_err(CliError::output)?;
         return ctx.out.flush().map_err(CliError::output);
@@ -201,11 +201,37 @@ pub fn run(ctx: &mut Ctx<'_>, a: &DeriveArgs) -> Result<()> {
     ctx.out.flush().map_err(CliError::output)
 }
 
-/// The entries of every selected quantity: (section title, [(latex name, json path, poly)]).
-type Section<'a> = (&'static str, &'static str, Vec<(String, &'a Poly)>);
+/// The entries of every selected quantity: (section title, json key, [(latex name, poly)]).
+type Section<'a> = (String, &'static str, Vec<(String, &'a Poly)>);
+
+/// What a heading adds for a robot with drive terms (armature, friction): which of them the
+/// quantity holds, as rpr-dyn's function for it does (`rpr_dyn::drive`).
+struct DriveNotes {
+    m: &'static str,
+    rigid: &'static str,
+    tau: &'static str,
+}
+
+impl DriveNotes {
+    fn of(model: &SymRobot) -> DriveNotes {
+        if !model.has_drive_terms() {
+            return DriveNotes { m: "", rigid: "", tau: "" };
+        }
+        DriveNotes {
+            m: if model.has_armature() {
+                ", with the joints' armature Ia on the diagonal (as rpr_dyn's crba)"
+            } else {
+                ""
+            },
+            rigid: " (the rigid bodies' only, as rpr_dyn's: no armature, no friction)",
+            tau: ", with the joints' drive terms: M holds the armature Ia, F_j = fv_j q̇_j + fc_j sign(q̇_j) the friction (sign(0) = 0)",
+        }
+    }
+}
 
 fn sections(d: &Derivation, what: What, once: bool) -> Vec<Section<'_>> {
     let n = d.robot.dof();
+    let notes = DriveNotes::of(&d.robot);
     let k = &d.kinematics;
     let dy = &d.dynamics;
     let idx = |i: usize, j: usize| {
@@ -222,7 +248,7 @@ fn sections(d: &Derivation, what: What, once: bool) -> Vec<Section<'_>> {
                 v.push((format!("R_{{{}}}", idx(i, j)), &k.tool.r[i][j]));
             }
         }
-        out.push(("Forward kinematics: the tool position p and orientation R (world frame)", "fk", v));
+        out.push(("Forward kinematics: the tool position p and orientation R (world frame)".into(), "fk", v));
     }
     if what.j {
         let mut v = Vec::new();
@@ -233,7 +259,11 @@ fn sections(d: &Derivation, what: What, once: bool) -> Vec<Section<'_>> {
                 v.push((format!("J_{{{},{}}}\\;({name})", r + 1, j + 1), &col[r]));
             }
         }
-        out.push(("The geometric Jacobian J of the tool point (rows v_x, v_y, v_z, ω_x, ω_y, ω_z)", "J", v));
+        out.push((
+            "The geometric Jacobian J of the tool point (rows v_x, v_y, v_z, ω_x, ω_y, ω_z)".into(),
+            "J",
+            v,
+        ));
     }
     if what.m {
         let mut v = Vec::new();
@@ -246,9 +276,9 @@ fn sections(d: &Derivation, what: What, once: bool) -> Vec<Section<'_>> {
             }
         }
         let title = if once {
-            "The mass matrix M(q) (symmetric: the entries on and above the diagonal)"
+            format!("The mass matrix M(q) (symmetric: the entries on and above the diagonal){}", notes.m)
         } else {
-            "The mass matrix M(q)"
+            format!("The mass matrix M(q){}", notes.m)
         };
         out.push((title, "M", v));
     }
@@ -259,25 +289,26 @@ fn sections(d: &Derivation, what: What, once: bool) -> Vec<Section<'_>> {
                 v.push((format!("C_{{{}}}", idx(i, j)), &dy.c[i][j]));
             }
         }
-        out.push(("The Coriolis matrix C(q, q̇) of the Christoffel symbols", "C", v));
+        out.push((format!("The Coriolis matrix C(q, q̇) of the Christoffel symbols{}", notes.rigid), "C", v));
     }
     if what.v {
         out.push((
-            "The velocity terms V(q, q̇) = C(q, q̇) q̇",
+            format!("The velocity terms V(q, q̇) = C(q, q̇) q̇{}", notes.rigid),
             "V",
             (0..n).map(|i| (format!("V_{{{}}}", i + 1), &dy.v[i])).collect(),
         ));
     }
     if what.g {
         out.push((
-            "The gravity terms G(q)",
+            format!("The gravity terms G(q){}", notes.rigid),
             "G",
             (0..n).map(|i| (format!("G_{{{}}}", i + 1), &dy.g[i])).collect(),
         ));
     }
     if what.tau {
+        let f = if d.robot.has_drive_terms() { " + F" } else { "" };
         out.push((
-            "The joint torques τ = M q̈ + V + G",
+            format!("The joint torques τ = M q̈ + V + G{f}{}", notes.tau),
             "tau",
             (0..n).map(|i| (format!(r"\tau_{{{}}}", i + 1), &dy.tau[i])).collect(),
         ));
@@ -357,6 +388,18 @@ fn short_names(p: &Printer<'_>, sums: &BTreeSet<(bool, Vec<(u32, i32)>)>, revolu
     legend
 }
 
+/// The note of a robot with drive terms (markdown).
+const DRIVE_MD: &str = "**Drive terms.** The joints' armature and friction are included as rpr_dyn's functions include them: M holds the armature Ia_j on its diagonal (as `crba`), τ adds the friction F_j = fv_j q̇_j + fc_j sign(q̇_j) (sign(0) = 0; as `rnea`), and C, V and G are the rigid bodies' only (as `coriolis_matrix`, `velocity_terms`, `gravity`).";
+
+/// The same note as plain text (LaTeX comments).
+const DRIVE_TEXT: &str = "Drive terms: M holds the armature Ia on its diagonal (as rpr_dyn's crba), tau adds the friction F = fv qd + fc sign(qd), sign(0) = 0 (as rnea); C, V, G are the rigid bodies' only.";
+
+/// The `grammar` entry of the JSON: `sign( )` where the robot's friction uses it.
+fn grammar(model: &SymRobot, tail: &str) -> String {
+    let sign = if model.has_friction() { ", sign( ) (0 at 0)" } else { "" };
+    format!("numbers, names, + - * / ^ (power), parentheses, sin( ), cos( ), sqrt( ){sign}; {tail}")
+}
+
 /// Markdown (`md`) or a LaTeX snippet.
 fn math_document(d: &Derivation, what: What, numeric: bool, md: bool) -> String {
     let p = Printer::new(&d.robot, numeric);
@@ -402,6 +445,9 @@ fn math_document(d: &Derivation, what: What, numeric: bool, md: bool) -> String 
             "Derived by `rpr derive` from Lagrange's equations, τ = M(q) q̈ + C(q, q̇) q̇ + G(q), expanded and simplified{}.\n",
             if numeric { ", with the robot file's numbers" } else { "" }
         );
+        if d.robot.has_drive_terms() {
+            let _ = writeln!(s, "{DRIVE_MD}\n");
+        }
         let _ = writeln!(s, "**Joint variables:** {}.\n", vars.join(", "));
         if !legend.is_empty() {
             let _ = writeln!(s, "**Short names:** ${}$.\n", legend.join(r", \quad "));
@@ -424,6 +470,9 @@ fn math_document(d: &Derivation, what: What, numeric: bool, md: bool) -> String 
     } else {
         let _ = writeln!(s, "% The equations of motion of {name:?}, by `rpr derive` (needs amsmath).");
         let _ = writeln!(s, "% tau = M(q) qdd + C(q, qd) qd + G(q). Joint variables: {}.", vars.join(", "));
+        if d.robot.has_drive_terms() {
+            let _ = writeln!(s, "% {DRIVE_TEXT}");
+        }
         if !legend.is_empty() {
             let _ = writeln!(s, "% Short names: ${}$.", legend.join(", "));
         }
@@ -471,10 +520,13 @@ fn json_of(d: &Derivation, what: What, numeric: bool) -> Value {
         .collect();
     let mut v = json!({
         "robot": d.robot.name,
-        "grammar": "numbers, names, + - * / ^ (power), parentheses, sin( ), cos( ), sqrt( ); SymPy: sympify(s); Mathematica: ToExpression[s, TraditionalForm]",
+        "grammar": grammar(&d.robot, "SymPy: sympify(s); Mathematica: ToExpression[s, TraditionalForm]"),
         "variables": vars,
         "parameters": Value::Object(params),
     });
+    if d.robot.has_drive_terms() {
+        v["drive_terms"] = Value::String(DRIVE_TEXT.to_string());
+    }
     let k = &d.kinematics;
     if what.fk {
         let rows: Vec<Value> = (0..3)
@@ -522,17 +574,27 @@ enum NeBuild {
 /// One printed sequence: (key, title, how it is built, output label).
 type NeSeq = (&'static str, &'static str, NeBuild, &'static str);
 
-/// The sequences the Newton–Euler form gives for `what`.
-fn ne_sequences(what: What) -> Vec<NeSeq> {
+/// The sequences the Newton–Euler form gives for `what` (`drive`: the robot has armature
+/// or friction, which tau and M q̈ include as rpr-dyn's `rnea` and `crba` do).
+fn ne_sequences(what: What, drive: bool) -> Vec<NeSeq> {
     let mut v = Vec::new();
     if what.tau {
-        v.push(("tau", "The joint torques τ = M q̈ + C q̇ + G", NeBuild::Inputs(Inputs::ALL), r"\tau"));
+        let title = if drive {
+            "The joint torques τ = M q̈ + C q̇ + G + Ia q̈ + fv q̇ + fc sign(q̇)"
+        } else {
+            "The joint torques τ = M q̈ + C q̇ + G"
+        };
+        v.push(("tau", title, NeBuild::Inputs(Inputs::ALL), r"\tau"));
     }
     if what.m {
         v.push((
             "M_qdd",
-            "The inertial torques M(q) q̈ (q̇ = 0, g = 0; column j of M is this with q̈ = e_j)",
-            NeBuild::Inputs(Inputs { qd: false, qdd: true, gravity: false }),
+            if drive {
+                "The inertial torques (M(q) + Ia) q̈, the armature Ia on M's diagonal as in rpr_dyn's crba (q̇ = 0, g = 0; column j of M is this with q̈ = e_j)"
+            } else {
+                "The inertial torques M(q) q̈ (q̇ = 0, g = 0; column j of M is this with q̈ = e_j)"
+            },
+            NeBuild::Inputs(Inputs::INERTIAL),
             r"(M\ddot{q})",
         ));
     }
@@ -548,17 +610,12 @@ fn ne_sequences(what: What) -> Vec<NeSeq> {
         v.push((
             "V",
             "The velocity terms V = C(q, q̇) q̇ (q̈ = 0, g = 0)",
-            NeBuild::Inputs(Inputs { qd: true, qdd: false, gravity: false }),
+            NeBuild::Inputs(Inputs::VELOCITY),
             "V",
         ));
     }
     if what.g {
-        v.push((
-            "G",
-            "The gravity terms G(q) (q̇ = q̈ = 0)",
-            NeBuild::Inputs(Inputs { qd: false, qdd: false, gravity: true }),
-            "G",
-        ));
+        v.push(("G", "The gravity terms G(q) (q̇ = q̈ = 0)", NeBuild::Inputs(Inputs::GRAVITY), "G"));
     }
     v
 }
@@ -585,7 +642,7 @@ fn newton_euler(model: &SymRobot, what: What, format: DeriveFormat, numeric: boo
         )
     };
     // The form is the form of tau: its sequence always prints, then M q̈, C, V, G if asked.
-    let seqs = ne_sequences(What { tau: true, ..what });
+    let seqs = ne_sequences(What { tau: true, ..what }, model.has_drive_terms());
     let forms: Vec<NeForm> = seqs.iter().map(|s| ne_form(model, s.2, numeric)).collect();
     match format {
         DeriveFormat::Rust => rpr_sym::ne::rust_module(model),
@@ -601,13 +658,18 @@ fn ne_stats(model: &SymRobot, numeric: bool) -> String {
         "operation counts per evaluation of the Newton–Euler form of {:?} (inertial parameters grouped; constants of the parameters alone, such as MS = m c, J and the grouped MR, MSR, JR, are counted apart: they are computed once):\n",
         model.name
     );
-    let all = ne_sequences(What { tau: true, m: true, v: true, g: true, ..What::default() });
+    let all = ne_sequences(
+        What { tau: true, m: true, v: true, g: true, ..What::default() },
+        model.has_drive_terms(),
+    );
     for (key, _, build, _) in all {
         let f = ne_form(model, build, numeric);
         let ((m, a), (pm, pa)) = f.ops();
+        let sign =
+            if model.has_friction() { format!(" {:>3} sign", f.sign_joints().len()) } else { String::new() };
         let _ = writeln!(
             s,
-            "  {key:<6} {m:>6} multiplications {a:>6} additions {:>3} sin_cos   ({} intermediates; parameter constants {pm} multiplications {pa} additions)",
+            "  {key:<6} {m:>6} multiplications {a:>6} additions {:>3} sin_cos{sign}   ({} intermediates; parameter constants {pm} multiplications {pa} additions)",
             f.trig_joints().len(),
             f.exprs.len()
         );
@@ -639,7 +701,7 @@ fn ne_json(model: &SymRobot, seqs: &[NeSeq], forms: &[NeForm], numeric: bool, no
     let mut v = json!({
         "robot": model.name,
         "form": "newton-euler",
-        "grammar": "numbers, names, + - * / ^ (power), parentheses, sin( ), cos( ), sqrt( ); each intermediate is defined before it is used",
+        "grammar": grammar(model, "each intermediate is defined before it is used"),
         "variables": (0..n).map(|i| json!({
             "joint": model.joints[i].name,
             "q": format!("q{}", i + 1),
@@ -657,6 +719,9 @@ fn ne_json(model: &SymRobot, seqs: &[NeSeq], forms: &[NeForm], numeric: bool, no
     }
     if !note.is_empty() {
         v["note"] = Value::String(note.to_string());
+    }
+    if model.has_drive_terms() {
+        v["drive_terms"] = Value::String(DRIVE_TEXT.to_string());
     }
     for ((key, _, build, _), f) in seqs.iter().zip(forms) {
         let seq: Vec<Value> = f
@@ -703,6 +768,9 @@ fn ne_math(
         if !note.is_empty() {
             let _ = writeln!(s, "*{note}.*\n");
         }
+        if model.has_drive_terms() {
+            let _ = writeln!(s, "{DRIVE_MD}\n");
+        }
         if !numeric && !model.params.list.is_empty() {
             let _ = writeln!(s, "**Parameters** (`--numeric` substitutes the values):\n");
             let _ = writeln!(s, "| symbol | value | from |\n|---|---|---|");
@@ -719,6 +787,9 @@ fn ne_math(
         );
         if !note.is_empty() {
             let _ = writeln!(s, "% {note}.");
+        }
+        if model.has_drive_terms() {
+            let _ = writeln!(s, "% {DRIVE_TEXT}");
         }
         if !numeric {
             for prm in &model.params.list {
