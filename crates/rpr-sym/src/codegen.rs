@@ -231,7 +231,7 @@ pub fn rust_module(d: &Derivation) -> String {
     }
     let _ = writeln!(s, "    {}\n}}", vec_value("ot", n));
     s.push_str(&sin_cos_source());
-    if !f_out.is_empty() {
+    if d.robot.has_coulomb() {
         s.push_str(sign_source());
     }
     s

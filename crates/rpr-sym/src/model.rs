@@ -343,6 +343,11 @@ impl SymRobot {
     pub fn has_friction(&self) -> bool {
         self.joints.iter().any(SymJoint::has_friction)
     }
+
+    /// True when some joint has Coulomb friction (the equations use `sign(qd_i)`).
+    pub fn has_coulomb(&self) -> bool {
+        self.joints.iter().any(|j| !j.coulomb.is_zero())
+    }
 }
 
 /// The parameter slots per joint: `a`, `d`, mass, COM (3), inertia (6).

@@ -1295,7 +1295,7 @@ pub fn rust_module(robot: &SymRobot) -> String {
         s.push_str(WRAPPERS);
     }
     s.push_str(&crate::codegen::sin_cos_source());
-    if robot.has_friction() {
+    if robot.has_coulomb() {
         s.push_str(crate::codegen::sign_source());
     }
     s

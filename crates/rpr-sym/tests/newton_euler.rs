@@ -291,9 +291,9 @@ fn drive_terms_match_rnea_and_crba() {
         let module = rpr_sym::ne::rust_module(&model);
         assert!(module.contains("fn sign(x: f64) -> f64") && !module.contains(".signum("));
         compile_and_check(&robot, &model, &format!("drive-{}", name.trim_end_matches(".toml")));
-        // the module of the arm without them has none of it
+        // a module without Coulomb friction has no sign
         let (_, bare) = config(name);
-        assert!(!rpr_sym::ne::rust_module(&bare).contains("fn sign("));
+        assert_eq!(rpr_sym::ne::rust_module(&bare).contains("fn sign("), bare.has_coulomb(), "{name}");
     }
 }
 

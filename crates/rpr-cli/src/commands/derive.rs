@@ -179,7 +179,7 @@ pub fn run(ctx: &mut Ctx<'_>, a: &DeriveArgs) -> Result<()> {
                 "  {name:<15} {:>6} multiplications {:>6} additions {:>3} sin_cos",
                 c.mul, c.add, c.trig
             );
-            if d.robot.has_friction() {
+            if d.robot.has_coulomb() {
                 let _ = write!(s, " {:>3} sign", c.sign);
             }
             s.push('\n');
@@ -394,9 +394,9 @@ const DRIVE_MD: &str = "**Drive terms.** The joints' armature and friction are i
 /// The same note as plain text (LaTeX comments).
 const DRIVE_TEXT: &str = "Drive terms: M holds the armature Ia on its diagonal (as rpr_dyn's crba), tau adds the friction F = fv qd + fc sign(qd), sign(0) = 0 (as rnea); C, V, G are the rigid bodies' only.";
 
-/// The `grammar` entry of the JSON: `sign( )` where the robot's friction uses it.
+/// The `grammar` entry of the JSON: `sign( )` where the robot's Coulomb friction uses it.
 fn grammar(model: &SymRobot, tail: &str) -> String {
-    let sign = if model.has_friction() { ", sign( ) (0 at 0)" } else { "" };
+    let sign = if model.has_coulomb() { ", sign( ) (0 at 0)" } else { "" };
     format!("numbers, names, + - * / ^ (power), parentheses, sin( ), cos( ), sqrt( ){sign}; {tail}")
 }
 
@@ -666,7 +666,7 @@ fn ne_stats(model: &SymRobot, numeric: bool) -> String {
         let f = ne_form(model, build, numeric);
         let ((m, a), (pm, pa)) = f.ops();
         let sign =
-            if model.has_friction() { format!(" {:>3} sign", f.sign_joints().len()) } else { String::new() };
+            if model.has_coulomb() { format!(" {:>3} sign", f.sign_joints().len()) } else { String::new() };
         let _ = writeln!(
             s,
             "  {key:<6} {m:>6} multiplications {a:>6} additions {:>3} sin_cos{sign}   ({} intermediates; parameter constants {pm} multiplications {pa} additions)",
