@@ -7,6 +7,9 @@
 //! ([`print`](mod@print)): textbook LaTeX with angle sums collapsed (`c13 = cos(θ1 + θ3)`), like terms
 //! collected and common factors pulled out; a plain infix grammar ([`parse`](mod@parse)) that SymPy
 //! reads (and Mathematica should); MathML; and a dependency-free Rust module ([`codegen`]).
+//! The joints' armature and friction (`armature`, `friction` in the robot file) are in the
+//! equations as rpr-dyn includes them: M with the armature, tau with both (the Coulomb
+//! term through [`Var::Sign`], `sign(qd_i)`, 0 at 0), C, V and G the rigid bodies'.
 //!
 //! ```
 //! use rpr_sym::{Derivation, print::Style};

@@ -172,6 +172,25 @@ fn report_arm_with_drive_terms_matches() {
         assert!(d.robot.params.find(name).is_some(), "{name}");
     }
     assert_eq!(d.infix(&d.dynamics.f[1]), "fv2*qd2 + fc2*sign(qd2)");
+    assert_eq!(d.latex(&d.dynamics.f[1]), r"f_{v2} \dot{d}_{2} + f_{c2} \operatorname{sign}(\dot{d}_{2})");
+    let p = Printer::new(&d.robot, true);
+    assert_eq!(p.infix(&d.dynamics.f[1]), "0.6*qd2 + 1.4*sign(qd2)", "--numeric substitutes");
+    let mathml = p.render(&p.expr(&d.dynamics.f[1]), rpr_sym::print::Style::MathMl);
+    assert!(mathml.contains("<mi>sign</mi><mo>&#x2061;</mo>"), "{mathml}");
+    // C, V and G stay the rigid bodies': no drive parameter in them
+    let drive: Vec<u32> = (0..d.robot.params.list.len() as u32)
+        .filter(|&k| {
+            let kind = d.robot.params.list[k as usize].kind;
+            kind == rpr_sym::ParamKind::Armature || kind == rpr_sym::ParamKind::Friction
+        })
+        .collect();
+    assert_eq!(drive.len(), 9);
+    let mentions = |p: &Poly| p.mentions(&|v| matches!(v, Var::Param(k) if drive.contains(&k)));
+    for a in 0..3 {
+        assert!(!mentions(&d.dynamics.v[a]) && !mentions(&d.dynamics.g[a]));
+        assert!(d.dynamics.c[a].iter().all(|e| !mentions(e)));
+        assert!(mentions(&d.dynamics.m[a][a]), "Ia{} on the diagonal", a + 1);
+    }
     for qd in [vec![0.5, -0.2, 1.1], vec![0.0, -0.2, 0.0], vec![0.0; 3]] {
         check(&robot, &State { q: vec![0.3, 1.7, -0.4], qd, qdd: vec![0.1, 0.3, -0.7] });
     }
