@@ -622,15 +622,7 @@ impl<'a> Printer<'a> {
             (Atom::Acc(i), Style::Latex) => var_latex(*i, r"\ddot"),
             (Atom::Acc(i), Style::Infix) => format!("qdd{}", i + 1),
             (Atom::Acc(i), Style::Rust) => format!("qdd[{i}]"),
-            (Atom::Sign(i), Style::Latex) => format!(r"\operatorname{{sign}}({})", var_latex(*i, r"\dot")),
-            (Atom::Sign(i), Style::Infix) => format!("sign(qd{})", i + 1),
-            (Atom::Sign(i), Style::Rust) => format!("sign(qd[{i}])"),
-            (Atom::Sign(i), Style::MathMl) => {
-                format!(
-                    "<mi>sign</mi><mo>&#x2061;</mo><mrow><mo>(</mo>{}<mo>)</mo></mrow>",
-                    mathml_var(*i, 1)
-                )
-            }
+            (Atom::Sign(i), _) => sign_text(&self.atom(&Atom::Vel(*i), style), style),
             (Atom::Cos(ang) | Atom::Sin(ang), _) => {
                 let cos = matches!(a, Atom::Cos(_));
                 match style {
@@ -787,6 +779,15 @@ impl<'a> Printer<'a> {
             }
         };
         (neg, body)
+    }
+}
+
+/// `sign(rate)` in `style`, `rate` the rate's text.
+fn sign_text(rate: &str, style: Style) -> String {
+    match style {
+        Style::Latex => format!(r"\operatorname{{sign}}({rate})"),
+        Style::MathMl => format!("<mi>sign</mi><mo>&#x2061;</mo><mrow><mo>(</mo>{rate}<mo>)</mo></mrow>"),
+        Style::Infix | Style::Rust => format!("sign({rate})"),
     }
 }
 
