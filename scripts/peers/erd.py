@@ -281,7 +281,8 @@ def toml_vec(v):
 def toml_from_reduced(peer, title):
     """A robot file written from Pinocchio's reduced model, not by rpr's importer: one
     joint per chain joint with `origin` = Pinocchio's jointPlacement (xyz, rpy), its axis,
-    the (already folded) inertia, and the tip frame's placement as the tool. Comparing it
+    the (already folded) inertia, its friction (model.damping, model.friction), and the tip
+    frame's placement as the tool. Comparing it
     checks rpr's joint model (FK, J, RNEA, CRBA, G with general placements) on the arm
     whatever the importer does."""
     pin, m = peer.pin, peer.model
@@ -306,6 +307,11 @@ def toml_from_reduced(peer, title):
         if not unbounded:
             lo, hi = m.lowerPositionLimit[jm.idx_q], m.upperPositionLimit[jm.idx_q]
             lines.append(f"limits = {{ lower = {toml_number(lo)}, upper = {toml_number(hi)} }}")
+        # The URDF's <dynamics> as Pinocchio's parser stored them (compared with Pinocchio's
+        # rnea plus that friction, as for the imported file).
+        b, fc = m.damping[jm.idx_v], m.friction[jm.idx_v]
+        if b or fc:
+            lines.append(f"friction = {{ viscous = {toml_number(b)}, coulomb = {toml_number(fc)} }}")
         inertia = m.inertias[i]
         I = inertia.inertia
         lines += ["[joint.link]", f"mass = {toml_number(inertia.mass)}", f"com = {toml_vec(inertia.lever)}",
