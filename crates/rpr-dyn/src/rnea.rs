@@ -160,6 +160,7 @@ pub(crate) fn pass<const VEL: bool, const ACC: bool>(
 /// Outward pass on placed nodes (`s`, `c`, `p` filled): velocities, accelerations, body
 /// forces. The first body, whose parent is the still base, is handled on its own.
 #[inline(always)]
+#[allow(clippy::redundant_closure)] // the closure is the point: see below
 pub(crate) fn outward<const VEL: bool, const ACC: bool>(
     bodies: &[Body],
     nodes: &mut [Node],
@@ -167,7 +168,17 @@ pub(crate) fn outward<const VEL: bool, const ACC: bool>(
     qdd: &[f64],
     a0: Vector3<f64>,
 ) {
-    outward_with::<VEL, ACC>(bodies, nodes, qd, qdd, a0, forces::<VEL, ACC>);
+    // A closure marked inline(always), not the function item: the item's `FnMut` shim was left
+    // un-inlined, so the body forces ran outside the caller's AVX2+FMA context.
+    outward_with::<VEL, ACC>(
+        bodies,
+        nodes,
+        qd,
+        qdd,
+        a0,
+        #[inline(always)]
+        |b, node, w, wd, a| forces::<VEL, ACC>(b, node, w, wd, a),
+    );
 }
 
 /// The outward pass's kinematics, handing each body's `w`, `wd`, `a` (in `J_i`) to `body`

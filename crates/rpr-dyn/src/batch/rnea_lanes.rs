@@ -137,13 +137,19 @@ impl LaneRnea {
         let args = ((q, qd, qdd), n, (from, to));
         #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
         if let Some(simd) = pulp::x86::V3::try_new() {
-            simd.vectorize(
-                #[inline(always)]
-                || match drive {
-                    true => self.run_with::<true, true>(gravity, args, tau, n_out, out_from),
-                    false => self.run_with::<true, false>(gravity, args, tau, n_out, out_from),
-                },
-            );
+            // One kernel per `vectorize` call: a closure holding both is too large for the
+            // compiler to inline into the AVX2+FMA context, and compiled outside it every
+            // `mul_add` became a call of libm's `fma` (38 ns -> 1.3 us per state).
+            match drive {
+                true => simd.vectorize(
+                    #[inline(always)]
+                    || self.run_with::<true, true>(gravity, args, tau, n_out, out_from),
+                ),
+                false => simd.vectorize(
+                    #[inline(always)]
+                    || self.run_with::<true, false>(gravity, args, tau, n_out, out_from),
+                ),
+            }
             return;
         }
         match drive {
