@@ -463,6 +463,11 @@ pub struct DeriveArgs {
     /// Print the operation counts (multiplications, additions, sin_cos calls) per evaluation of the generated Rust functions instead.
     #[arg(long)]
     pub stats: bool,
+    /// With --format rust: the baseline build only, no `unsafe` (for a crate under
+    /// #![forbid(unsafe_code)]). By default the module also carries an AVX2 + FMA build of
+    /// each function, which it runs on x86-64 CPUs that have both.
+    #[arg(long)]
+    pub portable: bool,
     /// The form: expanded (Lagrange, closed form) or newton-euler (Khalil's customised
     /// Newton-Euler sequence). Default: newton-euler for more than 3 joints, else expanded.
     #[arg(long, value_enum, value_name = "FORM")]

@@ -100,6 +100,11 @@ fn bad_input_is_a_clear_error_with_exit_2() {
     assert!(err.contains("\"X\" is not one of fk, J, M, C, V, G, tau"), "{err}");
     let (code, _, _) = run(&["derive", "--format", "csv"]);
     assert_eq!(code, 2);
+    for args in [&["derive", "--portable"][..], &["derive", "--format", "rust", "--portable", "--stats"]] {
+        let (code, out, err) = run(args);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(out.is_empty() && err.contains("--portable: only for the generated Rust"), "{err}");
+    }
 
     let dir = tempfile::tempdir().unwrap();
     let cases = [
@@ -132,6 +137,35 @@ fn bad_input_is_a_clear_error_with_exit_2() {
             "{table}: {err}"
         );
         assert_eq!(err.lines().count(), 1, "{err}");
+    }
+}
+
+/// `--format rust` carries an AVX2 + FMA build behind a CPU check (its one `unsafe` block
+/// per function, in `mod avx`); `--portable` has neither, in both forms.
+#[test]
+fn portable_rust_has_no_unsafe() {
+    let ur5 = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/ur5.toml");
+    for robot in [&[][..], &["--robot", ur5][..]] {
+        let with = |extra: &[&str]| {
+            let mut args = robot.to_vec();
+            args.extend_from_slice(&["derive", "--format", "rust"]);
+            args.extend_from_slice(extra);
+            let (code, out, err) = run(&args);
+            assert_eq!(code, 0, "{err}");
+            out
+        };
+        let (default, portable) = (with(&[]), with(&["--portable"]));
+        assert!(
+            default.contains("mod avx {")
+                && default.contains("unsafe {")
+                && default.contains("pub mod portable")
+        );
+        assert!(
+            !portable.contains("unsafe {")
+                && !portable.contains("mod avx")
+                && !portable.contains("mod fused")
+        );
+        assert!(portable.contains("--format rust --portable`"), "the header names the command");
     }
 }
 

@@ -18,6 +18,21 @@
 //! sums are built from those by the angle-sum formulas (no further trig calls); every
 //! parenthesised subexpression that occurs more than once in a function is computed once
 //! into a local.
+//!
+//! Each function is built twice from one text (`macro_rules! forms`, expanded in `mod plain`
+//! and `mod fused`): a baseline build, and on x86-64 an AVX2 + FMA build that the public
+//! functions run when the CPU has both ([`CodeTarget::Dispatch`], the default;
+//! [`CodeTarget::Portable`] has the baseline build only and no `unsafe`). `portable::` holds
+//! the baseline build of each function.
+//!
+//! ```
+//! let robot = rpr_dh::Robot::report_arm();
+//! let spec = rpr_sym::SymbolSpec::from_robot_toml(rpr_dh::REPORT_ARM_TOML, "rpr.toml").unwrap();
+//! let d = rpr_sym::Derivation::new(&robot, spec.as_ref(), "rpr.toml").unwrap();
+//! use rpr_sym::codegen::{CodeTarget, rust_module, rust_module_for};
+//! assert!(rust_module(&d).contains("#[target_feature(enable = \"avx2,fma\")]"));
+//! assert!(!rust_module_for(&d, CodeTarget::Portable).contains("unsafe {"));
+//! ```
 
 use std::collections::{BTreeSet, HashMap};
 use std::fmt::Write as _;
@@ -155,12 +170,19 @@ fn literal(x: f64) -> String {
     }
 }
 
-/// The Rust module for a derivation.
+/// The Rust module for a derivation, with the AVX2 + FMA build of [`CodeTarget::Dispatch`]
+/// (the expanded forms are printed with operators, not `mad`: only their `sin_cos` is fused
+/// there).
 pub fn rust_module(d: &Derivation) -> String {
+    rust_module_for(d, CodeTarget::Dispatch)
+}
+
+/// [`rust_module`] for `target`.
+pub fn rust_module_for(d: &Derivation, target: CodeTarget) -> String {
     let p = Printer::new(&d.robot, false);
     let n = d.robot.dof();
     let dy = &d.dynamics;
-    let mut s = module_header(d);
+    let mut s = module_header(d, target);
     let mat = |prefix: &str, m: &Vec<Vec<crate::Poly>>, symmetric: bool| -> Vec<(String, Expr)> {
         let mut v = Vec::new();
         for a in 0..n {
@@ -182,31 +204,33 @@ pub fn rust_module(d: &Derivation) -> String {
     let g_out = vecs("og", &dy.g);
     let v_out = vecs("ov", &dy.v);
 
-    let _ = writeln!(s, "\n/// The mass matrix M(q) (symmetric).");
-    let _ = writeln!(s, "pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {{");
-    s.push_str(&body(&p, &m_out));
-    let _ = writeln!(s, "    {}\n}}", mat_value("om", n, true));
+    let mut f = String::new();
+    let _ = writeln!(f, "#[inline(always)]\npub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {{");
+    f.push_str(&body(&p, &m_out));
+    let _ = writeln!(f, "    {}\n}}", mat_value("om", n, true));
 
     let _ = writeln!(
-        s,
-        "\n/// The Coriolis matrix C(q, qd) of the Christoffel symbols (Mdot − 2C skew-symmetric)."
+        f,
+        "\n#[inline(always)]\npub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {{"
     );
-    let _ = writeln!(s, "pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {{");
-    s.push_str(&body(&p, &c_out));
-    let _ = writeln!(s, "    {}\n}}", mat_value("oc", n, false));
+    f.push_str(&body(&p, &c_out));
+    let _ = writeln!(f, "    {}\n}}", mat_value("oc", n, false));
 
-    let _ = writeln!(s, "\n/// The velocity terms V(q, qd) = C(q, qd) qd.");
-    let _ = writeln!(s, "pub fn velocity_terms(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {{");
-    s.push_str(&body(&p, &v_out));
-    let _ = writeln!(s, "    {}\n}}", vec_value("ov", n));
+    let _ = writeln!(
+        f,
+        "\n#[inline(always)]\npub fn velocity_terms(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {{"
+    );
+    f.push_str(&body(&p, &v_out));
+    let _ = writeln!(f, "    {}\n}}", vec_value("ov", n));
 
-    let _ = writeln!(s, "\n/// The gravity torques G(q).");
-    let _ = writeln!(s, "pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {{");
-    s.push_str(&body(&p, &g_out));
-    let _ = writeln!(s, "    {}\n}}", vec_value("og", n));
+    let _ = writeln!(f, "\n#[inline(always)]\npub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {{");
+    f.push_str(&body(&p, &g_out));
+    let _ = writeln!(f, "    {}\n}}", vec_value("og", n));
 
-    let _ = writeln!(s, "\n/// The joint torques (N m) and forces (N): tau = M qdd + V + G.");
-    let _ = writeln!(s, "pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF] {{");
+    let _ = writeln!(
+        f,
+        "\n#[inline(always)]\npub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF] {{"
+    );
     let mut all = m_out.clone();
     all.extend(v_out.clone());
     all.extend(g_out.clone());
@@ -214,7 +238,7 @@ pub fn rust_module(d: &Derivation) -> String {
     let f_out: Vec<(String, Expr)> =
         (0..n).filter(|&a| !dy.f[a].is_zero()).map(|a| (format!("of{}", a + 1), p.expr(&dy.f[a]))).collect();
     all.extend(f_out.clone());
-    s.push_str(&body(&p, &all));
+    f.push_str(&body(&p, &all));
     for a in 0..n {
         let mut terms: Vec<String> = (0..n)
             .map(|b| {
@@ -227,13 +251,214 @@ pub fn rust_module(d: &Derivation) -> String {
         if !dy.f[a].is_zero() {
             terms.push(format!("of{}", a + 1));
         }
-        let _ = writeln!(s, "    let ot{} = {};", a + 1, terms.join(" + "));
+        let _ = writeln!(f, "    let ot{} = {};", a + 1, terms.join(" + "));
     }
-    let _ = writeln!(s, "    {}\n}}", vec_value("ot", n));
-    s.push_str(&sin_cos_source());
+    let _ = writeln!(f, "    {}\n}}", vec_value("ot", n));
+    f.push_str(&sin_cos_source());
     if d.robot.has_coulomb() {
-        s.push_str(sign_source());
+        f.push_str(sign_source());
     }
+    let q = "q: &[f64; DOF]";
+    let qqd = "q: &[f64; DOF], qd: &[f64; DOF]";
+    let entries = [
+        Entry {
+            doc: "/// The mass matrix M(q) (symmetric).",
+            name: "mass_matrix",
+            params: q,
+            args: "q",
+            ret: "[[f64; DOF]; DOF]",
+        },
+        Entry {
+            doc: "/// The Coriolis matrix C(q, qd) of the Christoffel symbols (Mdot − 2C skew-symmetric).",
+            name: "coriolis",
+            params: qqd,
+            args: "q, qd",
+            ret: "[[f64; DOF]; DOF]",
+        },
+        Entry {
+            doc: "/// The velocity terms V(q, qd) = C(q, qd) qd.",
+            name: "velocity_terms",
+            params: qqd,
+            args: "q, qd",
+            ret: "[f64; DOF]",
+        },
+        Entry {
+            doc: "/// The gravity torques G(q).",
+            name: "gravity",
+            params: q,
+            args: "q",
+            ret: "[f64; DOF]",
+        },
+        Entry {
+            doc: "/// The joint torques (N m) and forces (N): tau = M qdd + V + G.",
+            name: "tau",
+            params: "q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]",
+            args: "q, qd, qdd",
+            ret: "[f64; DOF]",
+        },
+    ];
+    s.push_str(&assemble(&f, &entries, target));
+    s
+}
+
+/// How a generated module's functions are compiled.
+///
+/// The module is scalar code, so by default the compiler may use only the target's baseline:
+/// on x86-64, SSE2's two-operand instructions (a register copy before most operations) and
+/// no fused multiply–add, while rpr-dyn's numeric algorithms run an AVX2 + FMA build chosen
+/// at run time (through `pulp`). The module has no dependencies, so it carries that choice
+/// itself.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CodeTarget {
+    /// On x86-64, each public function runs an AVX2 + FMA build of itself when the CPU has
+    /// both (the standard library's `is_x86_feature_detected!`, cached after the first
+    /// call; constant when the crate is compiled with them enabled): three-operand VEX
+    /// instructions, and each `a·b + c` of the Newton–Euler form one fused multiply–add
+    /// (one rounding, so the results differ from the baseline build's, `portable::`, in the
+    /// last bits). The module's only `unsafe`, the call of a `#[target_feature]` function
+    /// after that check, is in its private `avx` module, under `#![allow(unsafe_code)]`.
+    /// Other targets, and x86-64 CPUs without AVX2 or FMA, run the baseline build.
+    #[default]
+    Dispatch,
+    /// The baseline build only, no `unsafe` (for a crate under `#![forbid(unsafe_code)]`).
+    Portable,
+}
+
+impl CodeTarget {
+    /// The `rpr derive` flag that selects it (`""` for the default).
+    pub fn flag(self) -> &'static str {
+        match self {
+            CodeTarget::Dispatch => "",
+            CodeTarget::Portable => " --portable",
+        }
+    }
+
+    /// The module doc lines that say how the module is built.
+    pub fn doc(self) -> &'static str {
+        match self {
+            CodeTarget::Dispatch => {
+                "//! On x86-64 CPUs with AVX2 and FMA each function runs a build of itself with both enabled,\n\
+                 //! where `mad(a, b, c)` = a*b + c is one fused multiply-add (one rounding; `portable::` holds\n\
+                 //! the baseline build, two roundings). Its one `unsafe`, the call after the CPU check, is in\n\
+                 //! `mod avx` (`rpr derive --portable`: none).\n"
+            }
+            CodeTarget::Portable => "//! The baseline target's build only (no `unsafe`).\n",
+        }
+    }
+}
+
+/// The target features of the accelerated build (see [`CodeTarget::Dispatch`]).
+pub const AVX_FEATURES: &str = "avx2,fma";
+
+/// A public function of a generated module: the `pub fn` of the same name in `forms`
+/// (see `assemble`).
+pub(crate) struct Entry<'a> {
+    /// Its doc lines, each starting `///`.
+    pub doc: &'a str,
+    /// Its name.
+    pub name: &'a str,
+    /// Its parameter list.
+    pub params: &'a str,
+    /// The same parameters as call arguments.
+    pub args: &'a str,
+    /// Its return type.
+    pub ret: &'a str,
+}
+
+/// A generated module after its header: `macro_rules! forms` holding `forms` (the functions'
+/// bodies, `#[inline(always)] pub fn`, and the `sin_cos`, `sign` they call, with `a·b + c`
+/// written `mad(a, b, c)` where it may be fused), the module `plain` (`mad` in two
+/// roundings) and, for [`CodeTarget::Dispatch`] on x86-64, `fused` (`mad` one fused
+/// multiply–add) each expanding `forms!()` once, then the public functions over them
+/// ([`Entry`]): for `Dispatch`, the AVX2 + FMA build of `fused` when the CPU has both, else
+/// `plain`'s, and `portable::` always `plain`'s.
+pub(crate) fn assemble(forms: &str, entries: &[Entry<'_>], target: CodeTarget) -> String {
+    let dispatch = target == CodeTarget::Dispatch;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "\n/// The functions' bodies, expanded once per build: `mad(a, b, c)` is the build's a*b + c."
+    );
+    let _ = writeln!(s, "macro_rules! forms {{\n    () => {{");
+    for line in forms.lines() {
+        if line.is_empty() {
+            s.push('\n');
+        } else {
+            let _ = writeln!(s, "        {line}");
+        }
+    }
+    let _ = writeln!(s, "    }};\n}}");
+    let build = |s: &mut String, name: &str, doc: &str, cfg: &str, body: &str| {
+        let _ = writeln!(
+            s,
+            "\n/// {doc}\n{cfg}mod {name} {{\n    use super::*;\n\n    \
+             /// a*b + c.\n    #[inline(always)]\n    fn mad(a: f64, b: f64, c: f64) -> f64 {{\n        {body}\n    }}\n\n    \
+             forms!();\n}}"
+        );
+    };
+    build(&mut s, "plain", "The baseline build: a*b + c in two roundings.", "", "a * b + c");
+    if dispatch {
+        build(
+            &mut s,
+            "fused",
+            "The build `avx` compiles with AVX2 + FMA: a*b + c in one rounding (one instruction there).",
+            "#[cfg(target_arch = \"x86_64\")]\n",
+            "a.mul_add(b, c)",
+        );
+    }
+    for e in entries {
+        let _ = writeln!(s, "\n{}\npub fn {}({}) -> {} {{", e.doc, e.name, e.params, e.ret);
+        if dispatch {
+            let _ = writeln!(
+                s,
+                "    #[cfg(target_arch = \"x86_64\")]\n    if let Some(out) = avx::{}({}) {{\n        return out;\n    }}",
+                e.name, e.args
+            );
+        }
+        let _ = writeln!(s, "    plain::{}({})\n}}", e.name, e.args);
+    }
+    if !dispatch {
+        return s;
+    }
+    let _ = writeln!(
+        s,
+        "\n/// Each function's baseline build, which the functions above run on CPUs without AVX2 and FMA\n\
+         /// (and off x86-64): a*b + c in two roundings, so the results differ from the fused build's in\n\
+         /// the last bits.\n\
+         pub mod portable {{\n    use super::*;"
+    );
+    for e in entries {
+        let _ = writeln!(
+            s,
+            "\n    /// [`super::{0}`], the baseline build.\n    pub fn {0}({1}) -> {2} {{\n        plain::{0}({3})\n    }}",
+            e.name, e.params, e.ret, e.args
+        );
+    }
+    let _ = writeln!(s, "}}");
+    let _ = writeln!(
+        s,
+        "\n/// The AVX2 + FMA build of each function (x86-64), which the public functions run when the CPU\n\
+         /// has both.\n\
+         #[cfg(target_arch = \"x86_64\")]\n\
+         mod avx {{\n    #![allow(unsafe_code)]\n    use super::*;"
+    );
+    let detected: Vec<String> =
+        AVX_FEATURES.split(',').map(|f| format!("std::arch::is_x86_feature_detected!(\"{f}\")")).collect();
+    let detected = detected.join(" && ");
+    for e in entries {
+        let _ = writeln!(
+            s,
+            "\n    /// `Some(fused::{0}(..))` compiled with AVX2 + FMA when the CPU has both, else `None`.\n    \
+             #[inline(always)]\n    pub fn {0}({1}) -> Option<{2}> {{\n        \
+             #[target_feature(enable = \"{AVX_FEATURES}\")]\n        \
+             unsafe fn build({1}) -> {2} {{\n            fused::{0}({3})\n        }}\n        \
+             if {detected} {{\n            \
+             // SAFETY: `build` needs the CPU to have its target features, checked just above.\n            \
+             Some(unsafe {{ build({3}) }})\n        }} else {{\n            None\n        }}\n    }}",
+            e.name, e.params, e.ret, e.args
+        );
+    }
+    let _ = writeln!(s, "}}");
     s
 }
 
@@ -256,12 +481,13 @@ fn sign(x: f64) -> f64 {
 }
 
 /// The module's doc lines, lint allowances, `DOF` and the parameter `const`s.
-fn module_header(d: &Derivation) -> String {
+fn module_header(d: &Derivation, target: CodeTarget) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "//! The equations of motion of {:?}, generated by `rpr derive --format rust`.",
-        d.robot.name
+        "//! The equations of motion of {:?}, generated by `rpr derive --format rust{}`.",
+        d.robot.name,
+        target.flag()
     );
     let _ = writeln!(s, "//!");
     let _ = writeln!(
@@ -277,6 +503,7 @@ fn module_header(d: &Derivation) -> String {
         );
     }
     let _ = writeln!(s, "//! Self-contained: no dependencies. Regenerate rather than edit.");
+    s.push_str(target.doc());
     // dead_code: not every parameter enters the equations (a Puma 560's base height d1 does
     // not), and a binary that includes the module as `mod eom;` would warn on its const.
     let _ = writeln!(
@@ -321,7 +548,10 @@ fn vec_value(prefix: &str, n: usize) -> String {
 /// crate: `k = round(x·2/π)`, `r = x − k·π/2` in two parts, near-minimax polynomials of
 /// degree 13 (sin) and 14 (cos) in `r`, the quadrant chosen with bit masks (no branch).
 /// Within 4e-16 of the standard library's for |x| ≤ 2^19; beyond (and for NaN, ±inf) it
-/// calls the standard library's. The tests hold it bit-equal to rpr-dh's.
+/// calls the standard library's. Its `a·b + c` are calls of the enclosing build's
+/// `mad(a, b, c)` (the module's `macro_rules! forms` is expanded in `mod plain` and `mod
+/// fused`). The tests hold it bit-equal to rpr-dh's: to [`rpr_dh::trig::sin_cos`] with
+/// `mad` in two roundings, to [`rpr_dh::trig::kernel::sin_cos_fused`] with `mad` fused.
 pub fn sin_cos_source() -> String {
     use std::f64::consts::FRAC_PI_2;
     let p1 = f64::from_bits(FRAC_PI_2.to_bits() & !((1u64 << 28) - 1));
@@ -342,23 +572,24 @@ pub fn sin_cos_source() -> String {
     s
 }
 
-/// The kernel after its constants (the polynomial coefficients are rpr-dh's).
+/// The kernel after its constants (the polynomial coefficients are rpr-dh's), its products
+/// and sums as `rpr_dh::trig::kernel::sin_cos_kernel`'s `mad`s.
 const SIN_COS_BODY: &str =
     "    const S: [f64; 6] = [-0.16666666666666666, 0.008333333333330948, -0.0001984126983675712,
         2.755731610179909e-6, -2.5051131688000297e-8, 1.5918117983848815e-10];
     const C: [f64; 6] = [0.041666666666666664, -0.0013888888888887398, 2.4801587298764778e-5,
         -2.7557317271258515e-7, 2.0876146170183976e-9, -1.1382625349447592e-11];
-    let kt = x * std::f64::consts::FRAC_2_PI + MAGIC;
+    let kt = mad(x, std::f64::consts::FRAC_2_PI, MAGIC);
     let quadrant = kt.to_bits();
     let k = kt - MAGIC;
-    let r = -k * P23 + (-k * P1 + x);
+    let r = mad(-k, P23, mad(-k, P1, x));
     let z = r * r;
     let z2 = z * z;
     let z4 = z2 * z2;
-    let ps = z4 * (z * S[5] + S[4]) + (z2 * (z * S[3] + S[2]) + (z * S[1] + S[0]));
-    let pc = z4 * (z * C[5] + C[4]) + (z2 * (z * C[3] + C[2]) + (z * C[1] + C[0]));
-    let s = (r * z) * ps + r;
-    let c = z2 * pc + (-0.5 * z + 1.0);
+    let ps = mad(z4, mad(z, S[5], S[4]), mad(z2, mad(z, S[3], S[2]), mad(z, S[1], S[0])));
+    let pc = mad(z4, mad(z, C[5], C[4]), mad(z2, mad(z, C[3], C[2]), mad(z, C[1], C[0])));
+    let s = mad(r * z, ps, r);
+    let c = mad(z2, pc, mad(-0.5, z, 1.0));
     // quadrant 0: (s, c), 1: (c, -s), 2: (-s, -c), 3: (-c, s)
     let swap = 0u64.wrapping_sub(quadrant & 1);
     let (sb, cb) = (s.to_bits(), c.to_bits());
@@ -387,21 +618,34 @@ pub struct OpCounts {
 /// as written, though the compiler folds them, so the counts are an upper bound.
 pub fn op_counts(module: &str) -> Vec<(String, OpCounts)> {
     let mut out = Vec::new();
-    let mut current: Option<(String, OpCounts)> = None;
+    let mut current: Option<(String, OpCounts, String)> = None;
+    // the bodies are in `macro_rules! forms` (see `assemble`), once
+    let mut in_forms = false;
     for line in module.lines() {
-        if let Some(rest) = line.strip_prefix("pub fn ") {
-            let name = rest.split('(').next().unwrap_or("").to_string();
-            current = Some((name, OpCounts::default()));
+        if line.starts_with("macro_rules! forms") {
+            in_forms = true;
+            continue;
+        }
+        if !in_forms {
             continue;
         }
         if line == "}" {
-            if let Some(c) = current.take() {
-                out.push(c);
+            break;
+        }
+        let body = line.trim();
+        if let Some(rest) = body.strip_prefix("pub fn ") {
+            let name = rest.split('(').next().unwrap_or("").to_string();
+            let end = format!("{}}}", &line[..line.len() - line.trim_start().len()]);
+            current = Some((name, OpCounts::default(), end));
+            continue;
+        }
+        if current.as_ref().is_some_and(|(_, _, end)| line == end) {
+            if let Some((name, c, _)) = current.take() {
+                out.push((name, c));
             }
             continue;
         }
-        let Some((_, c)) = current.as_mut() else { continue };
-        let body = line.trim();
+        let Some((_, c, _)) = current.as_mut() else { continue };
         if body.contains("= sin_cos(q[") {
             c.trig += 1;
             continue;

@@ -39,6 +39,7 @@ use std::fmt::Write as _;
 
 use rpr_dh::JointKind;
 
+use crate::codegen::{CodeTarget, Entry, assemble};
 use crate::coef::Coef;
 use crate::model::{SymRobot, SymTransform};
 use crate::poly::{Poly, Var};
@@ -1117,6 +1118,36 @@ impl NeForm {
         s
     }
 
+    /// `l` as Rust with each product that is added to a sum written `mad(a, b, sum)` (the
+    /// generated module's `a·b + c`, fused in its AVX2 + FMA build): the terms that are one
+    /// factor or a constant first, then each product of `a` (the coefficient and all
+    /// factors but the last) and `b` (the last factor) accumulated by one `mad`. With no such
+    /// leading term the first product is an ordinary product.
+    pub fn rust_text(&self, l: &Lin) -> String {
+        if l.terms.len() < 2 {
+            return self.text(l, NeStyle::Rust);
+        }
+        let product = |t: &Term| !(t.factors.is_empty() || (t.factors.len() == 1 && t.coef.abs().is_one()));
+        let mut order: Vec<&Term> = l.terms.iter().filter(|t| !product(t)).collect();
+        order.extend(l.terms.iter().filter(|t| product(t)));
+        let one = |t: &Term| self.text(&Lin { terms: vec![t.clone()] }, NeStyle::Rust);
+        let mut acc = one(order[0]);
+        for t in &order[1..] {
+            if !product(t) {
+                let text = one(t);
+                match text.strip_prefix('-') {
+                    Some(rest) => acc = format!("{acc} - {rest}"),
+                    None => acc = format!("{acc} + {text}"),
+                }
+                continue;
+            }
+            let (last, rest) = t.factors.split_last().expect("a product has a factor");
+            let a = one(&Term { coef: t.coef, factors: rest.to_vec() });
+            acc = format!("mad({a}, {}, {acc})", self.sym_text(*last, NeStyle::Rust));
+        }
+        acc
+    }
+
     /// The name of intermediate `k` in `style`.
     pub fn name_text(&self, k: usize, style: NeStyle) -> String {
         self.sym_text(Sym::Tmp(k as u32), style)
@@ -1206,12 +1237,19 @@ fn latex_tmp(name: &str) -> String {
 /// (`qd = qdd = 0`), `velocity_terms` (`C qd`: `qdd = 0`, `g = 0`), `mass_matrix`
 /// (column `j` is the form with `qd = 0`, `g = 0`, `qdd = e_j`, trig computed once) and
 /// `coriolis` (the Christoffel `C`, column `j` from `velocity_terms` by polarisation, see
-/// `WRAPPERS`). The joints' drive terms as rpr-dyn includes them ([`Inputs::drive`]): `tau`
-/// has the armature and friction, `mass_matrix` the armature, the others neither. Parameter-only intermediates are `const`s (folded by the compiler); the
-/// module carries its own `sin_cos` ([`crate::codegen::sin_cos_source`]).
+/// `BODIES`), each with the AVX build of [`CodeTarget::Dispatch`]. The joints' drive terms
+/// as rpr-dyn includes them ([`Inputs::drive`]): `tau` has the armature and friction,
+/// `mass_matrix` the armature, the others neither. Parameter-only intermediates are
+/// `const`s (folded by the compiler); the module carries its own `sin_cos`
+/// ([`crate::codegen::sin_cos_source`]).
 pub fn rust_module(robot: &SymRobot) -> String {
-    let mut s = module_header(robot);
-    // Each function has its own module so that the names of its intermediates are private.
+    rust_module_for(robot, CodeTarget::Dispatch)
+}
+
+/// [`rust_module`] for `target`.
+pub fn rust_module_for(robot: &SymRobot, target: CodeTarget) -> String {
+    let mut s = module_header(robot, target);
+    // Each form has its own module so that the names of its intermediates are private.
     let drive = robot.has_drive_terms();
     let (tau_doc, inertial_doc) = if drive {
         (
@@ -1254,62 +1292,93 @@ pub fn rust_module(robot: &SymRobot) -> String {
             inertial_doc,
         ),
     ];
+    // the forms, their public bodies, sin_cos and sign: expanded once per build (`assemble`)
+    let mut f = String::new();
     for (name, inputs, sig, trig_from_array, doc) in forms {
         let form = NeForm::new(robot, inputs, false);
-        let _ = writeln!(s, "\nmod ne_{name} {{\n    use super::*;");
+        let _ = writeln!(f, "mod ne_{name} {{\n    use super::*;");
         for (k, e) in form.exprs.iter().enumerate() {
             if form.param_only[k] {
-                let _ = writeln!(s, "    const {}: f64 = {};", form.names[k], form.text(e, NeStyle::Rust));
+                let _ = writeln!(f, "    const {}: f64 = {};", form.names[k], form.text(e, NeStyle::Rust));
             }
         }
-        let _ = writeln!(s, "    {doc}\n    {sig} {{");
+        let _ = writeln!(f, "    {doc}\n    #[inline(always)]\n    {sig} {{");
         for j in form.trig_joints() {
             if trig_from_array {
-                let _ = writeln!(s, "        let (s{0}, c{0}) = sc[{j}];", j + 1);
+                let _ = writeln!(f, "        let (s{0}, c{0}) = sc[{j}];", j + 1);
             } else {
-                let _ = writeln!(s, "        let (s{0}, c{0}) = sin_cos(q[{j}]);", j + 1);
+                let _ = writeln!(f, "        let (s{0}, c{0}) = sin_cos(q[{j}]);", j + 1);
             }
         }
         for (k, e) in form.exprs.iter().enumerate() {
             if !form.param_only[k] {
-                let _ = writeln!(s, "        let {} = {};", form.names[k], form.text(e, NeStyle::Rust));
+                let _ = writeln!(f, "        let {} = {};", form.names[k], form.rust_text(e));
             }
         }
-        let outs: Vec<String> = form.tau.iter().map(|t| form.text(t, NeStyle::Rust)).collect();
-        let _ = writeln!(s, "        [{}]", outs.join(", "));
-        let _ = writeln!(s, "    }}\n}}");
+        let outs: Vec<String> = form.tau.iter().map(|t| form.rust_text(t)).collect();
+        let _ = writeln!(f, "        [{}]", outs.join(", "));
+        let _ = writeln!(f, "    }}\n}}\n");
     }
-    if drive {
-        s.push_str(
-            &WRAPPERS
-                .replace(
-                    "/// tau = M(q) qdd + C(q, qd) qd + G(q), by the Newton–Euler form.",
-                    "/// tau = (M(q) + Ia) qdd + C(q, qd) qd + G(q) + fv qd + fc sign(qd), by the Newton–Euler form.",
-                )
-                .replace(
-                    "/// M(q), column j = the form with qd = 0, g = 0, qdd = e_j (one sin_cos per joint).",
-                    "/// M(q) + Ia (the armature on the diagonal, as rpr_dyn's crba), column j = the form with\n/// qd = 0, g = 0, qdd = e_j (one sin_cos per joint).",
-                ),
-        );
-    } else {
-        s.push_str(WRAPPERS);
-    }
-    s.push_str(&crate::codegen::sin_cos_source());
+    f.push_str(BODIES);
+    f.push_str(&crate::codegen::sin_cos_source());
     if robot.has_coulomb() {
-        s.push_str(crate::codegen::sign_source());
+        f.push_str(crate::codegen::sign_source());
     }
+    let (tau_doc, m_doc) = if drive {
+        (
+            "/// tau = (M(q) + Ia) qdd + C(q, qd) qd + G(q) + fv qd + fc sign(qd), by the Newton–Euler form.",
+            "/// M(q) + Ia (the armature on the diagonal, as rpr_dyn's crba), column j = the form with\n/// qd = 0, g = 0, qdd = e_j (one sin_cos per joint).",
+        )
+    } else {
+        (
+            "/// tau = M(q) qdd + C(q, qd) qd + G(q), by the Newton–Euler form.",
+            "/// M(q), column j = the form with qd = 0, g = 0, qdd = e_j (one sin_cos per joint).",
+        )
+    };
+    let q = "q: &[f64; DOF]";
+    let qqd = "q: &[f64; DOF], qd: &[f64; DOF]";
+    let entries = [
+        Entry {
+            doc: tau_doc,
+            name: "tau",
+            params: "q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]",
+            args: "q, qd, qdd",
+            ret: "[f64; DOF]",
+        },
+        Entry { doc: "/// G(q).", name: "gravity", params: q, args: "q", ret: "[f64; DOF]" },
+        Entry {
+            doc: "/// C(q, qd) qd.",
+            name: "velocity_terms",
+            params: qqd,
+            args: "q, qd",
+            ret: "[f64; DOF]",
+        },
+        Entry { doc: m_doc, name: "mass_matrix", params: q, args: "q", ret: "[[f64; DOF]; DOF]" },
+        Entry {
+            doc: "/// C(q, qd), the Coriolis matrix of the Christoffel symbols (C qd = V, Mdot - 2C skew):\n\
+                  /// column j = (V(qd + h e_j) - V(qd - h e_j)) / (4 h), h = max(1, |qd|), since V is the\n\
+                  /// quadratic form of the symmetric Christoffel symbols (polarisation).",
+            name: "coriolis",
+            params: qqd,
+            args: "q, qd",
+            ret: "[[f64; DOF]; DOF]",
+        },
+    ];
+    s.push_str(&assemble(&f, &entries, target));
     s
 }
 
 /// The module's doc lines, lint allowances, `DOF` and the parameter `const`s.
-fn module_header(robot: &SymRobot) -> String {
+fn module_header(robot: &SymRobot, target: CodeTarget) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "//! The inverse dynamics of {:?} in the customised Newton–Euler form, generated by `rpr derive --form newton-euler --format rust`.",
-        robot.name
+        "//! The inverse dynamics of {:?} in the customised Newton–Euler form, generated by `rpr derive --form newton-euler --format rust{}`.",
+        robot.name,
+        target.flag()
     );
     let _ = writeln!(s, "//! Self-contained: no dependencies. Regenerate rather than edit.");
+    s.push_str(target.doc());
     let _ = writeln!(
         s,
         "#![allow(clippy::all, clippy::pedantic, unused_variables, unused_parens, non_snake_case, non_upper_case_globals, dead_code)]\n"
@@ -1324,25 +1393,26 @@ fn module_header(robot: &SymRobot) -> String {
     s
 }
 
-/// The public functions of [`rust_module`] over its per-form modules.
+/// The bodies of [`rust_module`]'s public functions over its per-form modules (inlined
+/// into each build, with the forms).
 ///
 /// `coriolis`: V(q, qd) = Γ(qd, qd) is a quadratic form in qd with Γ the Christoffel
 /// symbols of the first kind (symmetric in their last two indices), and the Christoffel
 /// Coriolis matrix is C(q, qd) y = Γ(qd, y). Polarisation gives its column j exactly (but
 /// for rounding) from two evaluations of V: C e_j = (V(qd + h e_j) − V(qd − h e_j)) / (4h),
 /// any h ≠ 0; h = max(1, |qd|∞) keeps the two on the scale of qd.
-const WRAPPERS: &str = "
-/// tau = M(q) qdd + C(q, qd) qd + G(q), by the Newton–Euler form.
+const BODIES: &str = "#[inline(always)]
 pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF] {
     ne_tau::tau(q, qd, qdd)
 }
 
-/// G(q).
+#[inline(always)]
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
     ne_gravity::gravity(q)
 }
 
 /// (sin, cos) of each joint variable (used by the revolute joints' rotations only).
+#[inline(always)]
 fn trig(q: &[f64; DOF]) -> [(f64, f64); DOF] {
     let mut sc = [(0.0, 1.0); DOF];
     for j in 0..DOF {
@@ -1351,12 +1421,12 @@ fn trig(q: &[f64; DOF]) -> [(f64, f64); DOF] {
     sc
 }
 
-/// C(q, qd) qd.
+#[inline(always)]
 pub fn velocity_terms(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     ne_velocity_terms::velocity_terms(q, &trig(q), qd)
 }
 
-/// M(q), column j = the form with qd = 0, g = 0, qdd = e_j (one sin_cos per joint).
+#[inline(always)]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let sc = trig(q);
     let mut m = [[0.0; DOF]; DOF];
@@ -1371,9 +1441,8 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     m
 }
 
-/// C(q, qd), the Coriolis matrix of the Christoffel symbols (C qd = V, Mdot - 2C skew):
-/// column j = (V(qd + h e_j) - V(qd - h e_j)) / (4 h), h = max(1, |qd|), since V is the
-/// quadratic form of the symmetric Christoffel symbols (polarisation).
+/// Column j = (V(qd + h e_j) - V(qd - h e_j)) / (4 h), h = max(1, |qd|) (polarisation).
+#[inline(always)]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let sc = trig(q);
     let h = qd.iter().fold(1.0f64, |a, v| a.max(v.abs()));

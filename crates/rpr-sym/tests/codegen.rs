@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{array_literal, run_generated};
+use common::{array_literal, compiles, run_generated};
 use rpr_dh::Robot;
 
 fn states(n: usize) -> Vec<[Vec<f64>; 3]> {
@@ -29,16 +29,19 @@ fn compile_and_check(robot: &Robot, text: &str, file: &str, tag: &str) {
     let n = robot.dof();
     let mut body = String::new();
     for [q, qd, qdd] in states(n) {
-        body.push_str(&format!(
-            "    {{ let q = {}; let qd = {}; let qdd = {};\n      let m = eom::mass_matrix(&q); let c = eom::coriolis(&q, &qd); let g = eom::gravity(&q); let t = eom::tau(&q, &qd, &qdd); let v = eom::velocity_terms(&q, &qd);\n      println!(\"{{:?}}|{{:?}}|{{:?}}|{{:?}}|{{:?}}\", m, c, g, t, v); }}\n",
-            array_literal(&q),
-            array_literal(&qd),
-            array_literal(&qdd)
-        ));
+        for build in ["eom", "eom::portable"] {
+            body.push_str(&format!(
+                "    {{ let q = {}; let qd = {}; let qdd = {};\n      let m = {build}::mass_matrix(&q); let c = {build}::coriolis(&q, &qd); let g = {build}::gravity(&q); let t = {build}::tau(&q, &qd, &qdd); let v = {build}::velocity_terms(&q, &qd);\n      println!(\"{{:?}}|{{:?}}|{{:?}}|{{:?}}|{{:?}}\", m, c, g, t, v); }}\n",
+                array_literal(&q),
+                array_literal(&qd),
+                array_literal(&qdd)
+            ));
+        }
     }
     let lines = run_generated(&format!("codegen-{tag}"), &module, &body);
-    assert_eq!(lines.len(), states(n).len());
-    for (parts, [q, qd, qdd]) in lines.iter().zip(states(n)) {
+    assert_eq!(lines.len(), 2 * states(n).len());
+    let twice = states(n).into_iter().flat_map(|s| [s.clone(), s]);
+    for (parts, [q, qd, qdd]) in lines.iter().zip(twice) {
         let m = rpr_dyn::crba_alloc(robot, &q).unwrap();
         let c = rpr_dyn::coriolis_matrix_alloc(robot, &q, &qd).unwrap();
         let g = rpr_dyn::gravity_alloc(robot, &q).unwrap();
@@ -117,6 +120,23 @@ fn operation_counts_of_the_report_arm() {
     assert!(get("gravity").add >= 4);
 }
 
+/// `--portable` modules have no `unsafe`: they compile under `#![forbid(unsafe_code)]`,
+/// which the default module, with its AVX2 + FMA build, does not.
+#[test]
+fn portable_module_has_no_unsafe() {
+    let spec = rpr_sym::SymbolSpec::from_robot_toml(rpr_dh::REPORT_ARM_TOML, "rpr.toml").unwrap();
+    let d = rpr_sym::Derivation::new(&Robot::report_arm(), spec.as_ref(), "rpr.toml").unwrap();
+    let portable = rpr_sym::codegen::rust_module_for(&d, rpr_sym::codegen::CodeTarget::Portable);
+    let default = rpr_sym::codegen::rust_module(&d);
+    assert!(
+        !portable.contains("unsafe {") && !portable.contains("unsafe fn") && default.contains("unsafe {")
+    );
+    assert!(compiles("portable", &format!("#![forbid(unsafe_code)]\n{portable}")));
+    assert!(!compiles("forbid", &format!("#![forbid(unsafe_code)]\n{default}")));
+    // the same bodies, so the same operation counts
+    assert_eq!(rpr_sym::codegen::op_counts(&portable), rpr_sym::codegen::op_counts(&default));
+}
+
 /// Symbols that would collide as Rust names (`m1`/`M1`, `dof`/`DOF`) get distinct consts,
 /// and the module still compiles and agrees with rpr-dyn.
 #[test]
@@ -140,11 +160,15 @@ fn colliding_symbol_names_get_distinct_consts() {
 
 /// The `sin_cos` every generated module carries gives the same bits as rpr-dh's (the one
 /// rpr-dyn uses), inside its range and beyond it (where both hand over to the standard
-/// library).
+/// library): with the baseline build's `mad` (two roundings) `rpr_dh::trig::sin_cos`'s,
+/// with the fused build's `rpr_dh::trig::kernel::sin_cos_fused`'s.
 #[test]
 fn generated_sin_cos_is_rpr_dh_s() {
-    let module =
-        format!("{}\npub fn sc(x: f64) -> (f64, f64) {{ sin_cos(x) }}\n", rpr_sym::codegen::sin_cos_source());
+    let source = rpr_sym::codegen::sin_cos_source();
+    let module = format!(
+        "pub mod plain {{\n    fn mad(a: f64, b: f64, c: f64) -> f64 {{ a * b + c }}\n    {source}\n    pub fn sc(x: f64) -> (f64, f64) {{ sin_cos(x) }}\n}}\n\
+         pub mod fused {{\n    fn mad(a: f64, b: f64, c: f64) -> f64 {{ a.mul_add(b, c) }}\n    {source}\n    pub fn sc(x: f64) -> (f64, f64) {{ sin_cos(x) }}\n}}\n"
+    );
     let mut xs: Vec<f64> = (0..400).map(|k| (k as f64 * 0.7371).sin() * 10f64.powi(k % 7 - 1)).collect();
     xs.extend([
         0.0,
@@ -156,13 +180,26 @@ fn generated_sin_cos_is_rpr_dh_s() {
         6e5,
         -1e12,
     ]);
-    let body: String = xs.iter().map(|x| format!("    println!(\"{{:?}}\", eom::sc({x:?}));\n")).collect();
+    let body: String = xs
+        .iter()
+        .map(|x| format!("    println!(\"{{:?}}|{{:?}}\", eom::plain::sc({x:?}), eom::fused::sc({x:?}));\n"))
+        .collect();
     let lines = run_generated("sin-cos", &module, &body);
     assert_eq!(lines.len(), xs.len());
+    let mut differ = 0;
     for (x, line) in xs.iter().zip(&lines) {
         let (s, c) = rpr_dh::trig::sin_cos(*x);
         assert_eq!((line[0][0].to_bits(), line[0][1].to_bits()), (s.to_bits(), c.to_bits()), "x = {x:e}");
+        let (s, c) = rpr_dh::trig::kernel::sin_cos_fused(*x);
+        assert_eq!(
+            (line[1][0].to_bits(), line[1][1].to_bits()),
+            (s.to_bits(), c.to_bits()),
+            "fused, x = {x:e}"
+        );
+        differ += usize::from(line[0] != line[1]);
     }
+    // the two builds are different arithmetic (else the fused one is not fused)
+    assert!(differ > 0);
 }
 
 /// Perfect squares print as a textbook prints them: the Puma 560's M22 holds

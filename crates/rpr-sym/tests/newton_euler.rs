@@ -163,27 +163,35 @@ fn check_coriolis(robot: &Robot, model: &SymRobot, q: &[f64], qd: &[f64]) {
 }
 
 /// The generated module compiled with rustc: tau, gravity, velocity terms, M and the
-/// Christoffel C equal rpr-dyn's.
+/// Christoffel C equal rpr-dyn's, from the functions (the AVX2 + FMA build on this machine's
+/// CPU when it has both) and from `portable::` (the baseline build).
 fn compile_and_check(robot: &Robot, model: &SymRobot, tag: &str) {
     let module = rpr_sym::ne::rust_module(model);
     let n = robot.dof();
     let mut body = String::new();
     for [q, qd, qdd] in states_with_rests(n) {
         body.push_str(&format!(
-            "    {{ let q = {}; let qd = {}; let qdd = {};\n      println!(\"{{:?}}|{{:?}}|{{:?}}|{{:?}}|{{:?}}\", eom::tau(&q, &qd, &qdd), eom::gravity(&q), eom::velocity_terms(&q, &qd), eom::mass_matrix(&q), eom::coriolis(&q, &qd)); }}\n",
+            "    {{ let q = {}; let qd = {}; let qdd = {};\n      println!(\"{{:?}}|{{:?}}|{{:?}}|{{:?}}|{{:?}}\", eom::tau(&q, &qd, &qdd), eom::gravity(&q), eom::velocity_terms(&q, &qd), eom::mass_matrix(&q), eom::coriolis(&q, &qd));\n      println!(\"{{:?}}|{{:?}}|{{:?}}|{{:?}}|{{:?}}\", eom::portable::tau(&q, &qd, &qdd), eom::portable::gravity(&q), eom::portable::velocity_terms(&q, &qd), eom::portable::mass_matrix(&q), eom::portable::coriolis(&q, &qd)); }}\n",
             array_literal(&q),
             array_literal(&qd),
             array_literal(&qdd)
         ));
     }
     let lines = run_generated(&format!("ne-{tag}"), &module, &body);
-    assert_eq!(lines.len(), 4);
-    for (parts, [q, qd, qdd]) in lines.iter().zip(states_with_rests(n)) {
-        let t = rpr_dyn::rnea_alloc(robot, &q, &qd, &qdd).unwrap();
-        let g = rpr_dyn::gravity_alloc(robot, &q).unwrap();
-        let v = rpr_dyn::velocity_terms_alloc(robot, &q, &qd).unwrap();
-        let m = rpr_dyn::crba_alloc(robot, &q).unwrap();
-        let c = rpr_dyn::coriolis_matrix_alloc(robot, &q, &qd).unwrap();
+    assert_eq!(lines.len(), 8);
+    // on a CPU with AVX2 and FMA the functions run the fused build: other roundings
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        assert!(lines.chunks(2).any(|p| p[0] != p[1]), "{tag}: the AVX2 + FMA build is not used");
+    }
+    for (k, parts) in lines.iter().enumerate() {
+        let [q, qd, qdd] = &states_with_rests(n)[k / 2];
+        let tag = format!("{tag}{}", if k % 2 == 1 { " (portable)" } else { "" });
+        let t = rpr_dyn::rnea_alloc(robot, q, qd, qdd).unwrap();
+        let g = rpr_dyn::gravity_alloc(robot, q).unwrap();
+        let v = rpr_dyn::velocity_terms_alloc(robot, q, qd).unwrap();
+        let m = rpr_dyn::crba_alloc(robot, q).unwrap();
+        let c = rpr_dyn::coriolis_matrix_alloc(robot, q, qd).unwrap();
         let ts = t.iter().fold(0.0f64, |a, x| a.max(x.abs()));
         for i in 0..n {
             assert!(close(parts[0][i], t[i], ts), "{tag} tau{i}: {} vs {}", parts[0][i], t[i]);
@@ -195,6 +203,35 @@ fn compile_and_check(robot: &Robot, model: &SymRobot, tag: &str) {
                 assert!(close(cij, c[(i, j)], c.abs().max()), "{tag} C{i}{j}: {cij} vs {}", c[(i, j)]);
             }
         }
+    }
+}
+
+/// `--portable` modules have no `unsafe` (they compile under `#![forbid(unsafe_code)]`,
+/// which the default module, with its AVX2 + FMA build, does not) and agree with the
+/// default module's baseline build bit for bit.
+#[test]
+fn portable_modules_have_no_unsafe() {
+    let (robot, model) = config("ur5.toml");
+    let portable = rpr_sym::ne::rust_module_for(&model, rpr_sym::codegen::CodeTarget::Portable);
+    let default = rpr_sym::ne::rust_module(&model);
+    assert!(
+        !portable.contains("unsafe {") && !portable.contains("unsafe fn") && default.contains("unsafe {")
+    );
+    assert!(portable.contains("--portable`"));
+    assert!(!common::compiles("ne-forbid", &format!("#![forbid(unsafe_code)]\n{default}")));
+    let [q, qd, qdd] = states(robot.dof(), 1).pop().unwrap();
+    let call = format!(
+        "    let (q, qd, qdd) = ({}, {}, {});\n    println!(\"{{:?}}|{{:?}}\", eom::tau(&q, &qd, &qdd), eom::mass_matrix(&q));\n",
+        array_literal(&q),
+        array_literal(&qd),
+        array_literal(&qdd)
+    );
+    let ours = run_generated("ne-portable", &format!("#![forbid(unsafe_code)]\n{portable}"), &call);
+    let baseline = run_generated("ne-baseline", &default, &call.replace("eom::", "eom::portable::"));
+    assert_eq!(ours, baseline);
+    let t = rpr_dyn::rnea_alloc(&robot, &q, &qd, &qdd).unwrap();
+    for i in 0..robot.dof() {
+        assert!(close(ours[0][0][i], t[i], 1.0), "tau{i}");
     }
 }
 

@@ -14,6 +14,7 @@ use std::ffi::OsString;
 use std::fmt::Write as _;
 
 use rpr_dh::JointKind;
+use rpr_sym::codegen::CodeTarget;
 use rpr_sym::ne::{Inputs, NeForm, NeStyle};
 use rpr_sym::print::{Atom, Expr, Printer, Style, latex_name};
 use rpr_sym::{Derivation, Poly, SymRobot, SymbolSpec};
@@ -31,6 +32,7 @@ Examples:
   rpr derive --what M,G --format latex         a LaTeX snippet
   rpr derive --format json --numeric           every entry as a plain infix string, with the file's numbers
   rpr --robot configs/puma560.toml derive --format rust > puma.rs
+  rpr --robot configs/ur5.toml derive --format rust --portable > ur5.rs   no unsafe, no AVX2 + FMA build
 
 Formats (--format): markdown (default), latex, json, rust. --what: fk, J, M, C, V, G, tau.
 Parameter names come from the robot file's [symbols] table, else m1, a1, d1, cx1, Ixx1, ..., g, and
@@ -132,6 +134,12 @@ pub fn run(ctx: &mut Ctx<'_>, a: &DeriveArgs) -> Result<()> {
         }
     };
     let what = parse_what(&a.what)?;
+    if a.portable && (format != DeriveFormat::Rust || a.stats) {
+        return Err(CliError::BadArgument(
+            "--portable: only for the generated Rust (--format rust, without --stats)".into(),
+        ));
+    }
+    let target = if a.portable { CodeTarget::Portable } else { CodeTarget::Dispatch };
     let robot = &ctx.robot;
     let form = a.form.unwrap_or(if robot.dof() > AUTO_EXPAND_JOINTS {
         DeriveForm::NewtonEuler
@@ -162,7 +170,7 @@ pub fn run(ctx: &mut Ctx<'_>, a: &DeriveArgs) -> Result<()> {
     if form == DeriveForm::NewtonEuler {
         let model =
             SymRobot::new(robot, spec.as_ref(), &file).map_err(|e| CliError::BadArgument(e.to_string()))?;
-        let out = newton_euler(&model, what, format, a.numeric, a.stats);
+        let out = newton_euler(&model, what, format, a.numeric, a.stats, target);
         ctx.out.write_all(out.as_bytes()).map_err(CliError::output)?;
         return ctx.out.flush().map_err(CliError::output);
     }
@@ -188,7 +196,7 @@ pub fn run(ctx: &mut Ctx<'_>, a: &DeriveArgs) -> Result<()> {
         return ctx.out.flush().map_err(CliError::output);
     }
     let out = match format {
-        DeriveFormat::Rust => rpr_sym::codegen::rust_module(&d),
+        DeriveFormat::Rust => rpr_sym::codegen::rust_module_for(&d, target),
         DeriveFormat::Json => {
             let mut s = serde_json::to_string_pretty(&json_of(&d, what, a.numeric)).unwrap_or_default();
             s.push('\n');
@@ -628,7 +636,14 @@ fn ne_form(model: &SymRobot, build: NeBuild, numeric: bool) -> NeForm {
 }
 
 /// `rpr derive --form newton-euler`: the customised Newton–Euler form in `format`.
-fn newton_euler(model: &SymRobot, what: What, format: DeriveFormat, numeric: bool, stats: bool) -> String {
+fn newton_euler(
+    model: &SymRobot,
+    what: What,
+    format: DeriveFormat,
+    numeric: bool,
+    stats: bool,
+    target: CodeTarget,
+) -> String {
     if stats {
         return ne_stats(model, numeric);
     }
@@ -645,7 +660,7 @@ fn newton_euler(model: &SymRobot, what: What, format: DeriveFormat, numeric: boo
     let seqs = ne_sequences(What { tau: true, ..what }, model.has_drive_terms());
     let forms: Vec<NeForm> = seqs.iter().map(|s| ne_form(model, s.2, numeric)).collect();
     match format {
-        DeriveFormat::Rust => rpr_sym::ne::rust_module(model),
+        DeriveFormat::Rust => rpr_sym::ne::rust_module_for(model, target),
         DeriveFormat::Json => ne_json(model, &seqs, &forms, numeric, &note),
         DeriveFormat::Markdown => ne_math(model, &seqs, &forms, numeric, &note, true),
         DeriveFormat::Latex => ne_math(model, &seqs, &forms, numeric, &note, false),

@@ -2,6 +2,10 @@
 //!
 //! tau = M(q) qdd + C(q, qd) qd + G(q); joint variables in rad (revolute) and m (prismatic).
 //! Self-contained: no dependencies. Regenerate rather than edit.
+//! On x86-64 CPUs with AVX2 and FMA each function runs a build of itself with both enabled,
+//! where `mad(a, b, c)` = a*b + c is one fused multiply-add (one rounding; `portable::` holds
+//! the baseline build, two roundings). Its one `unsafe`, the call after the CPU check, is in
+//! `mod avx` (`rpr derive --portable`: none).
 #![allow(clippy::all, clippy::pedantic, unused_variables, unused_parens, non_snake_case, dead_code)]
 
 /// The number of joints.
@@ -19,116 +23,308 @@ pub const M2: f64 = 1.0;
 /// `m3`, from the robot file (symbols.joint.theta3.mass).
 pub const M3: f64 = 1.0;
 
+/// The functions' bodies, expanded once per build: `mad(a, b, c)` is the build's a*b + c.
+macro_rules! forms {
+    () => {
+        #[inline(always)]
+        pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
+            let (s3, c3) = sin_cos(q[2]);
+            let x1 = M2 + M3;
+            let om1_1 = (1.0 / 3.0)*M1*L1.powi(2) + x1*(L1.powi(2) + q[1].powi(2)) + M3*L3*((1.0 / 3.0)*L3 + L1*c3 - q[1]*s3);
+            let om1_2 = -x1*L1 - (1.0 / 2.0)*M3*L3*c3;
+            let om1_3 = M3*L3*((1.0 / 3.0)*L3 + (1.0 / 2.0)*L1*c3 - (1.0 / 2.0)*q[1]*s3);
+            let om2_2 = M2 + M3;
+            let om2_3 = -(1.0 / 2.0)*M3*L3*c3;
+            let om3_3 = (1.0 / 3.0)*M3*L3.powi(2);
+            [[om1_1, om1_2, om1_3], [om1_2, om2_2, om2_3], [om1_3, om2_3, om3_3]]
+        }
+
+        #[inline(always)]
+        pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
+            let (s3, c3) = sin_cos(q[2]);
+            let x1 = M2 + M3;
+            let x2 = x1*q[1] - (1.0 / 2.0)*M3*L3*s3;
+            let x3 = L1*s3 + q[1]*c3;
+            let x4 = qd[0] + qd[2];
+            let oc1_1 = qd[1]*x2 - (1.0 / 2.0)*M3*L3*qd[2]*x3;
+            let oc1_2 = qd[0]*x2;
+            let oc1_3 = -(1.0 / 2.0)*M3*L3*x3*x4;
+            let oc2_1 = qd[0]*(-x1*q[1] + (1.0 / 2.0)*M3*L3*s3) + (1.0 / 2.0)*M3*L3*s3*qd[2];
+            let oc2_2 = 0.0;
+            let oc2_3 = (1.0 / 2.0)*M3*L3*s3*x4;
+            let oc3_1 = (1.0 / 2.0)*M3*L3*(qd[0]*x3 - s3*qd[1]);
+            let oc3_2 = -(1.0 / 2.0)*M3*L3*s3*qd[0];
+            let oc3_3 = 0.0;
+            [[oc1_1, oc1_2, oc1_3], [oc2_1, oc2_2, oc2_3], [oc3_1, oc3_2, oc3_3]]
+        }
+
+        #[inline(always)]
+        pub fn velocity_terms(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
+            let (s3, c3) = sin_cos(q[2]);
+            let x1 = M2 + M3;
+            let x2 = L1*s3 + q[1]*c3;
+            let ov1 = qd[0]*qd[1]*(2.0*x1*q[1] - M3*L3*s3) - M3*L3*qd[0]*qd[2]*x2 - (1.0 / 2.0)*M3*L3*qd[2].powi(2)*x2;
+            let ov2 = M3*L3*s3*qd[0]*qd[2] + qd[0].powi(2)*(-x1*q[1] + (1.0 / 2.0)*M3*L3*s3) + (1.0 / 2.0)*M3*L3*s3*qd[2].powi(2);
+            let ov3 = M3*L3*qd[0]*((1.0 / 2.0)*qd[0]*x2 - s3*qd[1]);
+            [ov1, ov2, ov3]
+        }
+
+        #[inline(always)]
+        pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
+            let (s1, c1) = sin_cos(q[0]);
+            let (s3, c3) = sin_cos(q[2]);
+            let c1_3 = c1 * c3 - s1 * s3;
+            let x1 = M2 + M3;
+            let og1 = G*((1.0 / 2.0)*M1*L1*c1 + x1*(L1*c1 + q[1]*s1) + (1.0 / 2.0)*M3*L3*c1_3);
+            let og2 = -x1*G*c1;
+            let og3 = (1.0 / 2.0)*M3*G*L3*c1_3;
+            [og1, og2, og3]
+        }
+
+        #[inline(always)]
+        pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF] {
+            let (s1, c1) = sin_cos(q[0]);
+            let (s3, c3) = sin_cos(q[2]);
+            let c1_3 = c1 * c3 - s1 * s3;
+            let x1 = M2 + M3;
+            let x2 = L1*s3 + q[1]*c3;
+            let om1_1 = (1.0 / 3.0)*M1*L1.powi(2) + x1*(L1.powi(2) + q[1].powi(2)) + M3*L3*((1.0 / 3.0)*L3 + L1*c3 - q[1]*s3);
+            let om1_2 = -x1*L1 - (1.0 / 2.0)*M3*L3*c3;
+            let om1_3 = M3*L3*((1.0 / 3.0)*L3 + (1.0 / 2.0)*L1*c3 - (1.0 / 2.0)*q[1]*s3);
+            let om2_2 = M2 + M3;
+            let om2_3 = -(1.0 / 2.0)*M3*L3*c3;
+            let om3_3 = (1.0 / 3.0)*M3*L3.powi(2);
+            let ov1 = qd[0]*qd[1]*(2.0*x1*q[1] - M3*L3*s3) - M3*L3*qd[0]*qd[2]*x2 - (1.0 / 2.0)*M3*L3*qd[2].powi(2)*x2;
+            let ov2 = M3*L3*s3*qd[0]*qd[2] + qd[0].powi(2)*(-x1*q[1] + (1.0 / 2.0)*M3*L3*s3) + (1.0 / 2.0)*M3*L3*s3*qd[2].powi(2);
+            let ov3 = M3*L3*qd[0]*((1.0 / 2.0)*qd[0]*x2 - s3*qd[1]);
+            let og1 = G*((1.0 / 2.0)*M1*L1*c1 + x1*(L1*c1 + q[1]*s1) + (1.0 / 2.0)*M3*L3*c1_3);
+            let og2 = -x1*G*c1;
+            let og3 = (1.0 / 2.0)*M3*G*L3*c1_3;
+            let ot1 = om1_1 * qdd[0] + om1_2 * qdd[1] + om1_3 * qdd[2] + ov1 + og1;
+            let ot2 = om1_2 * qdd[0] + om2_2 * qdd[1] + om2_3 * qdd[2] + ov2 + og2;
+            let ot3 = om1_3 * qdd[0] + om2_3 * qdd[1] + om3_3 * qdd[2] + ov3 + og3;
+            [ot1, ot2, ot3]
+        }
+
+        /// (sin x, cos x): |x| <= 2^19 by pi/2 reduction and degree-13/14 polynomials (within 4e-16
+        /// of the standard library's), the standard library's beyond. Branch-free but for the range.
+        #[inline(always)]
+        fn sin_cos(x: f64) -> (f64, f64) {
+            if !(x.abs() <= 524288.0) {
+                return x.sin_cos();
+            }
+            const P1: f64 = 1.5707963109016418;
+            const P23: f64 = 1.5893254773528196e-8;
+            const MAGIC: f64 = 6755399441055744.0;
+            const S: [f64; 6] = [-0.16666666666666666, 0.008333333333330948, -0.0001984126983675712,
+                2.755731610179909e-6, -2.5051131688000297e-8, 1.5918117983848815e-10];
+            const C: [f64; 6] = [0.041666666666666664, -0.0013888888888887398, 2.4801587298764778e-5,
+                -2.7557317271258515e-7, 2.0876146170183976e-9, -1.1382625349447592e-11];
+            let kt = mad(x, std::f64::consts::FRAC_2_PI, MAGIC);
+            let quadrant = kt.to_bits();
+            let k = kt - MAGIC;
+            let r = mad(-k, P23, mad(-k, P1, x));
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let ps = mad(z4, mad(z, S[5], S[4]), mad(z2, mad(z, S[3], S[2]), mad(z, S[1], S[0])));
+            let pc = mad(z4, mad(z, C[5], C[4]), mad(z2, mad(z, C[3], C[2]), mad(z, C[1], C[0])));
+            let s = mad(r * z, ps, r);
+            let c = mad(z2, pc, mad(-0.5, z, 1.0));
+            // quadrant 0: (s, c), 1: (c, -s), 2: (-s, -c), 3: (-c, s)
+            let swap = 0u64.wrapping_sub(quadrant & 1);
+            let (sb, cb) = (s.to_bits(), c.to_bits());
+            let (sb, cb) = ((sb & !swap) | (cb & swap), (cb & !swap) | (sb & swap));
+            let sin_sign = (quadrant & 2) << 62;
+            let cos_sign = (quadrant.wrapping_add(1) & 2) << 62;
+            (f64::from_bits(sb ^ sin_sign), f64::from_bits(cb ^ cos_sign))
+        }
+    };
+}
+
+/// The baseline build: a*b + c in two roundings.
+mod plain {
+    use super::*;
+
+    /// a*b + c.
+    #[inline(always)]
+    fn mad(a: f64, b: f64, c: f64) -> f64 {
+        a * b + c
+    }
+
+    forms!();
+}
+
+/// The build `avx` compiles with AVX2 + FMA: a*b + c in one rounding (one instruction there).
+#[cfg(target_arch = "x86_64")]
+mod fused {
+    use super::*;
+
+    /// a*b + c.
+    #[inline(always)]
+    fn mad(a: f64, b: f64, c: f64) -> f64 {
+        a.mul_add(b, c)
+    }
+
+    forms!();
+}
+
 /// The mass matrix M(q) (symmetric).
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let (s3, c3) = sin_cos(q[2]);
-    let x1 = M2 + M3;
-    let om1_1 = (1.0 / 3.0)*M1*L1.powi(2) + x1*(L1.powi(2) + q[1].powi(2)) + M3*L3*((1.0 / 3.0)*L3 + L1*c3 - q[1]*s3);
-    let om1_2 = -x1*L1 - (1.0 / 2.0)*M3*L3*c3;
-    let om1_3 = M3*L3*((1.0 / 3.0)*L3 + (1.0 / 2.0)*L1*c3 - (1.0 / 2.0)*q[1]*s3);
-    let om2_2 = M2 + M3;
-    let om2_3 = -(1.0 / 2.0)*M3*L3*c3;
-    let om3_3 = (1.0 / 3.0)*M3*L3.powi(2);
-    [[om1_1, om1_2, om1_3], [om1_2, om2_2, om2_3], [om1_3, om2_3, om3_3]]
+    #[cfg(target_arch = "x86_64")]
+    if let Some(out) = avx::mass_matrix(q) {
+        return out;
+    }
+    plain::mass_matrix(q)
 }
 
 /// The Coriolis matrix C(q, qd) of the Christoffel symbols (Mdot − 2C skew-symmetric).
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let (s3, c3) = sin_cos(q[2]);
-    let x1 = M2 + M3;
-    let x2 = x1*q[1] - (1.0 / 2.0)*M3*L3*s3;
-    let x3 = L1*s3 + q[1]*c3;
-    let x4 = qd[0] + qd[2];
-    let oc1_1 = qd[1]*x2 - (1.0 / 2.0)*M3*L3*qd[2]*x3;
-    let oc1_2 = qd[0]*x2;
-    let oc1_3 = -(1.0 / 2.0)*M3*L3*x3*x4;
-    let oc2_1 = qd[0]*(-x1*q[1] + (1.0 / 2.0)*M3*L3*s3) + (1.0 / 2.0)*M3*L3*s3*qd[2];
-    let oc2_2 = 0.0;
-    let oc2_3 = (1.0 / 2.0)*M3*L3*s3*x4;
-    let oc3_1 = (1.0 / 2.0)*M3*L3*(qd[0]*x3 - s3*qd[1]);
-    let oc3_2 = -(1.0 / 2.0)*M3*L3*s3*qd[0];
-    let oc3_3 = 0.0;
-    [[oc1_1, oc1_2, oc1_3], [oc2_1, oc2_2, oc2_3], [oc3_1, oc3_2, oc3_3]]
+    #[cfg(target_arch = "x86_64")]
+    if let Some(out) = avx::coriolis(q, qd) {
+        return out;
+    }
+    plain::coriolis(q, qd)
 }
 
 /// The velocity terms V(q, qd) = C(q, qd) qd.
 pub fn velocity_terms(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
-    let (s3, c3) = sin_cos(q[2]);
-    let x1 = M2 + M3;
-    let x2 = L1*s3 + q[1]*c3;
-    let ov1 = qd[0]*qd[1]*(2.0*x1*q[1] - M3*L3*s3) - M3*L3*qd[0]*qd[2]*x2 - (1.0 / 2.0)*M3*L3*qd[2].powi(2)*x2;
-    let ov2 = M3*L3*s3*qd[0]*qd[2] + qd[0].powi(2)*(-x1*q[1] + (1.0 / 2.0)*M3*L3*s3) + (1.0 / 2.0)*M3*L3*s3*qd[2].powi(2);
-    let ov3 = M3*L3*qd[0]*((1.0 / 2.0)*qd[0]*x2 - s3*qd[1]);
-    [ov1, ov2, ov3]
+    #[cfg(target_arch = "x86_64")]
+    if let Some(out) = avx::velocity_terms(q, qd) {
+        return out;
+    }
+    plain::velocity_terms(q, qd)
 }
 
 /// The gravity torques G(q).
 pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
-    let (s1, c1) = sin_cos(q[0]);
-    let (s3, c3) = sin_cos(q[2]);
-    let c1_3 = c1 * c3 - s1 * s3;
-    let x1 = M2 + M3;
-    let og1 = G*((1.0 / 2.0)*M1*L1*c1 + x1*(L1*c1 + q[1]*s1) + (1.0 / 2.0)*M3*L3*c1_3);
-    let og2 = -x1*G*c1;
-    let og3 = (1.0 / 2.0)*M3*G*L3*c1_3;
-    [og1, og2, og3]
+    #[cfg(target_arch = "x86_64")]
+    if let Some(out) = avx::gravity(q) {
+        return out;
+    }
+    plain::gravity(q)
 }
 
 /// The joint torques (N m) and forces (N): tau = M qdd + V + G.
 pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF] {
-    let (s1, c1) = sin_cos(q[0]);
-    let (s3, c3) = sin_cos(q[2]);
-    let c1_3 = c1 * c3 - s1 * s3;
-    let x1 = M2 + M3;
-    let x2 = L1*s3 + q[1]*c3;
-    let om1_1 = (1.0 / 3.0)*M1*L1.powi(2) + x1*(L1.powi(2) + q[1].powi(2)) + M3*L3*((1.0 / 3.0)*L3 + L1*c3 - q[1]*s3);
-    let om1_2 = -x1*L1 - (1.0 / 2.0)*M3*L3*c3;
-    let om1_3 = M3*L3*((1.0 / 3.0)*L3 + (1.0 / 2.0)*L1*c3 - (1.0 / 2.0)*q[1]*s3);
-    let om2_2 = M2 + M3;
-    let om2_3 = -(1.0 / 2.0)*M3*L3*c3;
-    let om3_3 = (1.0 / 3.0)*M3*L3.powi(2);
-    let ov1 = qd[0]*qd[1]*(2.0*x1*q[1] - M3*L3*s3) - M3*L3*qd[0]*qd[2]*x2 - (1.0 / 2.0)*M3*L3*qd[2].powi(2)*x2;
-    let ov2 = M3*L3*s3*qd[0]*qd[2] + qd[0].powi(2)*(-x1*q[1] + (1.0 / 2.0)*M3*L3*s3) + (1.0 / 2.0)*M3*L3*s3*qd[2].powi(2);
-    let ov3 = M3*L3*qd[0]*((1.0 / 2.0)*qd[0]*x2 - s3*qd[1]);
-    let og1 = G*((1.0 / 2.0)*M1*L1*c1 + x1*(L1*c1 + q[1]*s1) + (1.0 / 2.0)*M3*L3*c1_3);
-    let og2 = -x1*G*c1;
-    let og3 = (1.0 / 2.0)*M3*G*L3*c1_3;
-    let ot1 = om1_1 * qdd[0] + om1_2 * qdd[1] + om1_3 * qdd[2] + ov1 + og1;
-    let ot2 = om1_2 * qdd[0] + om2_2 * qdd[1] + om2_3 * qdd[2] + ov2 + og2;
-    let ot3 = om1_3 * qdd[0] + om2_3 * qdd[1] + om3_3 * qdd[2] + ov3 + og3;
-    [ot1, ot2, ot3]
+    #[cfg(target_arch = "x86_64")]
+    if let Some(out) = avx::tau(q, qd, qdd) {
+        return out;
+    }
+    plain::tau(q, qd, qdd)
 }
 
-/// (sin x, cos x): |x| <= 2^19 by pi/2 reduction and degree-13/14 polynomials (within 4e-16
-/// of the standard library's), the standard library's beyond. Branch-free but for the range.
-#[inline(always)]
-fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() <= 524288.0) {
-        return x.sin_cos();
+/// Each function's baseline build, which the functions above run on CPUs without AVX2 and FMA
+/// (and off x86-64): a*b + c in two roundings, so the results differ from the fused build's in
+/// the last bits.
+pub mod portable {
+    use super::*;
+
+    /// [`super::mass_matrix`], the baseline build.
+    pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
+        plain::mass_matrix(q)
     }
-    const P1: f64 = 1.5707963109016418;
-    const P23: f64 = 1.5893254773528196e-8;
-    const MAGIC: f64 = 6755399441055744.0;
-    const S: [f64; 6] = [-0.16666666666666666, 0.008333333333330948, -0.0001984126983675712,
-        2.755731610179909e-6, -2.5051131688000297e-8, 1.5918117983848815e-10];
-    const C: [f64; 6] = [0.041666666666666664, -0.0013888888888887398, 2.4801587298764778e-5,
-        -2.7557317271258515e-7, 2.0876146170183976e-9, -1.1382625349447592e-11];
-    let kt = x * std::f64::consts::FRAC_2_PI + MAGIC;
-    let quadrant = kt.to_bits();
-    let k = kt - MAGIC;
-    let r = -k * P23 + (-k * P1 + x);
-    let z = r * r;
-    let z2 = z * z;
-    let z4 = z2 * z2;
-    let ps = z4 * (z * S[5] + S[4]) + (z2 * (z * S[3] + S[2]) + (z * S[1] + S[0]));
-    let pc = z4 * (z * C[5] + C[4]) + (z2 * (z * C[3] + C[2]) + (z * C[1] + C[0]));
-    let s = (r * z) * ps + r;
-    let c = z2 * pc + (-0.5 * z + 1.0);
-    // quadrant 0: (s, c), 1: (c, -s), 2: (-s, -c), 3: (-c, s)
-    let swap = 0u64.wrapping_sub(quadrant & 1);
-    let (sb, cb) = (s.to_bits(), c.to_bits());
-    let (sb, cb) = ((sb & !swap) | (cb & swap), (cb & !swap) | (sb & swap));
-    let sin_sign = (quadrant & 2) << 62;
-    let cos_sign = (quadrant.wrapping_add(1) & 2) << 62;
-    (f64::from_bits(sb ^ sin_sign), f64::from_bits(cb ^ cos_sign))
+
+    /// [`super::coriolis`], the baseline build.
+    pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
+        plain::coriolis(q, qd)
+    }
+
+    /// [`super::velocity_terms`], the baseline build.
+    pub fn velocity_terms(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
+        plain::velocity_terms(q, qd)
+    }
+
+    /// [`super::gravity`], the baseline build.
+    pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
+        plain::gravity(q)
+    }
+
+    /// [`super::tau`], the baseline build.
+    pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF] {
+        plain::tau(q, qd, qdd)
+    }
+}
+
+/// The AVX2 + FMA build of each function (x86-64), which the public functions run when the CPU
+/// has both.
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    #![allow(unsafe_code)]
+    use super::*;
+
+    /// `Some(fused::mass_matrix(..))` compiled with AVX2 + FMA when the CPU has both, else `None`.
+    #[inline(always)]
+    pub fn mass_matrix(q: &[f64; DOF]) -> Option<[[f64; DOF]; DOF]> {
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn build(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
+            fused::mass_matrix(q)
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: `build` needs the CPU to have its target features, checked just above.
+            Some(unsafe { build(q) })
+        } else {
+            None
+        }
+    }
+
+    /// `Some(fused::coriolis(..))` compiled with AVX2 + FMA when the CPU has both, else `None`.
+    #[inline(always)]
+    pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> Option<[[f64; DOF]; DOF]> {
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn build(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
+            fused::coriolis(q, qd)
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: `build` needs the CPU to have its target features, checked just above.
+            Some(unsafe { build(q, qd) })
+        } else {
+            None
+        }
+    }
+
+    /// `Some(fused::velocity_terms(..))` compiled with AVX2 + FMA when the CPU has both, else `None`.
+    #[inline(always)]
+    pub fn velocity_terms(q: &[f64; DOF], qd: &[f64; DOF]) -> Option<[f64; DOF]> {
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn build(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
+            fused::velocity_terms(q, qd)
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: `build` needs the CPU to have its target features, checked just above.
+            Some(unsafe { build(q, qd) })
+        } else {
+            None
+        }
+    }
+
+    /// `Some(fused::gravity(..))` compiled with AVX2 + FMA when the CPU has both, else `None`.
+    #[inline(always)]
+    pub fn gravity(q: &[f64; DOF]) -> Option<[f64; DOF]> {
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn build(q: &[f64; DOF]) -> [f64; DOF] {
+            fused::gravity(q)
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: `build` needs the CPU to have its target features, checked just above.
+            Some(unsafe { build(q) })
+        } else {
+            None
+        }
+    }
+
+    /// `Some(fused::tau(..))` compiled with AVX2 + FMA when the CPU has both, else `None`.
+    #[inline(always)]
+    pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> Option<[f64; DOF]> {
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn build(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF] {
+            fused::tau(q, qd, qdd)
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: `build` needs the CPU to have its target features, checked just above.
+            Some(unsafe { build(q, qd, qdd) })
+        } else {
+            None
+        }
+    }
 }

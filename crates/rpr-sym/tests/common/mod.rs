@@ -36,6 +36,22 @@ pub fn run_generated(tag: &str, module: &str, body: &str) -> Vec<Vec<Vec<f64>>> 
     String::from_utf8(out.stdout).unwrap().lines().map(|l| l.split('|').map(nums).collect()).collect()
 }
 
+/// Whether `module`, as `eom.rs` beside an empty `main.rs` holding `mod eom;`, compiles
+/// (rustc from PATH; its messages captured, not printed).
+pub fn compiles(tag: &str, module: &str) -> bool {
+    let dir = tempfile::Builder::new().prefix(&format!("rpr-sym-{tag}-")).tempdir().unwrap();
+    std::fs::write(dir.path().join("eom.rs"), module).unwrap();
+    std::fs::write(dir.path().join("main.rs"), "mod eom;\nfn main() {}\n").unwrap();
+    Command::new("rustc")
+        .args(["--edition", "2021", "-C", "opt-level=0", "-o"])
+        .arg(dir.path().join("eom-check"))
+        .arg(dir.path().join("main.rs"))
+        .output()
+        .expect("rustc on PATH")
+        .status
+        .success()
+}
+
 /// A planar 3R arm whose `[symbols]` table picks names that collide in generated code
 /// unless guarded: `m1` and `M1` (one Rust const name in upper case), `dof` (the module's
 /// `DOF`), `x1` and `t1` (the Newton–Euler form's hoisted products and temporaries).
