@@ -259,6 +259,55 @@ fn newton_euler_json_gives_the_coriolis_matrix() {
     }
 }
 
+/// A robot with one kind of drive term gets notes and headings that name that kind only:
+/// viscous friction alone (as the Panda's URDF gives) says nothing of an armature or of a
+/// sign, an armature alone adds no friction F to tau; for both forms and every format.
+#[test]
+fn drive_notes_name_only_the_terms_the_robot_has() {
+    let dir = tempfile::tempdir().unwrap();
+    let limits1 = r#"limits = { lower = "-pi", upper = "pi", velocity = 3.0, effort = 150.0 }"#;
+    let cases = [
+        ("viscous", "friction = { viscous = 0.5 }", ["viscous friction", "fv"], ["armature", "sign", "Ia"]),
+        ("armature", "armature = 0.2", ["armature", "Ia"], ["friction", "sign", "fv"]),
+    ];
+    for (tag, line, want, never) in cases {
+        let text = rpr_dh::REPORT_ARM_TOML.replacen(limits1, &format!("{limits1}\n{line}"), 1);
+        assert!(text.contains(line));
+        let path = dir.path().join(format!("{tag}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let p = path.to_str().unwrap();
+        for form in ["expanded", "newton-euler"] {
+            for format in ["markdown", "latex", "json", "rust"] {
+                let (code, out, err) = run(&["--robot", p, "derive", "--form", form, "--format", format]);
+                assert_eq!(code, 0, "{err}");
+                // the prose: notes, headings, doc comments (the parameters' table lists every
+                // symbol, and the expressions hold them, so look at the words around them)
+                let prose: String = out
+                    .lines()
+                    .filter(|l| {
+                        l.starts_with('#')
+                            || l.starts_with('%')
+                            || l.starts_with("//")
+                            || l.starts_with("**")
+                            || l.trim_start().starts_with("\"drive_terms\"")
+                            || l.trim_start().starts_with("///")
+                    })
+                    .collect::<Vec<_>>()
+                    .join("\n");
+                assert!(prose.contains(want[0]) || format == "rust", "{tag} {form} {format}: {prose}");
+                assert!(prose.contains(want[1]), "{tag} {form} {format}: {prose}");
+                for w in never {
+                    // "Ia" and "fv" as words, not inside other names
+                    let hit = prose
+                        .split(|c: char| !c.is_alphanumeric() && c != '_')
+                        .any(|t| t == w || (w.len() > 2 && t.contains(w)));
+                    assert!(!hit, "{tag} {form} {format} mentions {w}: {prose}");
+                }
+            }
+        }
+    }
+}
+
 /// The report arm's file with drive terms: joint 1 armature, viscous and Coulomb friction
 /// (named `Jm1`, `b1` in its `[symbols]` table), joint 2 Coulomb only (default name `fc2`),
 /// joint 3 none.

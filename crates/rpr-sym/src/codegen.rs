@@ -494,13 +494,12 @@ fn module_header(d: &Derivation, target: CodeTarget) -> String {
         s,
         "//! tau = M(q) qdd + C(q, qd) qd + G(q); joint variables in rad (revolute) and m (prismatic)."
     );
-    if d.robot.has_drive_terms() {
-        let _ = writeln!(
-            s,
-            "//! With the joints' drive terms as rpr_dyn includes them: M (mass_matrix) holds the armature\n\
-             //! Ia on its diagonal, tau adds the friction F = fv qd + fc sign(qd) (sign(0) = 0); C, V and G\n\
-             //! are the rigid bodies' (rpr_dyn's coriolis_matrix, velocity_terms, gravity)."
-        );
+    let drive = d.robot.drive_terms();
+    if drive.any() {
+        let _ = writeln!(s, "//! Drive terms (the joints' {}), as rpr_dyn includes them:", drive.names());
+        for c in drive.clauses() {
+            let _ = writeln!(s, "//! - {c}.");
+        }
     }
     let _ = writeln!(s, "//! Self-contained: no dependencies. Regenerate rather than edit.");
     s.push_str(target.doc());

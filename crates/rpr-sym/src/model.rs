@@ -209,6 +209,102 @@ impl SymJoint {
     }
 }
 
+/// Which of the joints' drive terms (`rpr_dyn::drive`) a robot has, on some joint: what
+/// the derived M (the armature `Ia` on its diagonal) and tau (that and the friction
+/// `F = fv q̇ + fc sign(q̇)`) hold beyond the rigid bodies' terms.
+///
+/// ```
+/// use rpr_sym::{SymRobot, model::DriveTerms};
+///
+/// let arm = SymRobot::new(&rpr_dh::Robot::report_arm(), None, "rpr.toml").unwrap();
+/// assert_eq!(arm.drive_terms(), DriveTerms::default());
+/// let viscous = DriveTerms { viscous: true, ..DriveTerms::default() };
+/// assert_eq!(viscous.names(), "viscous friction");
+/// assert_eq!(viscous.friction_law("fv", "fc", "qd"), "fv qd");
+/// ```
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct DriveTerms {
+    /// Some joint has armature (rotor inertia) `Ia`, in kg m² (revolute) or kg (prismatic).
+    pub armature: bool,
+    /// Some joint has viscous friction `fv`.
+    pub viscous: bool,
+    /// Some joint has Coulomb friction `fc`.
+    pub coulomb: bool,
+}
+
+impl DriveTerms {
+    /// True when some joint has some drive term.
+    pub fn any(self) -> bool {
+        self.armature || self.friction()
+    }
+
+    /// True when some joint has viscous or Coulomb friction.
+    pub fn friction(self) -> bool {
+        self.viscous || self.coulomb
+    }
+
+    /// The terms present, in words: `"armature and friction"`, `"viscous friction"`, …
+    /// (empty when there are none).
+    pub fn names(self) -> String {
+        let friction = match (self.viscous, self.coulomb) {
+            (true, true) => "friction",
+            (true, false) => "viscous friction",
+            (false, true) => "Coulomb friction",
+            (false, false) => "",
+        };
+        match (self.armature, friction.is_empty()) {
+            (true, true) => "armature".to_string(),
+            (true, false) => format!("armature and {friction}"),
+            (false, _) => friction.to_string(),
+        }
+    }
+
+    /// The friction torque with the terms present, written with the given names of the
+    /// coefficients and the rate: `"fv qd + fc sign(qd)"`, `"fc sign(qd)"`, … (empty when
+    /// there is no friction).
+    pub fn friction_law(self, fv: &str, fc: &str, rate: &str) -> String {
+        let mut parts = Vec::new();
+        if self.viscous {
+            parts.push(format!("{fv} {rate}"));
+        }
+        if self.coulomb {
+            parts.push(format!("{fc} sign({rate})"));
+        }
+        parts.join(" + ")
+    }
+
+    /// What each quantity holds, as plain-text clauses (empty when there are no drive
+    /// terms): M's armature, tau's friction, and that C, V and G are the rigid bodies'.
+    pub fn clauses(self) -> Vec<String> {
+        let mut v = Vec::new();
+        if self.armature {
+            v.push("M (and so tau) holds the armature Ia on its diagonal (as rpr_dyn's crba)".to_string());
+        }
+        if self.friction() {
+            let zero = if self.coulomb { ", sign(0) = 0" } else { "" };
+            v.push(format!(
+                "tau adds the friction F = {}{zero} (as rpr_dyn's rnea)",
+                self.friction_law("fv", "fc", "qd")
+            ));
+        }
+        if self.any() {
+            v.push("C, V and G are the rigid bodies' only".to_string());
+        }
+        v
+    }
+
+    /// [`clauses`](Self::clauses) as one plain-text sentence, `"Drive terms: …."` (empty when
+    /// there are no drive terms).
+    pub fn note(self) -> String {
+        let c = self.clauses();
+        if c.is_empty() {
+            String::new()
+        } else {
+            format!("Drive terms ({}): {}.", self.names(), c.join("; "))
+        }
+    }
+}
+
 /// The robot with symbolic parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SymRobot {
@@ -342,6 +438,16 @@ impl SymRobot {
     /// True when some joint has viscous or Coulomb friction.
     pub fn has_friction(&self) -> bool {
         self.joints.iter().any(SymJoint::has_friction)
+    }
+
+    /// Which drive terms some joint has, for the notes that say what each printed
+    /// quantity holds.
+    pub fn drive_terms(&self) -> DriveTerms {
+        DriveTerms {
+            armature: self.has_armature(),
+            viscous: self.joints.iter().any(|j| !j.viscous.is_zero()),
+            coulomb: self.joints.iter().any(|j| !j.coulomb.is_zero()),
+        }
     }
 
     /// True when some joint has Coulomb friction (the equations use `sign(qd_i)`).

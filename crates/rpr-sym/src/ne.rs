@@ -1250,25 +1250,20 @@ pub fn rust_module(robot: &SymRobot) -> String {
 pub fn rust_module_for(robot: &SymRobot, target: CodeTarget) -> String {
     let mut s = module_header(robot, target);
     // Each form has its own module so that the names of its intermediates are private.
-    let drive = robot.has_drive_terms();
-    let (tau_doc, inertial_doc) = if drive {
-        (
-            "/// tau = (M(q) + Ia) qdd + C(q, qd) qd + G(q) + fv qd + fc sign(qd).",
-            "/// (M(q) + Ia) qdd: the form with qd = 0, g = 0 (sc: the (sin, cos) of each joint angle).",
-        )
-    } else {
-        (
-            "/// tau = M(q) qdd + C(q, qd) qd + G(q).",
-            "/// M(q) qdd: the form with qd = 0, g = 0 (sc: the (sin, cos) of each joint angle).",
-        )
-    };
+    let drive = robot.drive_terms();
+    let m_qdd = if drive.armature { "(M(q) + Ia) qdd" } else { "M(q) qdd" };
+    let friction = drive.friction_law("fv", "fc", "qd");
+    let friction = if friction.is_empty() { String::new() } else { format!(" + {friction}") };
+    let tau_doc = format!("/// tau = {m_qdd} + C(q, qd) qd + G(q){friction}.");
+    let inertial_doc =
+        format!("/// {m_qdd}: the form with qd = 0, g = 0 (sc: the (sin, cos) of each joint angle).");
     let forms = [
         (
             "tau",
             Inputs::ALL,
             "pub fn tau(q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]) -> [f64; DOF]",
             false,
-            tau_doc,
+            tau_doc.as_str(),
         ),
         (
             "gravity",
@@ -1289,7 +1284,7 @@ pub fn rust_module_for(robot: &SymRobot, target: CodeTarget) -> String {
             Inputs::INERTIAL,
             "pub fn inertial(q: &[f64; DOF], sc: &[(f64, f64); DOF], qdd: &[f64; DOF]) -> [f64; DOF]",
             true,
-            inertial_doc,
+            inertial_doc.as_str(),
         ),
     ];
     // the forms, their public bodies, sin_cos and sign: expanded once per build (`assemble`)
@@ -1324,22 +1319,17 @@ pub fn rust_module_for(robot: &SymRobot, target: CodeTarget) -> String {
     if robot.has_coulomb() {
         f.push_str(crate::codegen::sign_source());
     }
-    let (tau_doc, m_doc) = if drive {
-        (
-            "/// tau = (M(q) + Ia) qdd + C(q, qd) qd + G(q) + fv qd + fc sign(qd), by the Newton–Euler form.",
-            "/// M(q) + Ia (the armature on the diagonal, as rpr_dyn's crba), column j = the form with\n/// qd = 0, g = 0, qdd = e_j (one sin_cos per joint).",
-        )
+    let tau_doc = format!("/// tau = {m_qdd} + C(q, qd) qd + G(q){friction}, by the Newton–Euler form.");
+    let m_doc = if drive.armature {
+        "/// M(q) + Ia (the armature on the diagonal, as rpr_dyn's crba), column j = the form with\n/// qd = 0, g = 0, qdd = e_j (one sin_cos per joint)."
     } else {
-        (
-            "/// tau = M(q) qdd + C(q, qd) qd + G(q), by the Newton–Euler form.",
-            "/// M(q), column j = the form with qd = 0, g = 0, qdd = e_j (one sin_cos per joint).",
-        )
+        "/// M(q), column j = the form with qd = 0, g = 0, qdd = e_j (one sin_cos per joint)."
     };
     let q = "q: &[f64; DOF]";
     let qqd = "q: &[f64; DOF], qd: &[f64; DOF]";
     let entries = [
         Entry {
-            doc: tau_doc,
+            doc: &tau_doc,
             name: "tau",
             params: "q: &[f64; DOF], qd: &[f64; DOF], qdd: &[f64; DOF]",
             args: "q, qd, qdd",

@@ -15,6 +15,7 @@ use std::fmt::Write as _;
 
 use rpr_dh::JointKind;
 use rpr_sym::codegen::CodeTarget;
+use rpr_sym::model::DriveTerms;
 use rpr_sym::ne::{Inputs, NeForm, NeStyle};
 use rpr_sym::print::{Atom, Expr, Printer, Style, latex_name};
 use rpr_sym::{Derivation, Poly, SymRobot, SymbolSpec};
@@ -215,26 +216,39 @@ type Section<'a> = (String, &'static str, Vec<(String, &'a Poly)>);
 /// What a heading adds for a robot with drive terms (armature, friction): which of them the
 /// quantity holds, as rpr-dyn's function for it does (`rpr_dyn::drive`).
 struct DriveNotes {
-    m: &'static str,
-    rigid: &'static str,
-    tau: &'static str,
+    m: String,
+    rigid: String,
+    tau: String,
 }
 
 impl DriveNotes {
     fn of(model: &SymRobot) -> DriveNotes {
-        if !model.has_drive_terms() {
-            return DriveNotes { m: "", rigid: "", tau: "" };
+        let t = model.drive_terms();
+        if !t.any() {
+            return DriveNotes { m: String::new(), rigid: String::new(), tau: String::new() };
+        }
+        let mut tau = Vec::new();
+        if t.armature {
+            tau.push("M holds the armature Ia".to_string());
+        }
+        if t.friction() {
+            tau.push(format!("F_j = {} the friction{}", t.friction_law("fv_j", "fc_j", "q̇_j"), sign_zero(t)));
         }
         DriveNotes {
-            m: if model.has_armature() {
-                ", with the joints' armature Ia on the diagonal (as rpr_dyn's crba)"
+            m: if t.armature {
+                ", with the joints' armature Ia on the diagonal (as rpr_dyn's crba)".to_string()
             } else {
-                ""
+                String::new()
             },
-            rigid: " (the rigid bodies' only, as rpr_dyn's: no armature, no friction)",
-            tau: ", with the joints' drive terms: M holds the armature Ia, F_j = fv_j q̇_j + fc_j sign(q̇_j) the friction (sign(0) = 0)",
+            rigid: format!(" (the rigid bodies' only, as rpr_dyn's: without the joints' {})", t.names()),
+            tau: format!(", with the joints' drive terms: {}", tau.join(", ")),
         }
     }
+}
+
+/// `" (sign(0) = 0)"` where the robot's Coulomb friction uses the sign.
+fn sign_zero(t: DriveTerms) -> &'static str {
+    if t.coulomb { " (sign(0) = 0)" } else { "" }
 }
 
 fn sections(d: &Derivation, what: What, once: bool) -> Vec<Section<'_>> {
@@ -314,7 +328,7 @@ fn sections(d: &Derivation, what: What, once: bool) -> Vec<Section<'_>> {
         ));
     }
     if what.tau {
-        let f = if d.robot.has_drive_terms() { " + F" } else { "" };
+        let f = if d.robot.has_friction() { " + F" } else { "" };
         out.push((
             format!("The joint torques τ = M q̈ + V + G{f}{}", notes.tau),
             "tau",
@@ -396,11 +410,29 @@ fn short_names(p: &Printer<'_>, sums: &BTreeSet<(bool, Vec<(u32, i32)>)>, revolu
     legend
 }
 
-/// The note of a robot with drive terms (markdown).
-const DRIVE_MD: &str = "**Drive terms.** The joints' armature and friction are included as rpr_dyn's functions include them: M holds the armature Ia_j on its diagonal (as `crba`), τ adds the friction F_j = fv_j q̇_j + fc_j sign(q̇_j) (sign(0) = 0; as `rnea`), and C, V and G are the rigid bodies' only (as `coriolis_matrix`, `velocity_terms`, `gravity`).";
-
-/// The same note as plain text (LaTeX comments).
-const DRIVE_TEXT: &str = "Drive terms: M holds the armature Ia on its diagonal (as rpr_dyn's crba), tau adds the friction F = fv qd + fc sign(qd), sign(0) = 0 (as rnea); C, V, G are the rigid bodies' only.";
+/// The note of a robot with drive terms (markdown; empty without them). The plain-text
+/// one (LaTeX comments, JSON) is rpr-sym's [`DriveTerms::note`].
+fn drive_md(t: DriveTerms) -> String {
+    if !t.any() {
+        return String::new();
+    }
+    let mut v = Vec::new();
+    if t.armature {
+        v.push("M holds the armature Ia_j on its diagonal (as `crba`), and τ with it".to_string());
+    }
+    if t.friction() {
+        v.push(format!(
+            "τ adds the friction F_j = {}{} (as `rnea`)",
+            t.friction_law("fv_j", "fc_j", "q̇_j"),
+            sign_zero(t)
+        ));
+    }
+    format!(
+        "**Drive terms.** These equations hold the joints' {} as rpr_dyn's functions do: {}, and C, V and G are the rigid bodies' only (as `coriolis_matrix`, `velocity_terms`, `gravity`).",
+        t.names(),
+        v.join(", ")
+    )
+}
 
 /// The `grammar` entry of the JSON: `sign( )` where the robot's Coulomb friction uses it.
 fn grammar(model: &SymRobot, tail: &str) -> String {
@@ -454,7 +486,7 @@ fn math_document(d: &Derivation, what: What, numeric: bool, md: bool) -> String 
             if numeric { ", with the robot file's numbers" } else { "" }
         );
         if d.robot.has_drive_terms() {
-            let _ = writeln!(s, "{DRIVE_MD}\n");
+            let _ = writeln!(s, "{}\n", drive_md(d.robot.drive_terms()));
         }
         let _ = writeln!(s, "**Joint variables:** {}.\n", vars.join(", "));
         if !legend.is_empty() {
@@ -479,7 +511,7 @@ fn math_document(d: &Derivation, what: What, numeric: bool, md: bool) -> String 
         let _ = writeln!(s, "% The equations of motion of {name:?}, by `rpr derive` (needs amsmath).");
         let _ = writeln!(s, "% tau = M(q) qdd + C(q, qd) qd + G(q). Joint variables: {}.", vars.join(", "));
         if d.robot.has_drive_terms() {
-            let _ = writeln!(s, "% {DRIVE_TEXT}");
+            let _ = writeln!(s, "% {}", d.robot.drive_terms().note());
         }
         if !legend.is_empty() {
             let _ = writeln!(s, "% Short names: ${}$.", legend.join(", "));
@@ -533,7 +565,7 @@ fn json_of(d: &Derivation, what: What, numeric: bool) -> Value {
         "parameters": Value::Object(params),
     });
     if d.robot.has_drive_terms() {
-        v["drive_terms"] = Value::String(DRIVE_TEXT.to_string());
+        v["drive_terms"] = Value::String(d.robot.drive_terms().note());
     }
     let k = &d.kinematics;
     if what.fk {
@@ -580,28 +612,31 @@ enum NeBuild {
 }
 
 /// One printed sequence: (key, title, how it is built, output label).
-type NeSeq = (&'static str, &'static str, NeBuild, &'static str);
+type NeSeq = (&'static str, String, NeBuild, &'static str);
 
-/// The sequences the Newton–Euler form gives for `what` (`drive`: the robot has armature
-/// or friction, which tau and M q̈ include as rpr-dyn's `rnea` and `crba` do).
-fn ne_sequences(what: What, drive: bool) -> Vec<NeSeq> {
+/// The sequences the Newton–Euler form gives for `what` (`drive`: the robot's armature and
+/// friction, which tau and M q̈ include as rpr-dyn's `rnea` and `crba` do).
+fn ne_sequences(what: What, drive: DriveTerms) -> Vec<NeSeq> {
     let mut v = Vec::new();
     if what.tau {
-        let title = if drive {
-            "The joint torques τ = M q̈ + C q̇ + G + Ia q̈ + fv q̇ + fc sign(q̇)"
-        } else {
-            "The joint torques τ = M q̈ + C q̇ + G"
-        };
+        let mut title = "The joint torques τ = M q̈ + C q̇ + G".to_string();
+        if drive.armature {
+            title.push_str(" + Ia q̈");
+        }
+        if drive.friction() {
+            title = format!("{title} + {}", drive.friction_law("fv", "fc", "q̇"));
+        }
         v.push(("tau", title, NeBuild::Inputs(Inputs::ALL), r"\tau"));
     }
     if what.m {
         v.push((
             "M_qdd",
-            if drive {
+            if drive.armature {
                 "The inertial torques (M(q) + Ia) q̈, the armature Ia on M's diagonal as in rpr_dyn's crba (q̇ = 0, g = 0; column j of M is this with q̈ = e_j)"
             } else {
                 "The inertial torques M(q) q̈ (q̇ = 0, g = 0; column j of M is this with q̈ = e_j)"
-            },
+            }
+            .to_string(),
             NeBuild::Inputs(Inputs::INERTIAL),
             r"(M\ddot{q})",
         ));
@@ -609,7 +644,7 @@ fn ne_sequences(what: What, drive: bool) -> Vec<NeSeq> {
     if what.c {
         v.push((
             "C",
-            "The Coriolis matrix C(q, q̇) of the Christoffel symbols: C_ij = ½ ∂V_i/∂q̇_j, from the velocity terms' sequence and its derivatives (∂_j x = ∂x/∂q̇_j)",
+            "The Coriolis matrix C(q, q̇) of the Christoffel symbols: C_ij = ½ ∂V_i/∂q̇_j, from the velocity terms' sequence and its derivatives (∂_j x = ∂x/∂q̇_j)".to_string(),
             NeBuild::Coriolis,
             "C",
         ));
@@ -617,13 +652,18 @@ fn ne_sequences(what: What, drive: bool) -> Vec<NeSeq> {
     if what.v {
         v.push((
             "V",
-            "The velocity terms V = C(q, q̇) q̇ (q̈ = 0, g = 0)",
+            "The velocity terms V = C(q, q̇) q̇ (q̈ = 0, g = 0)".to_string(),
             NeBuild::Inputs(Inputs::VELOCITY),
             "V",
         ));
     }
     if what.g {
-        v.push(("G", "The gravity terms G(q) (q̇ = q̈ = 0)", NeBuild::Inputs(Inputs::GRAVITY), "G"));
+        v.push((
+            "G",
+            "The gravity terms G(q) (q̇ = q̈ = 0)".to_string(),
+            NeBuild::Inputs(Inputs::GRAVITY),
+            "G",
+        ));
     }
     v
 }
@@ -657,7 +697,7 @@ fn newton_euler(
         )
     };
     // The form is the form of tau: its sequence always prints, then M q̈, C, V, G if asked.
-    let seqs = ne_sequences(What { tau: true, ..what }, model.has_drive_terms());
+    let seqs = ne_sequences(What { tau: true, ..what }, model.drive_terms());
     let forms: Vec<NeForm> = seqs.iter().map(|s| ne_form(model, s.2, numeric)).collect();
     match format {
         DeriveFormat::Rust => rpr_sym::ne::rust_module_for(model, target),
@@ -673,10 +713,8 @@ fn ne_stats(model: &SymRobot, numeric: bool) -> String {
         "operation counts per evaluation of the Newton–Euler form of {:?} (inertial parameters grouped; constants of the parameters alone, such as MS = m c, J and the grouped MR, MSR, JR, are counted apart: they are computed once):\n",
         model.name
     );
-    let all = ne_sequences(
-        What { tau: true, m: true, v: true, g: true, ..What::default() },
-        model.has_drive_terms(),
-    );
+    let all =
+        ne_sequences(What { tau: true, m: true, v: true, g: true, ..What::default() }, model.drive_terms());
     for (key, _, build, _) in all {
         let f = ne_form(model, build, numeric);
         let ((m, a), (pm, pa)) = f.ops();
@@ -736,7 +774,7 @@ fn ne_json(model: &SymRobot, seqs: &[NeSeq], forms: &[NeForm], numeric: bool, no
         v["note"] = Value::String(note.to_string());
     }
     if model.has_drive_terms() {
-        v["drive_terms"] = Value::String(DRIVE_TEXT.to_string());
+        v["drive_terms"] = Value::String(model.drive_terms().note());
     }
     for ((key, _, build, _), f) in seqs.iter().zip(forms) {
         let seq: Vec<Value> = f
@@ -784,7 +822,7 @@ fn ne_math(
             let _ = writeln!(s, "*{note}.*\n");
         }
         if model.has_drive_terms() {
-            let _ = writeln!(s, "{DRIVE_MD}\n");
+            let _ = writeln!(s, "{}\n", drive_md(model.drive_terms()));
         }
         if !numeric && !model.params.list.is_empty() {
             let _ = writeln!(s, "**Parameters** (`--numeric` substitutes the values):\n");
@@ -804,7 +842,7 @@ fn ne_math(
             let _ = writeln!(s, "% {note}.");
         }
         if model.has_drive_terms() {
-            let _ = writeln!(s, "% {DRIVE_TEXT}");
+            let _ = writeln!(s, "% {}", model.drive_terms().note());
         }
         if !numeric {
             for prm in &model.params.list {
