@@ -1,13 +1,17 @@
 #!/usr/bin/env python3
 """Reads every entry of `rpr derive --format json` with SymPy's sympify (unchanged) and
 checks the report arm's M and G against PHYSICS.md's closed forms symbolically, and M, G,
-tau numerically against `rpr dynamics`. Optional (needs sympy); not part of CI.
+tau numerically against `rpr dynamics`; then the same arm with armature and viscous and
+Coulomb friction (SymPy's `sign`, 0 at 0, read from the JSON's `sign( )`), its tau and M
+against `rpr dynamics` at rates with exact zeros. Optional (needs sympy); not part of CI.
 
 usage: scripts/check-derive-sympy.py [path/to/rpr]
 """
 import json
+import os
 import subprocess
 import sys
+import tempfile
 
 import sympy as sp
 
@@ -48,4 +52,45 @@ for i in range(3):
     assert abs(float(V["G"][i].subs(subs)) - dyn["G"][i]) < 1e-9, i
     for j in range(3):
         assert abs(float(E["M"][i][j].subs(subs)) - dyn["M"][i][j]) < 1e-9, (i, j)
-print("ok: every entry sympifies; M and G equal PHYSICS.md; M, G, tau equal rpr dynamics")
+
+# the arm with drive terms: joint 1 armature, viscous and Coulomb friction, joint 2 Coulomb only
+with open("configs/rpr.toml") as f:
+    text = f.read()
+lim1 = 'limits = { lower = "-pi", upper = "pi", velocity = 3.0, effort = 150.0 }'
+lim2 = "limits = { lower = 0.0, upper = 6.0, velocity = 4.0, effort = 100.0 }"
+assert lim1 in text and lim2 in text, "configs/rpr.toml's limits moved: update this script"
+text = text.replace(lim1, lim1 + "\narmature = 0.2\nfriction = { viscous = 0.5, coulomb = 1.5 }", 1)
+text = text.replace(lim2, lim2 + "\nfriction = { coulomb = 2.0 }", 1)
+with tempfile.TemporaryDirectory() as tmp:
+    path = os.path.join(tmp, "friction.toml")
+    with open(path, "w") as f:
+        f.write(text)
+    for form in ["expanded", "newton-euler"]:
+        d = json.loads(subprocess.run([rpr, "--robot", path, "derive", "--form", form, "--format", "json",
+                                       "--what", "M,tau"], check=True, capture_output=True, text=True).stdout)
+        assert "sign( )" in d["grammar"] and "drive_terms" in d, d.get("grammar")
+        seq = [(sp.Symbol(x["name"]), sp.sympify(x["expr"])) for x in d.get("intermediates", [])]
+        tau = [sp.sympify(e) for e in d["tau"]]
+        assert tau[0].has(sp.sign) and tau[1].has(sp.sign) and not tau[2].has(sp.sign), tau
+        for qd in ([0.5, -0.2, 1.1], [0.0, 0.0, 0.4], [-0.3, 0.0, 0.0]):
+            dyn = json.loads(subprocess.run(
+                [rpr, "--robot", path, "dynamics", "--q", ",".join(map(str, q)), "--qd", ",".join(map(str, qd)),
+                 "--qdd", ",".join(map(str, qdd)), "--format", "json"],
+                check=True, capture_output=True, text=True).stdout)
+            subs = {sp.Symbol(k): v["value"] for k, v in d["parameters"].items()}
+            for i, x in enumerate(q):
+                subs[sp.Symbol(f"q{i+1}")] = x
+                subs[sp.Symbol(f"qd{i+1}")] = qd[i]
+                subs[sp.Symbol(f"qdd{i+1}")] = qdd[i]
+            for name, expr in seq:
+                subs[name] = float(expr.subs(subs))
+            for i in range(3):
+                got = float(tau[i].subs(subs))
+                assert abs(got - dyn["tau"][i]) < 1e-9 * max(1.0, abs(dyn["tau"][i])), (form, qd, i, got)
+            if form == "expanded":
+                for i in range(3):
+                    for j in range(3):
+                        got = float(sp.sympify(d["M"][i][j]).subs(subs))
+                        assert abs(got - dyn["M"][i][j]) < 1e-9, (i, j, got)
+print("ok: every entry sympifies; M and G equal PHYSICS.md; M, G, tau equal rpr dynamics,")
+print("    also with armature and friction (both forms, rates with exact zeros)")
