@@ -50,11 +50,16 @@ pub fn blocks(robot: &rpr_dh::Robot) -> Result<Option<Vec<Block>>> {
     };
     let p = Printer::new(&d.robot, false);
     let dy = &d.dynamics;
+    let drive = d.robot.drive_terms();
     let mut b = vec![Block::Heading(2, "The equations of motion of the arm".into())];
-    b.push(Block::Para(
-        "Derived by rpr derive (Lagrange's equations expanded in the arm's parameters and simplified; tau = M(q) qdd + V(q, qd) + G(q), V = C(q, qd) qd). c1 = cos theta1, s3 = sin theta3, c13 = cos(theta1 + theta3). The same entries, checked against RNEA/CRBA on random states, come from `rpr derive`."
-            .into(),
-    ));
+    let mut intro = format!(
+        "Derived by rpr derive (Lagrange's equations expanded in the arm's parameters and simplified; tau = M(q) qdd + V(q, qd) + G(q){}, V = C(q, qd) qd). c1 = cos theta1, s3 = sin theta3, c13 = cos(theta1 + theta3). The same entries, checked against RNEA/CRBA on random states, come from `rpr derive`.",
+        if drive.friction() { " + F(qd)" } else { "" }
+    );
+    if drive.any() {
+        intro = format!("{intro} {}", drive.note());
+    }
+    b.push(Block::Para(intro));
     let mut rows = Vec::new();
     for i in 0..3 {
         for j in i..3 {
@@ -87,18 +92,27 @@ pub fn blocks(robot: &rpr_dh::Robot) -> Result<Option<Vec<Block>>> {
             let ast = parse(text).map_err(|e| CliError::Library(format!("report entry {what}: {e}")))?;
             let printed =
                 to_poly(&ast, &table).map_err(|e| CliError::Library(format!("report entry {what}: {e}")))?;
+            // The report models the rigid bodies alone: its M is set against theirs, without
+            // the armature the robot file may add on the diagonal.
             let (label, truth) = match what {
-                "M" => (format!("M{}{}", i + 1, j + 1), &dy.m[i][j]),
-                "G" => (format!("G{}", i + 1), &dy.g[i]),
-                _ => (format!("V{}", i + 1), &dy.v[i]),
+                "M" if i == j => {
+                    (format!("M{}{}", i + 1, j + 1), dy.m[i][j].sub(&d.robot.joints[i].armature))
+                }
+                "M" => (format!("M{}{}", i + 1, j + 1), dy.m[i][j].clone()),
+                "G" => (format!("G{}", i + 1), dy.g[i].clone()),
+                _ => (format!("V{}", i + 1), dy.v[i].clone()),
             };
-            let wrong = printed.sub(truth);
-            rows.push(vec![MathCell::Text(label), cell(&p, &printed), cell(&p, truth), cell(&p, &wrong)]);
+            let wrong = printed.sub(&truth);
+            rows.push(vec![MathCell::Text(label), cell(&p, &printed), cell(&p, &truth), cell(&p, &wrong)]);
         }
-        b.push(Block::Para(
-            "The report's entries as printed (section 4; PHYSICS.md items 4-12), beside the correct ones; the last column is the report's minus the correct (0 where the report is right)."
-                .into(),
-        ));
+        let rigid = if drive.armature {
+            " The report models the rigid bodies alone, so its M is set against the rigid bodies' M, without the robot file's armature Ia."
+        } else {
+            ""
+        };
+        b.push(Block::Para(format!(
+            "The report's entries as printed (section 4; PHYSICS.md items 4-12), beside the correct ones; the last column is the report's minus the correct (0 where the report is right).{rigid}"
+        )));
         b.push(Block::MathTable(
             vec![
                 "entry".into(),
@@ -144,5 +158,38 @@ mod tests {
         assert!(html.contains("<msub><mi>m</mi><mn>2</mn></msub>") && !html.contains("<script"));
         let md = blocks_md(&blocks);
         assert!(md.contains("## The equations of motion of the arm"));
+        assert!(!md.contains("Drive terms") && !md.contains("armature"));
+    }
+
+    /// A report arm whose file adds armature and friction: the derived M11 holds the
+    /// armature and the intro says so, while the report's M11 is set against the rigid
+    /// bodies' M11, so the armature is not counted as the report's error.
+    #[test]
+    fn the_armature_is_not_the_reports_error() {
+        let arm = rpr_dh::Robot::report_arm();
+        let mut joints = arm.joints().to_vec();
+        joints[0] = joints[0].clone().with_armature(0.2).with_friction(rpr_dh::Friction::new(0.5, 0.0));
+        let robot = arm.with_joints(joints).unwrap();
+        let with = blocks(&robot).unwrap().unwrap();
+        let tables: Vec<&Vec<Vec<MathCell>>> =
+            with.iter().filter_map(|b| if let Block::MathTable(_, r) = b { Some(r) } else { None }).collect();
+        let latex = |c: &MathCell| match c {
+            MathCell::Math { latex, .. } => latex.clone(),
+            MathCell::Text(t) => t.clone(),
+        };
+        assert!(latex(&tables[0][0][1]).contains("I_{a1}"), "{}", latex(&tables[0][0][1]));
+        let plain = blocks(&rpr_dh::Robot::report_arm()).unwrap().unwrap();
+        let plain_tables: Vec<&Vec<Vec<MathCell>>> = plain
+            .iter()
+            .filter_map(|b| if let Block::MathTable(_, r) = b { Some(r) } else { None })
+            .collect();
+        let m11 = tables[1].iter().find(|r| latex(&r[0]) == "M11").unwrap();
+        let m11_plain = plain_tables[1].iter().find(|r| latex(&r[0]) == "M11").unwrap();
+        for k in 1..4 {
+            assert_eq!(latex(&m11[k]), latex(&m11_plain[k]), "column {k}");
+        }
+        let md = blocks_md(&with);
+        assert!(md.contains("+ F(qd)") && md.contains("Drive terms (armature and viscous friction)"), "{md}");
+        assert!(md.contains("without the robot file's armature Ia"), "{md}");
     }
 }

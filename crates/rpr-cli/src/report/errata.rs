@@ -281,7 +281,12 @@ fn dynamics_errata(
     fallback: &[f64; 3],
 ) -> Result<Vec<Erratum>> {
     let (qs, qds, state) = dynamics_state(pick, fallback);
-    let m_true = rpr_dyn::crba_alloc(robot, &qs).map_err(dyn_err)?;
+    // The report models the rigid bodies alone: its M is set against theirs, without the
+    // armature a robot file may add on the diagonal (V and G are the rigid bodies' anyway).
+    let mut m_true = rpr_dyn::crba_alloc(robot, &qs).map_err(dyn_err)?;
+    for i in 0..robot.dof() {
+        m_true[(i, i)] -= robot.joint(i).armature;
+    }
     let g_true = rpr_dyn::gravity_alloc(robot, &qs).map_err(dyn_err)?;
     let v_true = rpr_dyn::velocity_terms_alloc(robot, &qs, &qds).map_err(dyn_err)?;
     let m_rep = report_mass_matrix(p, &qs);
@@ -426,5 +431,23 @@ mod tests {
         // PHYSICS.md's (11.499579, 16.403652, -2.4).
         let tau = report_torque(&p, 0.0);
         assert!((tau[0] - 11.499579).abs() > 5.0 && (tau[1] - 16.403652).abs() > 1.0, "{tau:?}");
+    }
+
+    /// A robot file that adds armature and friction to the report's arm leaves every
+    /// erratum as it is: the report's M is set against the rigid bodies' M.
+    #[test]
+    fn the_armature_is_not_counted_as_the_reports_error() {
+        let arm = rpr_dh::Robot::report_arm();
+        let mut joints = arm.joints().to_vec();
+        for (i, j) in joints.iter_mut().enumerate() {
+            *j =
+                j.clone().with_armature(0.1 * (i + 1) as f64).with_friction(rpr_dh::Friction::new(0.5, 0.25));
+        }
+        let with = arm.with_joints(joints).unwrap();
+        let (a, b) = (errata(&arm, None).unwrap(), errata(&with, None).unwrap());
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!((&x.number, &x.report, &x.truth), (&y.number, &y.report, &y.truth));
+        }
     }
 }
