@@ -131,6 +131,14 @@ class Robot:
         Christoffel-consistent (Mdot - 2C skew)."""
     def gravity(self, q: ArrayLike) -> npt.NDArray[np.float64]:
         """G(q) = RNEA(q, 0, 0) of the rigid links (the drive terms vanish at rest), shape (n,), N m or N."""
+    def velocity_terms(self, q: ArrayLike, qd: ArrayLike) -> npt.NDArray[np.float64]:
+        """V(q, qd) = C(q, qd) qd of the rigid links (one RNEA pass), shape (n,), N m or N."""
+    def nonlinear_effects(self, q: ArrayLike, qd: ArrayLike) -> npt.NDArray[np.float64]:
+        """h(q, qd) = rnea(q, qd, 0) = C qd + G + b qd + fc sign(qd), shape (n,), N m or N."""
+    def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> float:
+        """T = qd^T (M(q) + diag(Ia)) qd / 2, J."""
+    def potential_energy(self, q: ArrayLike) -> float:
+        """U = -sum_i m_i g . p_com_i(q), J; dU/dq = gravity(q)."""
     def joint_friction(self, qd: ArrayLike) -> npt.NDArray[np.float64]:
         """F(qd) = b qd + fc sign(qd) (sign(0) = 0), shape (n,), N m or N."""
     def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> npt.NDArray[np.float64]:

@@ -78,7 +78,30 @@ impl Robot {
     ) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_iter(py, self.robot.joints().iter().map(value))
     }
+
+    /// A per-joint vector of the state (q, qd) by `f` (`rpr_dyn::velocity_terms`,
+    /// `nonlinear_effects`), the arguments checked and named as `q` and `qd`.
+    fn of_state<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        f: StateFn,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (q, qd) = (vector(q, "q", self.n())?, vector(qd, "qd", self.n())?);
+        let mut ws = lock(&self.dynamics);
+        let out = f(&self.robot, &mut ws, q.as_slice(), qd.as_slice()).map_err(errors::dynamics)?;
+        Ok(vec_out(py, out))
+    }
 }
+
+/// An allocation-free rpr-dyn function of (q, qd) with one value per joint.
+type StateFn = for<'w> fn(
+    &rpr_dh::Robot,
+    &'w mut rpr_dyn::DynData,
+    &[f64],
+    &[f64],
+) -> Result<&'w [f64], rpr_dyn::DynError>;
 
 #[pymethods]
 impl Robot {
@@ -398,6 +421,66 @@ impl Robot {
         let mut ws = lock(&self.dynamics);
         let g = rpr_dyn::gravity(&self.robot, &mut ws, q.as_slice()).map_err(errors::dynamics)?;
         Ok(vec_out(py, g))
+    }
+
+    /// The velocity (centrifugal and Coriolis) terms of the rigid links,
+    ///
+    ///     V(q, qd) = C(q, qd) qd = rnea(q, qd, 0) - gravity(q) - joint_friction(qd),
+    ///
+    /// by one RNEA pass with zero gravity and zero acceleration (cheaper than forming
+    /// ``coriolis``): no drive terms (the armature multiplies qdd, friction is apart).
+    ///
+    /// q: shape (n,), rad or m; qd: shape (n,), rad/s or m/s. Returns V, shape (n,): N m or N.
+    fn velocity_terms<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.of_state(py, q, qd, rpr_dyn::velocity_terms)
+    }
+
+    /// The nonlinear effects, the torques that give zero acceleration (Pinocchio's
+    /// ``nonLinearEffects``, with the joint friction):
+    ///
+    ///     h(q, qd) = rnea(q, qd, 0) = C(q, qd) qd + G(q) + b qd + fc sign(qd),
+    ///
+    /// so rnea(q, qd, qdd) = crba(q) qdd + h(q, qd), and forward dynamics is
+    /// qdd = crba(q)^-1 (tau - h).
+    ///
+    /// q: shape (n,), rad or m; qd: shape (n,), rad/s or m/s. Returns h, shape (n,): N m or N.
+    fn nonlinear_effects<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.of_state(py, q, qd, rpr_dyn::nonlinear_effects)
+    }
+
+    /// The kinetic energy, the rotors' included,
+    ///
+    ///     T(q, qd) = qd^T (M(q) + diag(Ia)) qd / 2,
+    ///
+    /// in J, summed over the links' velocities by one outward pass (no mass matrix) plus the
+    /// armature's sum of Ia qd_j^2 / 2. q: shape (n,), rad or m; qd: shape (n,), rad/s or m/s.
+    fn kinetic_energy(&self, q: &Bound<'_, PyAny>, qd: &Bound<'_, PyAny>) -> PyResult<f64> {
+        let (q, qd) = (vector(q, "q", self.n())?, vector(qd, "qd", self.n())?);
+        let mut ws = lock(&self.dynamics);
+        rpr_dyn::kinetic_energy(&self.robot, &mut ws, q.as_slice(), qd.as_slice()).map_err(errors::dynamics)
+    }
+
+    /// The potential energy of gravity,
+    ///
+    ///     U(q) = -sum_i m_i g . p_i(q),
+    ///
+    /// in J, with g = ``gravity_vector`` (m/s^2) and p_i the world position (m) of link i's
+    /// centre of mass, measured from the world origin (U = 0 where g . p = 0); its gradient
+    /// is dU/dq = ``gravity(q)``. q: shape (n,), rad or m.
+    fn potential_energy(&self, q: &Bound<'_, PyAny>) -> PyResult<f64> {
+        let q = vector(q, "q", self.n())?;
+        let mut ws = lock(&self.dynamics);
+        rpr_dyn::potential_energy(&self.robot, &mut ws, q.as_slice()).map_err(errors::dynamics)
     }
 
     /// The joint friction alone, elementwise

@@ -116,6 +116,53 @@ def test_crba_adds_the_armature_and_the_rest_is_rigid(pair):
         np.testing.assert_array_equal(robot.coriolis(q[k], qd[k]), rigid.coriolis(q[k], qd[k]))
 
 
+def test_nonlinear_effects_velocity_terms_and_energy(pair):
+    """h = rnea(q, qd, 0) with the friction, V = C qd of the rigid links, T = qd^T crba qd / 2
+    with the armature, dU/dq = G (central differences), and dE/dt = tau . qd - F . qd along
+    a short rnea-driven motion."""
+    robot, rigid, ia, b, fc = pair
+    q, qd, qdd = states_with_zeros(robot, 20, seed=15)
+    z = np.zeros(robot.dof)
+    for k in range(len(q)):
+        h = robot.nonlinear_effects(q[k], qd[k])
+        np.testing.assert_allclose(h, robot.rnea(q[k], qd[k], z), rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(h, rigid.nonlinear_effects(q[k], qd[k]) + friction(b, fc, qd[k]),
+                                   rtol=1e-12, atol=1e-12)
+        v = robot.velocity_terms(q[k], qd[k])
+        np.testing.assert_allclose(v, robot.coriolis(q[k], qd[k]) @ qd[k], rtol=1e-9, atol=1e-9)
+        np.testing.assert_array_equal(v, rigid.velocity_terms(q[k], qd[k]))
+        np.testing.assert_allclose(h, v + robot.gravity(q[k]) + robot.joint_friction(qd[k]), rtol=1e-12, atol=1e-12)
+        t = robot.kinetic_energy(q[k], qd[k])
+        assert isinstance(t, float)
+        assert t == pytest.approx(0.5 * qd[k] @ robot.crba(q[k]) @ qd[k], rel=1e-12, abs=1e-12)
+        assert t - rigid.kinetic_energy(q[k], qd[k]) == pytest.approx(0.5 * ia @ qd[k] ** 2, rel=1e-9, abs=1e-12)
+        assert robot.potential_energy(q[k]) == rigid.potential_energy(q[k])
+        step = 1e-6
+        grad = [(robot.potential_energy(q[k] + step * e) - robot.potential_energy(q[k] - step * e)) / (2 * step)
+                for e in np.eye(robot.dof)]
+        np.testing.assert_allclose(grad, robot.gravity(q[k]), rtol=1e-6, atol=1e-6)
+    # Power balance along q(t) = q0 + qd0 t + qdd0 t^2 / 2 with tau = rnea: dE/dt = (tau - F) . qd.
+    q0, qd0, qdd0 = q[0], qd[0], qdd[0]
+    energy = lambda t: (robot.kinetic_energy(q0 + qd0 * t + qdd0 * t * t / 2, qd0 + qdd0 * t)
+                        + robot.potential_energy(q0 + qd0 * t + qdd0 * t * t / 2))
+    dt = 1e-5
+    tau = robot.rnea(q0, qd0, qdd0)
+    want = (tau - robot.joint_friction(qd0)) @ qd0
+    assert (energy(dt) - energy(-dt)) / (2 * dt) == pytest.approx(want, rel=1e-6, abs=1e-6)
+
+
+def test_energy_of_the_report_arm(arm):
+    """PHYSICS.md's arm: at rest at theta1 = pi/2, d2 = 0, the COMs are at y = 0.4, 0.8 and
+    1.2 m (l1 = l3 = 0.8 m, 1 kg each, g = 9.81): U = 9.81 (0.4 + 0.8 + 1.2) J, T = 0."""
+    q = [np.pi / 2, 0.0, 0.0]
+    assert arm.potential_energy(q) == pytest.approx(9.81 * 2.4, rel=1e-12)
+    assert arm.kinetic_energy(q, [0.0, 0.0, 0.0]) == 0.0
+    # only d2 moving: the prismatic link and the last one translate, T = (m2 + m3) d2dot^2 / 2
+    assert arm.kinetic_energy(q, [0.0, 0.5, 0.0]) == pytest.approx(0.5 * 2.0 * 0.25, rel=1e-12)
+    with pytest.raises(rpr.ArgumentError, match="qd"):
+        arm.kinetic_energy(q, [0.0, 0.5])
+
+
 def test_forward_dynamics_inverts_rnea(pair):
     robot, rigid, ia, b, fc = pair
     q, qd, qdd = states_with_zeros(robot, 40, seed=14)

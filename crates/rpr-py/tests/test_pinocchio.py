@@ -35,5 +35,15 @@ def test_against_pinocchio(file, rpr_bin, tmp_path):
         np.testing.assert_allclose(robot.crba(q[k]), m, rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(robot.gravity(q[k]), pin.computeGeneralizedGravity(model, data, q[k]),
                                    rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(robot.nonlinear_effects(q[k], qd[k]),
+                                   pin.nonLinearEffects(model, data, q[k], qd[k]) + friction(qd[k]),
+                                   rtol=1e-9, atol=1e-9)
+        # These files have no armature (robot.armature is 0; the term is written out for a
+        # file that has one); Pinocchio's potential energy has rpr's sign and origin.
+        assert robot.kinetic_energy(q[k], qd[k]) == pytest.approx(
+            pin.computeKineticEnergy(model, data, q[k], qd[k]) + 0.5 * robot.armature @ qd[k] ** 2,
+            rel=1e-9, abs=1e-9)
+        assert robot.potential_energy(q[k]) == pytest.approx(pin.computePotentialEnergy(model, data, q[k]),
+                                                             rel=1e-9, abs=1e-9)
     tau = np.array([pin.rnea(model, data, q[k], qd[k], qdd[k]) + friction(qd[k]) for k in range(len(q))])
     np.testing.assert_allclose(robot.rnea_batch(q, qd, qdd), tau, rtol=1e-9, atol=1e-9)

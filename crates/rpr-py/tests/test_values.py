@@ -262,3 +262,7 @@ def test_help_gives_equation_and_units():
     assert "b qd + fc sign(qd)" in rpr.Robot.joint_friction.__doc__
     assert "kg m^2" in rpr.Robot.armature.__doc__ and "N s/m" in rpr.Robot.viscous_friction.__doc__
     assert "GIL" in rpr.Robot.rnea_batch.__doc__
+    assert "h(q, qd) = rnea(q, qd, 0) = C(q, qd) qd + G(q) + b qd + fc sign(qd)" in rpr.Robot.nonlinear_effects.__doc__
+    assert "V(q, qd) = C(q, qd) qd" in rpr.Robot.velocity_terms.__doc__
+    assert "qd^T (M(q) + diag(Ia)) qd / 2" in rpr.Robot.kinetic_energy.__doc__ and "J" in rpr.Robot.kinetic_energy.__doc__
+    assert "dU/dq = ``gravity(q)``" in rpr.Robot.potential_energy.__doc__
