@@ -18,7 +18,8 @@
 #   --json-dir   write DIR/ARM.json (the medians) for scripts/bench-all.sh
 #   --rpr BIN    the rpr binary for the check (default: cargo build --release -p rpr-cli)
 #
-# Builds (once; again when the source changes) into $RPR_BENCH_PY/build from the venv of
+# Builds (once; again when the source, the flags or the installed Pinocchio change: a sha256
+# stamp beside each binary, not mtimes, so a fresh clone reuses the cache) into $RPR_BENCH_PY/build from the venv of
 # bench-venv.sh, PyPI packages only: the model converter (pinocchio_urdf_model, linked with the
 # wheel's compiled URDF parser, libpinocchio_parsers + urdfdom) and the timed program
 # (pinocchio_urdf_bench, header-only, as ../shared/peers/bench_cpp.cpp). See the .cpp for why two.
@@ -33,7 +34,7 @@ while [ $# -gt 0 ]; do
     --rpr) RPR="$2"; shift ;;
     --no-check) CHECK=0 ;;
     --check-only) TIMING=0 ;;
-    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
     -*) echo "pinocchio-urdf-bench.sh: unknown argument '$1'" >&2; exit 2 ;;
     *) ARMS_WANTED+=("$1") ;;
   esac
@@ -46,16 +47,29 @@ P="$BENCH_PREFIX"
 DEFS="-DNDEBUG -DBOOST_MPL_LIMIT_LIST_SIZE=30 -DBOOST_MPL_LIMIT_VECTOR_SIZE=30 -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS -DBOOST_FUSION_INVOKE_MAX_ARITY=12"
 INC="-I$P/include -I$P/include/eigen3"
 SRC="$HERE/pinocchio_urdf_bench.cpp"
-if [ ! -x "$BUILD/pinocchio_urdf_model" ] || [ "$SRC" -nt "$BUILD/pinocchio_urdf_model" ]; then
+# Rebuilt when the source, the flags or the Pinocchio install change, not on a file's
+# mtime (a fresh clone's source is always newer than the cached binaries): each binary has a
+# stamp with the sha256 of what built it.
+stale() {  # stale BINARY KEY: true when BINARY is missing or was built from another KEY
+  [ ! -x "$1" ] || [ "$(cat "$1.key" 2>/dev/null)" != "$2" ]
+}
+key() { { sha256sum "$SRC"; echo "$*"; ls -l "$P/lib" 2>/dev/null | grep pinocchio; } | sha256sum | cut -d' ' -f1; }
+MODEL_FLAGS="-O2 -std=c++17 -DRPR_URDF_MODEL $DEFS $INC -I$P/include/urdfdom_headers"
+BENCH_FLAGS="-O3 -march=native -std=c++17 -Wno-stringop-overread -Wno-array-bounds $DEFS $INC"
+MODEL_KEY="$(key $MODEL_FLAGS)"; BENCH_KEY="$(key $BENCH_FLAGS)"
+if stale "$BUILD/pinocchio_urdf_model" "$MODEL_KEY"; then
   echo "pinocchio-urdf-bench: compiling the URDF model converter (a few minutes)" >&2
   # The wheel's own ABI: no -march (its libraries are built for the x86-64 baseline).
-  g++ -O2 -std=c++17 -DRPR_URDF_MODEL $DEFS $INC -I"$P/include/urdfdom_headers" "$SRC" \
+  # shellcheck disable=SC2086
+  g++ $MODEL_FLAGS "$SRC" \
       -o "$BUILD/pinocchio_urdf_model" -L"$P/lib" -Wl,-rpath,"$P/lib" -lpinocchio_parsers -lurdfdom_model
+  echo "$MODEL_KEY" > "$BUILD/pinocchio_urdf_model.key"
 fi
-if [ ! -x "$BUILD/pinocchio_urdf_bench" ] || [ "$SRC" -nt "$BUILD/pinocchio_urdf_bench" ]; then
+if stale "$BUILD/pinocchio_urdf_bench" "$BENCH_KEY"; then
   echo "pinocchio-urdf-bench: compiling the timed program (a few minutes)" >&2
-  g++ -O3 -march=native -std=c++17 -Wno-stringop-overread -Wno-array-bounds $DEFS $INC "$SRC" \
-      -o "$BUILD/pinocchio_urdf_bench" -lm
+  # shellcheck disable=SC2086
+  g++ $BENCH_FLAGS "$SRC" -o "$BUILD/pinocchio_urdf_bench" -lm
+  echo "$BENCH_KEY" > "$BUILD/pinocchio_urdf_bench.key"
 fi
 if [ "$CHECK" = 1 ] && [ -z "$RPR" ]; then
   (cd "$ROOT" && cargo build --quiet --release -p rpr-cli)
