@@ -233,6 +233,16 @@ pub struct DriveTerms {
 }
 
 impl DriveTerms {
+    /// The drive terms of a numeric robot: the kinds some joint has nonzero.
+    pub fn of(robot: &Robot) -> DriveTerms {
+        let j = robot.joints();
+        DriveTerms {
+            armature: j.iter().any(|j| j.armature != 0.0),
+            viscous: j.iter().any(|j| j.friction.viscous != 0.0),
+            coulomb: j.iter().any(|j| j.friction.coulomb != 0.0),
+        }
+    }
+
     /// True when some joint has some drive term.
     pub fn any(self) -> bool {
         self.armature || self.friction()

@@ -323,11 +323,7 @@ impl<'a> JointFigures<'a> {
             format!("\u{3c4}{} ({pu})", arm::subscript(&(j + 1).to_string())),
         )
         .series(
-            Series::new(
-                "\u{3c4} (RNEA, exact q\u{307} and q\u{308})",
-                d.series(Quantity::Tau, j, self.t0, self.t1),
-            )
-            .color("#0072B2"),
+            Series::new(tau_legend(robot), d.series(Quantity::Tau, j, self.t0, self.t1)).color("#0072B2"),
         );
         let params = errata::Params::of(robot).filter(|_| self.fits);
         if let Some(params) = &params {
@@ -502,4 +498,30 @@ pub fn energy_figure(robot: &Robot, q0: &[f64], t_end: f64) -> Result<Figure> {
             options.t_end, sim.steps
         ),
     ))
+}
+
+/// The legend of rpr's torque curve: RNEA at the trajectory's exact rates, and, for a robot
+/// file with armature or friction, which of them are in it (the report's own curve has none).
+fn tau_legend(robot: &rpr_dh::Robot) -> String {
+    let drive = rpr_sym::model::DriveTerms::of(robot);
+    if drive.any() {
+        format!("\u{3c4} (RNEA, exact q\u{307} and q\u{308}, with the joints' {})", drive.names())
+    } else {
+        "\u{3c4} (RNEA, exact q\u{307} and q\u{308})".to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tau_legend;
+
+    #[test]
+    fn the_torque_legend_says_when_drive_terms_are_in_it() {
+        let arm = rpr_dh::Robot::report_arm();
+        assert!(!tau_legend(&arm).contains("friction"));
+        let mut joints = arm.joints().to_vec();
+        joints[2] = joints[2].clone().with_friction(rpr_dh::Friction::new(0.5, 0.0));
+        let with = arm.with_joints(joints).unwrap();
+        assert!(tau_legend(&with).ends_with("with the joints' viscous friction)"), "{}", tau_legend(&with));
+    }
 }
