@@ -39,14 +39,27 @@ for i in range(3):
     assert sp.simplify(V["G"][i] - G[i]) == 0, (i, V["G"][i])
 # numerically against rpr dynamics
 q, qd, qdd = [0.3, 1.7, -0.4], [0.5, -0.2, 1.1], [0.1, 0.3, -0.7]
-dyn = json.loads(subprocess.run([rpr, "dynamics", "--q", ",".join(map(str, q)), "--qd", ",".join(map(str, qd)),
-                                 "--qdd", ",".join(map(str, qdd)), "--format", "json"],
-                                check=True, capture_output=True, text=True).stdout)
-subs = {sp.Symbol(k): v["value"] for k, v in d["parameters"].items()}
-for i, x in enumerate(q):
-    subs[sp.Symbol(f"q{i+1}")] = x
-    subs[sp.Symbol(f"qd{i+1}")] = qd[i]
-    subs[sp.Symbol(f"qdd{i+1}")] = qdd[i]
+
+
+def dynamics(robot_args, q, qd, qdd):
+    """`rpr [--robot FILE] dynamics` at (q, qd, qdd), as JSON."""
+    args = [rpr, *robot_args, "dynamics", "--q", ",".join(map(str, q)), "--qd", ",".join(map(str, qd)),
+            "--qdd", ",".join(map(str, qdd)), "--format", "json"]
+    return json.loads(subprocess.run(args, check=True, capture_output=True, text=True).stdout)
+
+
+def substitutions(d, q, qd, qdd):
+    """The JSON's parameters at their values and the joint variables at (q, qd, qdd)."""
+    subs = {sp.Symbol(k): v["value"] for k, v in d["parameters"].items()}
+    for i in range(len(q)):
+        subs[sp.Symbol(f"q{i+1}")] = q[i]
+        subs[sp.Symbol(f"qd{i+1}")] = qd[i]
+        subs[sp.Symbol(f"qdd{i+1}")] = qdd[i]
+    return subs
+
+
+dyn = dynamics([], q, qd, qdd)
+subs = substitutions(d, q, qd, qdd)
 for i in range(3):
     assert abs(float(V["tau"][i].subs(subs)) - dyn["tau"][i]) < 1e-9, i
     assert abs(float(V["G"][i].subs(subs)) - dyn["G"][i]) < 1e-9, i
@@ -73,15 +86,8 @@ with tempfile.TemporaryDirectory() as tmp:
         tau = [sp.sympify(e) for e in d["tau"]]
         assert tau[0].has(sp.sign) and tau[1].has(sp.sign) and not tau[2].has(sp.sign), tau
         for qd in ([0.5, -0.2, 1.1], [0.0, 0.0, 0.4], [-0.3, 0.0, 0.0]):
-            dyn = json.loads(subprocess.run(
-                [rpr, "--robot", path, "dynamics", "--q", ",".join(map(str, q)), "--qd", ",".join(map(str, qd)),
-                 "--qdd", ",".join(map(str, qdd)), "--format", "json"],
-                check=True, capture_output=True, text=True).stdout)
-            subs = {sp.Symbol(k): v["value"] for k, v in d["parameters"].items()}
-            for i, x in enumerate(q):
-                subs[sp.Symbol(f"q{i+1}")] = x
-                subs[sp.Symbol(f"qd{i+1}")] = qd[i]
-                subs[sp.Symbol(f"qdd{i+1}")] = qdd[i]
+            dyn = dynamics(["--robot", path], q, qd, qdd)
+            subs = substitutions(d, q, qd, qdd)
             for name, expr in seq:
                 subs[name] = float(expr.subs(subs))
             for i in range(3):
